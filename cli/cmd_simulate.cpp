@@ -1,0 +1,88 @@
+// reinit simulate / snapshot / defaults
+#include <chrono>
+#include <cstdio>
+
+#include "cli/commands.h"
+
+namespace reinit::cli {
+
+void add_simulate(CLI::App& app) {
+  auto* sub = app.add_subcommand("simulate", "Run one scenario and write a JSON summary");
+  static std::string config, out = "-", traj;
+  static bool no_bsps = false;
+  sub->add_option("config", config, "scenario JSON (see configs/ and docs/config.md)")->required();
+  sub->add_option("-o,--output", out, "summary JSON path ('-' = stdout)");
+  sub->add_option("-t,--trajectory", traj, "write a decimated trajectory here (.csv or .json); "
+                                           "overrides output.trajectory");
+  sub->add_flag("--no-bsps", no_bsps, "leave the per-BSP list out of the summary");
+  register_command(sub, [] {
+    Scenario sc = load_scenario_file(config);
+    if (!traj.empty()) {
+      sc.output.trajectory = traj;
+      const bool json = traj.size() > 5 && traj.substr(traj.size() - 5) == ".json";
+      sc.output.format = json ? TrajFormat::json : TrajFormat::csv;
+    }
+    const Model m = make_model(sc.model);
+    const auto t0 = std::chrono::steady_clock::now();
+    Snapshot snap;
+    const bool need_snap = sc.start == StartKind::snapshot;
+    if (need_snap) {
+      snap = make_snapshot(m, sc);
+      if (!snap.converged)
+        throw ConfigError("snapshot", "the steady gait was not reached from the start state (" +
+                                          std::to_string(snap.strides) + " strides, residual " +
+                                          format_number(snap.residual) +
+                                          "): use start \"initial\" or other parameters");
+    }
+    Trajectory tr;
+    const bool want_traj = !sc.output.trajectory.empty();
+    const RunResult r = simulate(m, sc, need_snap ? &snap : nullptr, want_traj ? &tr : nullptr);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    Json j = metadata();
+    j["config_file"] = config;
+    j["result"] = result_to_json(r, !no_bsps);
+    if (need_snap)
+      j["snapshot"] = {{"strides", snap.strides}, {"residual", snap.residual},
+                       {"period", snap.period}, {"time", snap.time}};
+    j["wall_time_s"] = wall;
+    j["config"] = to_json(sc);
+    write_output(out, j.dump(2) + "\n");
+    if (want_traj)
+      write_file_atomic(sc.output.trajectory,
+                        sc.output.format == TrajFormat::json ? tr.to_json() : tr.to_csv());
+    std::fprintf(stderr,
+                 "reinit: %s after %.2f s: %d BSPs, %.3f m, mean speed %.3f m/s, step period "
+                 "%.4f s, step length %.4f m, knee at BSP %.4f rad, peak knee torque in stance %.3f Nm/N\n",
+                 outcome_name(r.outcome), r.t_end, r.steps, r.distance, r.mean_speed, r.step_period,
+                 r.step_length, r.knee_at_bsp, r.peak_torque_stance.knee);
+    return 0;
+  });
+}
+
+void add_snapshot(CLI::App& app) {
+  auto* sub = app.add_subcommand("snapshot", "Walk to the steady gait and write its snapshot");
+  static std::string config, out = "-";
+  sub->add_option("config", config, "scenario JSON (model, dt, initial, snapshot are used)")->required();
+  sub->add_option("-o,--output", out, "snapshot JSON path ('-' = stdout)");
+  register_command(sub, [] {
+    const Scenario sc = load_scenario_file(config);
+    const Model m = make_model(sc.model);
+    const Snapshot s = make_snapshot(m, sc);
+    Json j = metadata();
+    j["snapshot"] = snapshot_to_json(s);
+    write_output(out, j.dump(2) + "\n");
+    std::fprintf(stderr, "reinit: snapshot %s after %d strides (%.2f s), residual %.3g, period %.5f s\n",
+                 s.converged ? "converged" : "NOT converged", s.strides, s.time, s.residual, s.period);
+    return s.converged ? 0 : 1;
+  });
+}
+
+void add_defaults(CLI::App& app) {
+  auto* sub = app.add_subcommand("defaults", "Print the default scenario with every field");
+  register_command(sub, [] {
+    write_output("-", to_json(Scenario{}).dump(2) + "\n");
+    return 0;
+  });
+}
+
+}  // namespace reinit::cli

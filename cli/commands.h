@@ -1,0 +1,26 @@
+// Subcommands of the reinit executable. Each add_* registers its options; run_selected runs
+// the one given on the command line and returns the exit code.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+#include "core/report.h"
+
+namespace reinit::cli {
+
+void register_command(CLI::App* sub, std::function<int()> run);
+int run_selected(CLI::App& app);
+
+void add_simulate(CLI::App& app);
+void add_snapshot(CLI::App& app);
+void add_defaults(CLI::App& app);
+void add_more(CLI::App& app);  // sweep, merge, optimize (where built)
+
+// shared helpers
+Scenario load_scenario_file(const std::string& path);
+void write_output(const std::string& path, const std::string& text);  // "-" = stdout
+Json metadata();
+
+}  // namespace reinit::cli

@@ -1,0 +1,20 @@
+// User-facing errors: a typed exception that names the field (as a path) and the value.
+// Code invariants use assert; anything a user supplies is validated at load and throws this.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace reinit {
+
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(std::string path, const std::string& message)
+      : std::runtime_error(path.empty() ? message : path + ": " + message), path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace reinit

@@ -1,0 +1,74 @@
+#include "core/report.h"
+
+#include "core/version.h"
+
+namespace reinit {
+
+const char* version() { return REINIT_VERSION; }
+const char* git_commit() { return REINIT_GIT_COMMIT; }
+
+Scenario scenario_from_json(const Json& j, const std::string& path) {
+  Scenario s = from_json<Scenario>(j, path);
+  validate(s);
+  return s;
+}
+
+Json num_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json result_to_json(const RunResult& r, bool with_bsps) {
+  Json j;
+  j["outcome"] = outcome_name(r.outcome);
+  j["t_end"] = r.t_end;
+  j["fall_time"] = num_or_null(r.fall_time);
+  j["fall_step"] = r.fall_step >= 0 ? Json(r.fall_step) : Json(nullptr);
+  j["steps"] = r.steps;
+  j["bsps_after_push"] = r.bsps_after_push;
+  j["distance"] = num_or_null(r.distance);
+  j["mean_speed"] = num_or_null(r.mean_speed);
+  j["min_hip_height"] = num_or_null(r.min_hip_height);
+  j["step_period"] = num_or_null(r.step_period);
+  j["step_length"] = num_or_null(r.step_length);
+  j["knee_at_bsp"] = num_or_null(r.knee_at_bsp);
+  j["peak_torque_per_weight"] = {{"hip", r.peak_torque.hip}, {"knee", r.peak_torque.knee},
+                                 {"ankle", r.peak_torque.ankle}};
+  j["peak_torque_stance_per_weight"] = {{"hip", r.peak_torque_stance.hip},
+                                        {"knee", r.peak_torque_stance.knee},
+                                        {"ankle", r.peak_torque_stance.ankle}};
+  j["steps_to_recover"] = r.steps_to_recover >= 0 ? Json(r.steps_to_recover) : Json(nullptr);
+  j["last_section_distance"] = num_or_null(r.last_section_distance);
+  j["stopped_early"] = r.stopped_early;
+  j["rk4_steps"] = r.rk4_steps;
+  if (with_bsps) {
+    Json b = Json::array();
+    for (const BspRecord& e : r.bsps)
+      b.push_back({{"index", e.index},
+                   {"leg", e.leg == kLeft ? "left" : "right"},
+                   {"t2", e.t},
+                   {"phi2", e.phi},
+                   {"t1", num_or_null(e.t1)},
+                   {"phi1", num_or_null(e.phi1)},
+                   {"hip_speed", e.hip_speed},
+                   {"step_length", num_or_null(e.step_length)},
+                   {"phi_c", e.phi_c}});
+    j["bsps"] = std::move(b);
+  }
+  return j;
+}
+
+Json snapshot_to_json(const Snapshot& s) {
+  Json j;
+  j["converged"] = s.converged;
+  j["strides"] = s.strides;
+  j["residual"] = num_or_null(s.residual);
+  j["period"] = num_or_null(s.period);
+  j["time"] = s.time;
+  j["dt"] = s.dt;
+  j["state"] = std::vector<double>(s.x.data(), s.x.data() + kStateSize);
+  j["section"] = std::vector<double>(s.section.data(), s.section.data() + kStateSize);
+  j["contact"] = {s.disc.contact[0], s.disc.contact[1]};
+  j["anchor"] = {s.disc.anchor[0], s.disc.anchor[1]};
+  j["phi_c"] = s.disc.phi_c;
+  return j;
+}
+
+}  // namespace reinit

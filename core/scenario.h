@@ -1,0 +1,130 @@
+// A scenario: the model, how to start, the pushes, the phi_c schedule and when to stop.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/params.h"
+
+namespace reinit {
+
+// when a push starts: an absolute time, or a delay after the index-th BSP of a leg
+// (BSPs counted from 0 at the start of the run)
+enum class OnsetRef { time, left_bsp, right_bsp, any_bsp };
+struct Onset {
+  OnsetRef after = OnsetRef::left_bsp;
+  int index = 0;       // which BSP of that kind (0 = first after the start) [1]
+  double delay = 0.0;  // delay after that BSP [s]
+  double time = 0.0;   // absolute onset for after = "time" [s]
+};
+
+enum class PushShape { square, half_sine };
+struct Push {
+  double force = 0.0;     // peak magnitude; positive pushes backward (enters q1 as -F) [N]
+  double duration = 0.1;  // [s]
+  PushShape shape = PushShape::square;
+  Onset onset;
+};
+
+// phi_c[j] is the knee target during the approach to the j-th BSP counted from the reference:
+// "push": BSP 0 is the first BSP after the onset of pushes[push], and phi_c[0] is set at that
+// onset; "start": BSP 0 is the first BSP of the run. Later BSPs use phi_c_normal.
+enum class ScheduleRef { push, start };
+struct PhiSchedule {
+  ScheduleRef reference = ScheduleRef::push;
+  int push = 0;                // which push the schedule is relative to [1]
+  std::vector<double> values;  // phi_c per BSP [rad]
+};
+
+enum class StartKind { snapshot, initial };
+struct SnapshotParams {
+  // the section residual has an O(dt) floor from step-granular events (docs/model.md):
+  // about 0.02 median, 0.07 max at dt = 5e-4, so the default accepts any stride near it
+  double tolerance = 0.05;  // Poincare residual (max-norm, left-BSP section) to accept [1]
+  int min_strides = 20;     // left BSPs before the residual is tested [1]
+  int max_strides = 200;    // give up after this many left BSPs [1]
+};
+
+struct StopParams {
+  double duration = 30.0;       // longest simulated time [s]
+  int horizon = -1;             // stop as walking this many BSPs after the last push ends (-1: off) [1]
+  bool stop_on_recovery = false;  // stop as walking once the gait is back at the snapshot
+  double recovery_tolerance = 0.15;  // section distance to the snapshot that counts as recovered [1]
+};
+
+enum class TrajFormat { csv, json };
+struct OutputParams {
+  std::string trajectory;  // path of a decimated trajectory ("" = none)
+  TrajFormat format = TrajFormat::csv;
+  int every = 10;          // keep every n-th step [1]
+};
+
+struct Scenario {
+  ModelParams model;
+  double dt = 5e-4;  // RK4 step [s]
+  StartKind start = StartKind::snapshot;
+  StartParams initial;
+  SnapshotParams snapshot;
+  std::vector<Push> pushes;
+  PhiSchedule phi_c_schedule;
+  StopParams stop;
+  OutputParams output;
+};
+
+template <class V> void visit_fields(Onset& o, V& v) {
+  v.choice("after", o.after,
+           {{"time", OnsetRef::time}, {"left_bsp", OnsetRef::left_bsp},
+            {"right_bsp", OnsetRef::right_bsp}, {"any_bsp", OnsetRef::any_bsp}});
+  v.integer("index", o.index, 0, 100000);
+  v.num("delay", o.delay, "s", Range{0.0, 100.0});
+  v.num("time", o.time, "s", Range{0.0, 1e6});
+}
+
+template <class V> void visit_fields(Push& p, V& v) {
+  v.num("force", p.force, "N", Range{-1e5, 1e5});
+  v.num("duration", p.duration, "s", Range{0.0, 100.0, true, false});
+  v.choice("shape", p.shape, {{"square", PushShape::square}, {"half_sine", PushShape::half_sine}});
+  v.object("onset", p.onset);
+}
+
+template <class V> void visit_fields(PhiSchedule& s, V& v) {
+  v.choice("reference", s.reference, {{"push", ScheduleRef::push}, {"start", ScheduleRef::start}});
+  v.integer("push", s.push, 0, 100000);
+  v.numbers("values", s.values, "rad", Range{-kPi / 2, kPi / 2});
+}
+
+template <class V> void visit_fields(SnapshotParams& s, V& v) {
+  v.num("tolerance", s.tolerance, "1", kPositive);
+  v.integer("min_strides", s.min_strides, 1, 100000);
+  v.integer("max_strides", s.max_strides, 1, 100000);
+}
+
+template <class V> void visit_fields(StopParams& s, V& v) {
+  v.num("duration", s.duration, "s", Range{0.0, 1e6, true, false});
+  v.integer("horizon", s.horizon, -1, 100000);
+  v.flag("stop_on_recovery", s.stop_on_recovery);
+  v.num("recovery_tolerance", s.recovery_tolerance, "1", kPositive);
+}
+
+template <class V> void visit_fields(OutputParams& o, V& v) {
+  v.text("trajectory", o.trajectory);
+  v.choice("format", o.format, {{"csv", TrajFormat::csv}, {"json", TrajFormat::json}});
+  v.integer("every", o.every, 1, 100000000);
+}
+
+template <class V> void visit_fields(Scenario& s, V& v) {
+  v.object("model", s.model);
+  v.num("dt", s.dt, "s", Range{0.0, 1e-2, true, false});
+  v.choice("start", s.start, {{"snapshot", StartKind::snapshot}, {"initial", StartKind::initial}});
+  v.object("initial", s.initial);
+  v.object("snapshot", s.snapshot);
+  v.list("pushes", s.pushes);
+  v.object("phi_c_schedule", s.phi_c_schedule);
+  v.object("stop", s.stop);
+  v.object("output", s.output);
+}
+
+// cross-field checks after parsing (ConfigError naming the field)
+void validate(const Scenario& s);
+
+}  // namespace reinit

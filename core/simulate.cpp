@@ -1,0 +1,333 @@
+#include "core/simulate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/config_io.h"
+#include "core/error.h"
+
+namespace reinit {
+
+const char* outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::walking: return "walking";
+    case Outcome::fell_forward: return "fell_forward";
+    case Outcome::fell_backward: return "fell_backward";
+    case Outcome::diverged: return "diverged";
+  }
+  return "?";
+}
+
+void validate(const Scenario& s) {
+  if (s.snapshot.min_strides > s.snapshot.max_strides)
+    throw ConfigError("snapshot.min_strides", "value " + std::to_string(s.snapshot.min_strides) +
+                                                  " exceeds snapshot.max_strides (" +
+                                                  std::to_string(s.snapshot.max_strides) + ")");
+  const auto& ph = s.phi_c_schedule;
+  if (ph.reference == ScheduleRef::push && !ph.values.empty() &&
+      ph.push >= static_cast<int>(s.pushes.size()))
+    throw ConfigError("phi_c_schedule.push",
+                      "value " + std::to_string(ph.push) + " names no push (scenario has " +
+                          std::to_string(s.pushes.size()) + ")");
+  for (size_t i = 0; i < s.pushes.size(); ++i)
+    if (s.pushes[i].duration < s.dt)
+      throw ConfigError("pushes[" + std::to_string(i) + "].duration",
+                        "value " + format_number(s.pushes[i].duration) + " is shorter than dt (" +
+                            format_number(s.dt) + ")");
+  make_model(s.model);  // weights name known neurons
+}
+
+namespace {
+
+// one push resolved to integration steps: force applies on steps [on, on + len)
+struct PushState {
+  long on = -1;
+  long len = 0;
+};
+
+class Driver {
+ public:
+  Driver(const Scenario& sc, Walker& w) : sc_(sc), w_(w), ps_(sc.pushes.size()) {
+    const double dt = sc.dt;
+    for (size_t i = 0; i < sc.pushes.size(); ++i) {
+      ps_[i].len = std::max(1L, std::lround(sc.pushes[i].duration / dt));
+      if (sc.pushes[i].onset.after == OnsetRef::time) ps_[i].on = to_step(sc.pushes[i].onset.time);
+    }
+    normal_ = sc.model.posture.phi_c_normal;
+    const PhiSchedule& ph = sc.phi_c_schedule;
+    if (ph.reference == ScheduleRef::start && !ph.values.empty()) {
+      sched_pos_ = 0;
+      w_.disc().phi_c = ph.values[0];
+    } else {
+      w_.disc().phi_c = normal_;
+    }
+  }
+
+  long to_step(double t) const { return static_cast<long>(std::ceil(t / sc_.dt - 1e-9)); }
+
+  // force and schedule for the coming step n
+  void before_step() {
+    const long n = w_.steps();
+    double F = 0.0;
+    for (size_t i = 0; i < ps_.size(); ++i) {
+      const PushState& p = ps_[i];
+      if (p.on < 0 || n < p.on || n >= p.on + p.len) continue;
+      const Push& push = sc_.pushes[i];
+      if (push.shape == PushShape::square) {
+        F += push.force;
+      } else {
+        const double phase = (static_cast<double>(n - p.on) + 0.5) / static_cast<double>(p.len);
+        F += push.force * std::sin(kPi * phase);
+      }
+      if (n == p.on && sc_.phi_c_schedule.reference == ScheduleRef::push &&
+          static_cast<int>(i) == sc_.phi_c_schedule.push && !sc_.phi_c_schedule.values.empty()) {
+        sched_pos_ = 0;
+        w_.disc().phi_c = sc_.phi_c_schedule.values[0];
+      }
+    }
+    w_.disc().push = -F;  // a positive push acts backward on the hip
+  }
+
+  void on_bsp(const BspRecord& r) {
+    for (size_t i = 0; i < ps_.size(); ++i) {
+      const Onset& o = sc_.pushes[i].onset;
+      if (ps_[i].on >= 0 || o.after == OnsetRef::time) continue;
+      const bool kind = o.after == OnsetRef::any_bsp || (o.after == OnsetRef::left_bsp && r.leg == kLeft) ||
+                        (o.after == OnsetRef::right_bsp && r.leg == kRight);
+      if (!kind) continue;
+      const int count = o.after == OnsetRef::any_bsp ? r.index : w_.bsp_count(r.leg) - 1;
+      if (count == o.index) ps_[i].on = std::max(to_step(r.t + o.delay), w_.steps());
+    }
+    if (sched_pos_ >= 0) {
+      ++sched_pos_;
+      const auto& v = sc_.phi_c_schedule.values;
+      if (sched_pos_ < static_cast<int>(v.size())) {
+        w_.disc().phi_c = v[sched_pos_];
+      } else {
+        w_.disc().phi_c = normal_;
+        sched_pos_ = -2;  // finished
+      }
+    }
+  }
+
+  // every push has started and ended by the end of step n
+  bool pushes_over() const {
+    for (const PushState& p : ps_)
+      if (p.on < 0 || w_.steps() < p.on + p.len) return false;
+    return true;
+  }
+  bool schedule_pending() const {
+    return sched_pos_ >= 0 || (sched_pos_ == -1 && !sc_.phi_c_schedule.values.empty());
+  }
+
+ private:
+  const Scenario& sc_;
+  Walker& w_;
+  std::vector<PushState> ps_;
+  double normal_ = 0;
+  int sched_pos_ = -1;  // -1 not started, >= 0 index in force, -2 finished
+};
+
+double mean_of_tail(const std::vector<double>& v) {
+  if (v.empty()) return NAN;
+  const size_t start = v.size() / 2;
+  double s = 0;
+  for (size_t i = start; i < v.size(); ++i) s += v[i];
+  return s / static_cast<double>(v.size() - start);
+}
+
+std::vector<std::string> trajectory_columns() {
+  return {"t",       "x1",      "x2",      "x3",      "x4",      "x5",      "x6",
+          "xd1",     "xd2",     "xd3",     "xd4",     "xd5",     "xd6",     "knee_l",
+          "knee_r",  "ankle_lx", "ankle_ly", "ankle_rx", "ankle_ry", "u_p1",  "u_p2",
+          "f_up1",   "f_up2",   "T_r1",    "T_r2",    "T_r3",    "T_r4",    "T_r5",
+          "T_r6",    "T_bsp_l", "T_bsp_r", "F_g1",    "F_g2",    "F_g3",    "F_g4",
+          "phi_c",   "push",    "contact_l", "contact_r"};
+}
+
+void record_row(const Walker& w, double t, const Terms& tm, const Discrete& d, Trajectory& tr) {
+  const State& x = w.state();
+  const Ankle al = ankle(w.model(), x, kLeft), ar = ankle(w.model(), x, kRight);
+  std::vector<double> r;
+  r.reserve(tr.columns.size());
+  r.push_back(t);
+  for (int i = 0; i < 12; ++i) r.push_back(x[i]);
+  r.push_back(knee_angle(x, kLeft));
+  r.push_back(knee_angle(x, kRight));
+  r.push_back(al.x), r.push_back(al.y), r.push_back(ar.x), r.push_back(ar.y);
+  r.push_back(x[ix::up1]), r.push_back(x[ix::up2]);
+  r.push_back(relu(x[ix::up1])), r.push_back(relu(x[ix::up2]));
+  for (double v : tm.T_r) r.push_back(v);
+  r.push_back(tm.T_bsp[0]), r.push_back(tm.T_bsp[1]);
+  for (double v : tm.F_g) r.push_back(v);
+  r.push_back(d.phi_c);
+  r.push_back(-d.push);
+  r.push_back(d.contact[0] ? 1.0 : 0.0);
+  r.push_back(d.contact[1] ? 1.0 : 0.0);
+  tr.rows.push_back(std::move(r));
+}
+
+}  // namespace
+
+Snapshot make_snapshot(const Model& m, const Scenario& sc) {
+  Walker w(m, sc.dt);
+  w.start_initial(sc.initial);
+  w.disc().phi_c = sc.model.posture.phi_c_normal;
+  Snapshot best;
+  State prev_section;
+  double prev_t = NAN;
+  int strides = 0;
+  const double t_max = 1e4;
+  while (w.t() < t_max) {
+    const StepEvents ev = w.advance();
+    if (ev.diverged || ev.fell) break;
+    if (!ev.left_bsp) continue;
+    const double t_bsp = w.bsps().back().t;
+    const State sec = w.left_bsp_section();
+    ++strides;
+    if (strides > 1) {
+      const double res = section_distance(sec, prev_section);
+      Snapshot s = w.snapshot();
+      s.section = sec;
+      s.strides = strides;
+      s.residual = res;
+      s.period = t_bsp - prev_t;
+      s.time = w.t();
+      s.converged = strides >= sc.snapshot.min_strides && res < sc.snapshot.tolerance;
+      best = s;
+      if (s.converged || strides >= sc.snapshot.max_strides) return best;
+    }
+    prev_section = sec;
+    prev_t = t_bsp;
+  }
+  best.converged = false;
+  best.time = w.t();
+  best.strides = strides;
+  if (strides < 2) best.residual = NAN;
+  return best;
+}
+
+RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start, Trajectory* traj) {
+  Walker w(m, sc.dt);
+  if (sc.start == StartKind::snapshot) {
+    if (!start) throw ConfigError("start", "start 'snapshot' needs a steady-gait snapshot");
+    w.start_from(*start);
+  } else {
+    w.start_initial(sc.initial);
+  }
+  Driver drv(sc, w);
+  RunResult res;
+  if (traj) {
+    traj->columns = trajectory_columns();
+    traj->rows.clear();
+  }
+  const StopParams& stop = sc.stop;
+  const long max_steps = std::lround(stop.duration / sc.dt);
+  const double bw = m.body_weight();
+  double min_h = w.state()[ix::x2];
+  int bsp_after = 0;
+  const int every = std::max(1, sc.output.every);
+  while (w.steps() < max_steps) {
+    drv.before_step();
+    const Discrete d_step = w.disc();
+    const StepEvents ev = w.advance();
+    const Terms& tm = w.terms();
+    res.peak_torque.hip = std::max({res.peak_torque.hip, std::fabs(tm.T_r[0]) / bw, std::fabs(tm.T_r[3]) / bw});
+    res.peak_torque.knee = std::max({res.peak_torque.knee, std::fabs(tm.T_r[1]) / bw, std::fabs(tm.T_r[4]) / bw});
+    res.peak_torque.ankle = std::max({res.peak_torque.ankle, std::fabs(tm.T_r[2]) / bw, std::fabs(tm.T_r[5]) / bw});
+    for (Leg leg : {kLeft, kRight}) {
+      if (!d_step.contact[leg]) continue;
+      const int o = leg == kLeft ? 0 : 3;
+      Peaks& ps = res.peak_torque_stance;
+      ps.hip = std::max(ps.hip, std::fabs(tm.T_r[o]) / bw);
+      ps.knee = std::max(ps.knee, std::fabs(tm.T_r[o + 1]) / bw);
+      ps.ankle = std::max(ps.ankle, std::fabs(tm.T_r[o + 2]) / bw);
+    }
+    if (ev.diverged) {
+      res.outcome = Outcome::diverged;
+      res.fall_time = w.t();
+      break;
+    }
+    min_h = std::min(min_h, w.state()[ix::x2]);
+    for (int k = 0; k < ev.n_bsp; ++k) {
+      const BspRecord& r = w.bsps()[w.bsps().size() - ev.n_bsp + k];
+      drv.on_bsp(r);
+    }
+    if (traj && w.steps() % every == 0) {
+      // forces at the step's end state, with the discrete state now in force
+      Terms now;
+      State dx;
+      rhs(m, w.disc(), w.state(), dx, &now);
+      record_row(w, w.t(), now, w.disc(), *traj);
+    }
+    if (ev.fell) {
+      res.outcome = w.fell_forward() ? Outcome::fell_forward : Outcome::fell_backward;
+      res.fall_time = w.t();
+      break;
+    }
+    const bool pushes_over = drv.pushes_over();
+    if (pushes_over) bsp_after += ev.n_bsp;
+    if (ev.left_bsp && start && pushes_over && !drv.schedule_pending()) {
+      const double dist = section_distance(w.left_bsp_section(), start->section);
+      res.last_section_distance = dist;
+      if (dist < stop.recovery_tolerance && res.steps_to_recover < 0) {
+        res.steps_to_recover = bsp_after;
+        if (stop.stop_on_recovery) {
+          res.stopped_early = true;
+          break;
+        }
+      }
+    }
+    if (stop.horizon >= 0 && pushes_over && bsp_after >= stop.horizon) {
+      res.stopped_early = true;
+      break;
+    }
+  }
+  const State& x = w.state();
+  res.t_end = w.t();
+  res.rk4_steps = w.steps();
+  res.steps = static_cast<int>(w.bsps().size());
+  res.bsps_after_push = bsp_after;
+  if (res.outcome != Outcome::walking) res.fall_step = res.steps;
+  res.distance = std::isfinite(x[ix::x1]) ? x[ix::x1] - w.x1_start() : NAN;
+  res.mean_speed = res.t_end > 0 ? res.distance / res.t_end : 0.0;
+  res.min_hip_height = min_h;
+  res.bsps = w.bsps();
+  std::vector<double> periods, lengths, knees;
+  for (size_t i = 0; i < res.bsps.size(); ++i) {
+    if (i > 0) periods.push_back(res.bsps[i].t - res.bsps[i - 1].t);
+    if (std::isfinite(res.bsps[i].step_length)) lengths.push_back(res.bsps[i].step_length);
+    knees.push_back(res.bsps[i].phi);
+  }
+  res.step_period = mean_of_tail(periods);
+  res.step_length = mean_of_tail(lengths);
+  res.knee_at_bsp = mean_of_tail(knees);
+  return res;
+}
+
+std::string Trajectory::to_csv() const {
+  std::ostringstream o;
+  for (size_t i = 0; i < columns.size(); ++i) o << (i ? "," : "") << columns[i];
+  o << "\n";
+  char buf[32];
+  for (const auto& r : rows) {
+    for (size_t i = 0; i < r.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "%.9g", r[i]);
+      o << (i ? "," : "") << buf;
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string Trajectory::to_json() const {
+  Json j;
+  j["columns"] = columns;
+  Json data = Json::array();
+  for (const auto& r : rows) data.push_back(r);
+  j["rows"] = std::move(data);
+  return j.dump() + "\n";
+}
+
+}  // namespace reinit

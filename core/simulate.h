@@ -1,0 +1,61 @@
+// Running a scenario: pushes and the phi_c schedule driven by the walker's BSP events, the
+// stop rules, and what a run reports. Also the steady-gait snapshot (a Poincare section at
+// successive left BSPs).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/model.h"
+#include "core/scenario.h"
+#include "core/walker.h"
+
+namespace reinit {
+
+enum class Outcome { walking, fell_forward, fell_backward, diverged };
+const char* outcome_name(Outcome o);
+
+struct Peaks {
+  double hip = 0, knee = 0, ankle = 0;  // max |active torque| over both legs per body weight [N m/N]
+};
+
+struct RunResult {
+  Outcome outcome = Outcome::walking;
+  double t_end = 0;          // simulated time at the end [s]
+  double fall_time = NAN;    // time of the fall or divergence [s]
+  int fall_step = -1;        // BSPs completed before the fall [1]
+  int steps = 0;             // BSPs in the run [1]
+  int bsps_after_push = 0;   // BSPs after the last push ended [1]
+  double distance = 0;       // hip travel [m]
+  double mean_speed = 0;     // distance / t_end [m/s]
+  double min_hip_height = 0;  // lowest x2 over the run [m]
+  double step_period = NAN;  // mean time between BSPs, last half of the run [s]
+  double step_length = NAN;  // mean step length, last half of the run [m]
+  double knee_at_bsp = NAN;  // mean phi_2, last half of the run [rad]
+  Peaks peak_torque;         // over the whole run (includes limiter spikes in swing)
+  Peaks peak_torque_stance;  // each leg's joints only while that foot is on the ground
+  int steps_to_recover = -1;  // BSPs after the last push until the left-BSP section is within
+                              // recovery_tolerance of the snapshot (-1: not seen) [1]
+  double last_section_distance = NAN;  // distance of the last left-BSP section to the snapshot [1]
+  bool stopped_early = false;  // ended by horizon or recovery, before stop.duration
+  long rk4_steps = 0;
+  std::vector<BspRecord> bsps;
+};
+
+// decimated trajectory of one run, for plots
+struct Trajectory {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  std::string to_csv() const;
+  std::string to_json() const;
+};
+
+// walk from the start state until successive left-BSP sections repeat within
+// tolerance; not converged is reported in the snapshot, not thrown
+Snapshot make_snapshot(const Model& m, const Scenario& sc);
+
+// run one scenario; start = snapshot (required for start "snapshot" and for recovery checks)
+RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start,
+                   Trajectory* traj = nullptr);
+
+}  // namespace reinit

@@ -1,0 +1,112 @@
+// The reinit executable: exit codes and messages for bad input, and a working simulate.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "core/config_io.h"
+#include "tests/test_util.h"
+
+using namespace reinit;
+
+namespace {
+
+struct Ran {
+  int code;
+  std::string err;
+};
+
+std::string temp_dir() {
+  static std::string dir = [] {
+    char tmpl[] = "/tmp/reinit_cli_XXXXXX";
+    return std::string(mkdtemp(tmpl));
+  }();
+  return dir;
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string p = temp_dir() + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+Ran run(const std::string& args) {
+  const std::string errf = temp_dir() + "/stderr.txt";
+  const std::string cmd = std::string(REINIT_BINARY) + " " + args + " >/dev/null 2>" + errf;
+  const int st = std::system(cmd.c_str());
+  std::ifstream in(errf);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return Ran{WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
+}
+
+}  // namespace
+
+TEST_CASE("each bad config class exits 2 naming the field", "[cli]") {
+  using Catch::Matchers::Contains;
+  struct Case {
+    const char* name;
+    const char* text;
+    const char* field;
+  };
+  const Case cases[] = {
+      {"wrong_type", R"({"model": {"ground": {"k_g": "stiff"}}})", "model.ground.k_g"},
+      {"unknown_key", R"({"stop": {"durration": 3}})", "stop.durration"},
+      {"out_of_range", R"({"model": {"neural": {"time_scale": -1}}})", "model.neural.time_scale"},
+      {"bad_enum", R"({"start": "standing"})", "start"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.name);
+    const Ran r = run("simulate " + write_temp(std::string(c.name) + ".json", c.text));
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Contains(c.field));
+  }
+  const Ran missing = run("simulate " + temp_dir() + "/no_such_file.json");
+  CHECK(missing.code == 2);
+  CHECK_THAT(missing.err, Contains("no_such_file.json") && Contains("cannot open"));
+  const Ran malformed = run("simulate " + write_temp("malformed.json", "{\"dt\": 0.0005,,}"));
+  CHECK(malformed.code == 2);
+  CHECK_THAT(malformed.err, Contains("malformed.json") && Contains("malformed JSON"));
+  const Ran no_arg = run("simulate");
+  CHECK(no_arg.code == 2);
+}
+
+TEST_CASE("simulate writes a summary that walks for the example config", "[cli]") {
+  const std::string out = temp_dir() + "/summary.json", traj = temp_dir() + "/traj.csv";
+  const std::string cfg = write_temp("short.json", R"({"stop": {"duration": 5.0}, "output": {"every": 50}})");
+  const Ran r = run("simulate " + cfg + " -o " + out + " -t " + traj);
+  REQUIRE(r.code == 0);
+  const Json j = read_json_file(out);
+  CHECK(j["result"]["outcome"] == "walking");
+  CHECK(j["result"]["steps"].get<int>() >= 8);
+  CHECK(j["config"]["stop"]["duration"].get<double>() == 5.0);
+  CHECK(j.contains("git_commit"));
+  std::ifstream t(traj);
+  std::string header;
+  std::getline(t, header);
+  CHECK(header.rfind("t,x1,x2", 0) == 0);
+  int rows = 0;
+  for (std::string line; std::getline(t, line);) ++rows;
+  CHECK(rows == 5.0 / 5e-4 / 50);
+}
+
+TEST_CASE("every example scenario in configs/ loads and runs", "[cli][configs]") {
+  // scenario configs are those not named sweep_* or optimize_* (those have their own tests)
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::source_path("configs"))) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() != ".json" || name.rfind("sweep_", 0) == 0 || name.rfind("optimize_", 0) == 0)
+      continue;
+    INFO(name);
+    CHECK_NOTHROW(scenario_from_json(read_json_file(e.path().string())));
+    ++n;
+  }
+  CHECK(n >= 3);
+}

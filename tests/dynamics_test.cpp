@@ -1,0 +1,153 @@
+// The right-hand side against the reference vectors, term by term; the mass matrix as the
+// Hessian of the kinetic energy; symmetry of the body.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+
+#include <Eigen/Dense>
+
+#include "core/dynamics.h"
+#include "core/model.h"
+#include "tests/test_util.h"
+
+using namespace reinit;
+
+namespace {
+
+double rel_err(double got, double want) {
+  return std::fabs(got - want) / std::max(1.0, std::fabs(want));
+}
+
+}  // namespace
+
+TEST_CASE("rhs matches the reference vectors term by term", "[dynamics][reference]") {
+  const Json ref = read_json_file(test::reference_path("rhs-vectors.json"));
+  const Model m = make_model(ModelParams{});
+  REQUIRE(ref["samples"].size() == 23);
+  double worst = 0;
+  for (const Json& s : ref["samples"]) {
+    INFO("sample at t = " << s["t"].get<double>() << ": " << s["note"].get<std::string>());
+    State x;
+    for (int i = 0; i < kStateSize; ++i) x[i] = s["state"][i].get<double>();
+    Discrete d;
+    d.contact[0] = s["contact_left"].get<bool>();
+    d.contact[1] = s["contact_right"].get<bool>();
+    d.anchor[0] = s["anchor_left"].get<double>();
+    d.anchor[1] = s["anchor_right"].get<double>();
+    d.phi_c = s["phi_c"].get<double>();
+    d.push = s["push_force_on_x1"].get<double>();
+    State dx;
+    Terms t;
+    rhs(m, d, x, dx, &t);
+    for (int i = 0; i < 6; ++i) {
+      INFO("T_r" << i + 1);
+      CHECK(rel_err(t.T_r[i], s["T_r"][i].get<double>()) < 1e-9);
+      worst = std::max(worst, rel_err(t.T_r[i], s["T_r"][i].get<double>()));
+    }
+    for (int i = 0; i < 2; ++i) {
+      INFO("T_bsp " << i);
+      CHECK(rel_err(t.T_bsp[i], s["T_bsp"][i].get<double>()) < 1e-9);
+    }
+    for (int i = 0; i < 4; ++i) {
+      INFO("F_g" << i + 1);
+      CHECK(rel_err(t.F_g[i], s["F_g"][i].get<double>()) < 1e-9);
+      worst = std::max(worst, rel_err(t.F_g[i], s["F_g"][i].get<double>()));
+    }
+    for (int i = 0; i < kStateSize; ++i) {
+      INFO("derivative[" << i << "]");
+      CHECK(rel_err(dx[i], s["derivative"][i].get<double>()) < 1e-9);
+      worst = std::max(worst, rel_err(dx[i], s["derivative"][i].get<double>()));
+    }
+  }
+  WARN("largest relative difference to the reference: " << worst);
+}
+
+TEST_CASE("mass matrix is symmetric positive definite and the Hessian of the kinetic energy",
+          "[dynamics]") {
+  const Model m = make_model(ModelParams{});
+  const Json ref = read_json_file(test::reference_path("rhs-vectors.json"));
+  for (const Json& s : ref["samples"]) {
+    State x;
+    for (int i = 0; i < kStateSize; ++i) x[i] = s["state"][i].get<double>();
+    const Mat6 P = mass_matrix(m, x);
+    CHECK((P - P.transpose()).cwiseAbs().maxCoeff() == 0.0);
+    const Eigen::SelfAdjointEigenSolver<Mat6> es(P);
+    CHECK(es.eigenvalues().minCoeff() > 0.0);
+    // central second differences of T(xd): exact for a quadratic up to rounding
+    const double h = 1e-3;
+    for (int a = 0; a < 6; ++a)
+      for (int b = 0; b < 6; ++b) {
+        auto T = [&](double da, double db) {
+          State y = x;
+          y[6 + a] += da;
+          y[6 + b] += db;
+          return kinetic_energy(m, y);
+        };
+        const double H = (T(h, h) - T(h, -h) - T(-h, h) + T(-h, -h)) / (4 * h * h);
+        INFO("P(" << a << "," << b << ")");
+        CHECK(std::fabs(H - P(a, b)) < 1e-6 * std::max(1.0, std::fabs(P(a, b))));
+      }
+  }
+}
+
+TEST_CASE("structured solve equals a dense LLT solve", "[dynamics]") {
+  const Model m = make_model(ModelParams{});
+  const Json ref = read_json_file(test::reference_path("rhs-vectors.json"));
+  for (const Json& s : ref["samples"]) {
+    State x;
+    for (int i = 0; i < kStateSize; ++i) x[i] = s["state"][i].get<double>();
+    Discrete d;
+    d.contact[0] = s["contact_left"].get<bool>();
+    d.contact[1] = s["contact_right"].get<bool>();
+    d.anchor[0] = s["anchor_left"].get<double>();
+    d.anchor[1] = s["anchor_right"].get<double>();
+    d.phi_c = s["phi_c"].get<double>();
+    State dx;
+    rhs(m, d, x, dx);
+    const Vec6 a = mass_matrix(m, x).llt().solve(generalized_forces(m, d, x));
+    for (int i = 0; i < 6; ++i) CHECK(std::fabs(dx[6 + i] - a[i]) < 1e-10 * std::max(1.0, std::fabs(a[i])));
+  }
+}
+
+TEST_CASE("mirroring the legs mirrors the dynamics", "[dynamics][symmetry]") {
+  // swapping left and right leg (angles, rates, neurons 1-6 <-> 7-12, p1 <-> p2) must swap the
+  // derivatives: a check on every index of the right-leg equations
+  const Model m = make_model(ModelParams{});
+  const Json ref = read_json_file(test::reference_path("rhs-vectors.json"));
+  auto mirror = [](const State& x) {
+    State y = x;
+    std::swap(y[ix::x3], y[ix::x5]);
+    std::swap(y[ix::x4], y[ix::x6]);
+    std::swap(y[ix::xd3], y[ix::xd5]);
+    std::swap(y[ix::xd4], y[ix::xd6]);
+    for (int i = 0; i < 6; ++i) {
+      std::swap(y[ix::u(i)], y[ix::u(i + 6)]);
+      std::swap(y[ix::v(i)], y[ix::v(i + 6)]);
+    }
+    std::swap(y[ix::u(12)], y[ix::u(13)]);
+    std::swap(y[ix::v(12)], y[ix::v(13)]);
+    return y;
+  };
+  for (const Json& s : ref["samples"]) {
+    State x;
+    for (int i = 0; i < kStateSize; ++i) x[i] = s["state"][i].get<double>();
+    Discrete d;
+    d.contact[0] = s["contact_left"].get<bool>();
+    d.contact[1] = s["contact_right"].get<bool>();
+    d.anchor[0] = s["anchor_left"].get<double>();
+    d.anchor[1] = s["anchor_right"].get<double>();
+    d.phi_c = s["phi_c"].get<double>();
+    Discrete dm = d;
+    std::swap(dm.contact[0], dm.contact[1]);
+    std::swap(dm.anchor[0], dm.anchor[1]);
+    State dx, dxm;
+    rhs(m, d, x, dx);
+    rhs(m, dm, mirror(x), dxm);
+    const State back = mirror(dxm);
+    for (int i = 0; i < kStateSize; ++i) {
+      INFO("component " << i);
+      CHECK(std::fabs(back[i] - dx[i]) < 1e-9 * std::max(1.0, std::fabs(dx[i])));
+    }
+  }
+}

@@ -1,0 +1,175 @@
+// Whole-gait properties: the default walks, converges in dt, agrees with the reference
+// snapshot, starts independent of rounding, continues exactly from a snapshot, and falls the
+// right way when pushed hard.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "core/simulate.h"
+#include "tests/test_util.h"
+
+using namespace reinit;
+
+namespace {
+
+struct Gait {
+  Snapshot snap;
+  RunResult run;
+};
+
+Gait walk(double dt, double seconds) {
+  Scenario sc;
+  sc.dt = dt;
+  sc.stop.duration = seconds;
+  const Model m = make_model(sc.model);
+  Gait g;
+  g.snap = make_snapshot(m, sc);
+  REQUIRE(g.snap.converged);
+  g.run = simulate(m, sc, &g.snap);
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("the default model walks 30 s, and speed and step period converge in dt", "[walker]") {
+  const Gait a = walk(5e-4, 30.0), b = walk(2e-4, 30.0);
+  INFO("dt 5e-4: speed " << a.run.mean_speed << " period " << a.run.step_period);
+  INFO("dt 2e-4: speed " << b.run.mean_speed << " period " << b.run.step_period);
+  REQUIRE(a.run.outcome == Outcome::walking);
+  REQUIRE(b.run.outcome == Outcome::walking);
+  CHECK(a.run.t_end == Approx(30.0));
+  CHECK(a.run.steps >= 55);
+  CHECK(std::fabs(a.run.mean_speed / b.run.mean_speed - 1) < 0.005);
+  CHECK(std::fabs(a.run.step_period / b.run.step_period - 1) < 0.005);
+  // the neighbourhood docs/model.md reports for this reading (0.824 m/s, 0.516 s, 0.425 m)
+  CHECK(a.run.mean_speed == Approx(0.824).epsilon(0.03));
+  CHECK(a.run.step_period == Approx(0.516).epsilon(0.03));
+  CHECK(a.run.step_length == Approx(0.425).epsilon(0.03));
+  CHECK(a.run.min_hip_height > 0.8);
+  WARN("dt 5e-4: speed " << a.run.mean_speed << " m/s, period " << a.run.step_period
+       << " s; dt 2e-4: speed " << b.run.mean_speed << " m/s, period " << b.run.step_period << " s");
+}
+
+TEST_CASE("the snapshot agrees with the reference implementation's", "[walker][reference]") {
+  const Json ref = read_json_file(test::reference_path("rhs-vectors.json"));
+  Scenario sc;
+  sc.dt = 2e-4;  // the reference's step
+  const Model m = make_model(sc.model);
+  const Snapshot s = make_snapshot(m, sc);
+  REQUIRE(s.converged);
+  const Json& r = ref["samples"][0];
+  INFO("snapshot at " << s.time << " s, reference left BSP at " << ref["left_bsp_time"].get<double>());
+  // both take their 20th left BSP (phase-matched); a different transient shows only as the
+  // touchdown's position within a step
+  CHECK(std::fabs(s.time - ref["left_bsp_time"].get<double>()) < 0.01);
+  for (int i = ix::x3; i <= ix::x6; ++i) CHECK(std::fabs(s.x[i] - r["state"][i].get<double>()) < 3e-3);
+  CHECK(std::fabs(s.x[ix::x1] - r["state"][0].get<double>()) < 5e-3);
+  CHECK(std::fabs(s.x[ix::x2] - r["state"][1].get<double>()) < 1e-3);
+}
+
+TEST_CASE("the start does not depend on the last bit of cos()", "[walker][start]") {
+  // for start angles a few ulps apart the feet start anchored, neither penetrates, and no
+  // ground force (in particular no foot damping) acts at t = 0
+  const Model m = make_model(ModelParams{});
+  StartParams sp;
+  double x3 = sp.x3;
+  for (int k = 0; k < 200; ++k, x3 = std::nextafter(x3, 1.0)) {
+    StartParams s = sp;
+    s.x3 = x3;
+    s.x4 = x3;
+    Walker w(m, 5e-4);
+    w.start_initial(s);
+    INFO("x3 = x4 = " << x3);
+    REQUIRE(w.disc().contact[kLeft]);
+    REQUIRE(w.disc().contact[kRight]);
+    REQUIRE(clearance(m, w.state(), kLeft) >= 0.0);
+    REQUIRE(clearance(m, w.state(), kRight) >= 0.0);
+    REQUIRE(std::min(clearance(m, w.state(), kLeft), clearance(m, w.state(), kRight)) < 1e-14);
+    State dx;
+    Terms t;
+    rhs(m, w.disc(), w.state(), dx, &t);
+    for (double f : t.F_g) REQUIRE(f == 0.0);
+  }
+  // and no BSP is counted for a foot that is already down at t = 0
+  Walker d(m, 5e-4);
+  d.start_initial(sp);
+  for (int i = 0; i < 20; ++i) d.advance();
+  CHECK(d.bsps().empty());
+}
+
+TEST_CASE("a run from a snapshot continues the run it was taken from, bit for bit",
+          "[walker][snapshot]") {
+  const Model m = make_model(ModelParams{});
+  Walker w(m, 5e-4);
+  w.start_initial(StartParams{});
+  int left = 0;
+  while (left < 5) left += w.advance().left_bsp ? 1 : 0;
+  const Snapshot s = w.snapshot();
+  Walker v(m, 5e-4);
+  v.start_from(s);
+  for (int i = 0; i < 4000; ++i) {
+    w.advance();
+    v.advance();
+  }
+  CHECK((w.state() - v.state()).cwiseAbs().maxCoeff() == 0.0);
+}
+
+TEST_CASE("pushes: a small one is survived, a hard backward one falls backward, a hard forward "
+          "one falls forward", "[walker][push]") {
+  Scenario sc;
+  sc.stop.duration = 8.0;
+  const Model m = make_model(sc.model);
+  const Snapshot snap = make_snapshot(m, sc);
+  REQUIRE(snap.converged);
+  Push p;
+  p.onset.after = OnsetRef::left_bsp;
+  p.onset.index = 2;
+  p.onset.delay = 0.2;
+  auto run = [&](double F) {
+    Scenario s = sc;
+    p.force = F;
+    s.pushes = {p};
+    return simulate(m, s, &snap);
+  };
+  const RunResult small = run(20.0), back = run(1500.0), fwd = run(-1500.0);
+  CHECK(small.outcome == Outcome::walking);
+  CHECK(back.outcome == Outcome::fell_backward);
+  CHECK(fwd.outcome == Outcome::fell_forward);
+  // the backward push slows the hip before the fall
+  CHECK(back.fall_time < 8.0);
+  CHECK(back.min_hip_height < 0.5);
+}
+
+TEST_CASE("too large a step diverges and is reported, not crashed", "[walker][diverge]") {
+  Scenario sc;
+  sc.start = StartKind::initial;
+  sc.dt = 3e-3;
+  sc.stop.duration = 2.0;
+  const Model m = make_model(sc.model);
+  const RunResult r = simulate(m, sc, nullptr);
+  CHECK(r.outcome == Outcome::diverged);
+  CHECK(r.fall_time < 2.0);
+}
+
+TEST_CASE("the posture controller sets the knee at the BSP by phi_c", "[walker][posture]") {
+  // the knee angle at the scheduled BSP rises monotonically with phi_c, and the posture neuron
+  // starts firing (t1) a fraction of a step before that BSP
+  Scenario sc;
+  sc.stop.duration = 2.0;
+  sc.phi_c_schedule.reference = ScheduleRef::start;
+  const Model m = make_model(sc.model);
+  const Snapshot snap = make_snapshot(m, sc);
+  double prev = -kInf;
+  for (double phi : {-0.25, -0.15, -0.05, 0.05, 0.15}) {
+    sc.phi_c_schedule.values = {-0.1, phi};
+    const RunResult r = simulate(m, sc, &snap);
+    REQUIRE(r.bsps.size() >= 2);
+    const BspRecord& b = r.bsps[1];
+    INFO("phi_c " << phi << ": knee at BSP " << b.phi << ", t2 - t1 " << b.t - b.t1);
+    CHECK(b.phi_c == phi);
+    CHECK(b.phi > prev);
+    CHECK(b.t1 < b.t);
+    CHECK(b.t - b.t1 < 0.3);
+    prev = b.phi;
+  }
+}
