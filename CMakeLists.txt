@@ -31,6 +31,7 @@ configure_file(core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.h @O
 set(REINIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 add_compile_options(-ffp-contract=off)
 
+# ---- core: the model, events, scenarios, snapshot
 add_library(reinit_core
   core/model.cpp core/dynamics.cpp core/walker.cpp core/simulate.cpp
   core/config_io.cpp core/report.cpp)
@@ -38,26 +39,56 @@ target_include_directories(reinit_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY
 target_link_libraries(reinit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(reinit_core PRIVATE ${REINIT_WARNINGS})
 
-add_executable(reinit cli/main.cpp cli/commands.cpp cli/cmd_simulate.cpp cli/cmd_more.cpp)
-target_link_libraries(reinit PRIVATE reinit_core CLI11::CLI11)
+# ---- sweep: grids, OpenMP runner, journal, shards and merge, survival maps
+file(GLOB REINIT_SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sweep/*.cpp)
+add_library(reinit_sweep STATIC ${REINIT_SWEEP_SOURCES})
+target_link_libraries(reinit_sweep PUBLIC reinit_core OpenMP::OpenMP_CXX)
+target_compile_options(reinit_sweep PRIVATE ${REINIT_WARNINGS})
+
+# ---- optimizer: phi_c schedules with NLopt
+file(GLOB REINIT_OPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/optimizer/*.cpp)
+add_library(reinit_optimizer STATIC ${REINIT_OPT_SOURCES})
+target_link_libraries(reinit_optimizer PUBLIC reinit_core NLopt::nlopt OpenMP::OpenMP_CXX)
+target_compile_options(reinit_optimizer PRIVATE ${REINIT_WARNINGS})
+
+# ---- the one executable
+file(GLOB REINIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
+add_executable(reinit ${REINIT_CLI_SOURCES})
+target_link_libraries(reinit PRIVATE reinit_sweep reinit_optimizer CLI11::CLI11)
 target_compile_options(reinit PRIVATE ${REINIT_WARNINGS})
 
 if(REINIT_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   include(CTest)
   include(Catch)
-  add_executable(reinit_tests
-    tests/dynamics_test.cpp tests/rk4_test.cpp tests/neuron_test.cpp tests/walker_test.cpp
-    tests/config_test.cpp tests/cli_test.cpp)
-  target_link_libraries(reinit_tests PRIVATE reinit_core Catch2::Catch2WithMain)
+  file(GLOB REINIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
+  add_executable(reinit_tests ${REINIT_TEST_SOURCES})
+  target_link_libraries(reinit_tests PRIVATE reinit_sweep reinit_optimizer Catch2::Catch2WithMain)
   target_compile_definitions(reinit_tests PRIVATE
     REINIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     REINIT_BINARY="$<TARGET_FILE:reinit>")
   add_dependencies(reinit_tests reinit)
   catch_discover_tests(reinit_tests PROPERTIES TIMEOUT 600)
+
+  # plotting scripts, run headless on outputs the tests make with the reinit binary
+  add_test(NAME python_plots
+           COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_SOURCE_DIR}/tests/python -v)
+  set_tests_properties(python_plots PROPERTIES TIMEOUT 600
+    ENVIRONMENT "REINIT_BINARY=$<TARGET_FILE:reinit>;MPLBACKEND=Agg;REINIT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+
+  # a real one-node Slurm cluster (tests/slurm/); label "slurm" runs it on its own
+  if(EXISTS ${CMAKE_SOURCE_DIR}/tests/slurm/run_slurm_test.sh)
+    add_test(NAME slurm_cluster COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm/run_slurm_test.sh
+             $<TARGET_FILE:reinit>)
+    set_tests_properties(slurm_cluster PROPERTIES LABELS slurm TIMEOUT 900 RUN_SERIAL TRUE)
+  endif()
 endif()
 
 if(REINIT_BUILD_BENCH)
-  add_executable(bench_rhs bench/bench_rhs.cpp)
-  target_link_libraries(bench_rhs PRIVATE reinit_core)
+  file(GLOB REINIT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+  foreach(src ${REINIT_BENCH_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE reinit_sweep reinit_optimizer)
+  endforeach()
 endif()

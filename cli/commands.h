@@ -16,7 +16,9 @@ int run_selected(CLI::App& app);
 void add_simulate(CLI::App& app);
 void add_snapshot(CLI::App& app);
 void add_defaults(CLI::App& app);
-void add_more(CLI::App& app);  // sweep, merge, optimize (where built)
+void add_sweep(CLI::App& app);     // cli/cmd_sweep.cpp
+void add_merge(CLI::App& app);     // cli/cmd_sweep.cpp
+void add_optimize(CLI::App& app);  // cli/cmd_optimize.cpp
 
 // shared helpers
 Scenario load_scenario_file(const std::string& path);

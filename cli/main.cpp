@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
   reinit::cli::add_simulate(app);
   reinit::cli::add_snapshot(app);
   reinit::cli::add_defaults(app);
-  reinit::cli::add_more(app);
+  reinit::cli::add_sweep(app);
+  reinit::cli::add_merge(app);
+  reinit::cli::add_optimize(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

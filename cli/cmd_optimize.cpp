@@ -1,5 +1,5 @@
 #include "cli/commands.h"
 
 namespace reinit::cli {
-void add_more(CLI::App&) {}
+void add_optimize(CLI::App&) {}
 }  // namespace reinit::cli
