@@ -117,6 +117,16 @@ class Driver {
       if (p.on < 0 || w_.steps() < p.on + p.len) return false;
     return true;
   }
+  // onset of the earliest and end of the latest resolved push [s] (NaN if none)
+  void push_times(double& first, double& last_end) const {
+    first = last_end = NAN;
+    for (const PushState& p : ps_) {
+      if (p.on < 0) continue;
+      const double on = static_cast<double>(p.on) * sc_.dt, end = static_cast<double>(p.on + p.len) * sc_.dt;
+      if (std::isnan(first) || on < first) first = on;
+      if (std::isnan(last_end) || end > last_end) last_end = end;
+    }
+  }
   bool schedule_pending() const {
     return sched_pos_ >= 0 || (sched_pos_ == -1 && !sc_.phi_c_schedule.values.empty());
   }
@@ -285,6 +295,7 @@ RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start, Tr
     }
   }
   const State& x = w.state();
+  drv.push_times(res.first_push_time, res.last_push_end);
   res.t_end = w.t();
   res.rk4_steps = w.steps();
   res.steps = static_cast<int>(w.bsps().size());

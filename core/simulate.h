@@ -37,6 +37,8 @@ struct RunResult {
   int steps_to_recover = -1;  // BSPs after the last push until the left-BSP section is within
                               // recovery_tolerance of the snapshot (-1: not seen) [1]
   double last_section_distance = NAN;  // distance of the last left-BSP section to the snapshot [1]
+  double first_push_time = NAN;  // onset of the earliest push [s]
+  double last_push_end = NAN;    // end of the latest push [s]
   bool stopped_early = false;  // ended by horizon or recovery, before stop.duration
   long rk4_steps = 0;
   std::vector<BspRecord> bsps;

@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
-# Set up (install, configure, build) and run the built-in demo.
+# Set up (install, configure, build) and run the built-in demo: a push-magnitude x phi_c
+# sweep of the steady gait (configs/sweep_demo.json), ending in a heatmap.
 #   scripts/demo.sh [output-dir]     (default out/demo)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$here/out/demo}"
 build="$("$here/scripts/setup.sh")"
 mkdir -p "$out"
-"$build/reinit" simulate "$here/configs/steady_walking.json" -o "$out/steady_walking.json" \
-  -t "$out/steady_walking.csv"
-echo "demo: summary in $out/steady_walking.json, trajectory in $out/steady_walking.csv"
+"$build/reinit" sweep "$here/configs/sweep_demo.json" --dry-run
+"$build/reinit" sweep "$here/configs/sweep_demo.json" -o "$out/map.json" --csv "$out/map.csv"
+if [ -f "$here/scripts/plot_heatmap.py" ]; then
+  /usr/bin/python3 "$here/scripts/plot_heatmap.py" "$out/map.json" -o "$out/heatmap.png"
+  echo "demo: survival map $out/map.json (CSV $out/map.csv), heatmap $out/heatmap.png"
+else
+  echo "demo: survival map $out/map.json (CSV $out/map.csv)"
+fi

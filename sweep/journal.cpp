@@ -1,0 +1,134 @@
+#include "sweep/journal.h"
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace reinit {
+
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+Json header(const SweepConfig& cfg, const Shard& shard, bool sharded) {
+  return Json{{"journal", "reinit-sweep"},
+              {"config_hash", cfg.hash},
+              {"cells", cfg.cells()},
+              {"shard", sharded ? Json{shard.index, shard.count} : Json(nullptr)}};
+}
+
+void write_all(int fd, const std::string& s, const std::string& path) {
+  size_t off = 0;
+  while (off < s.size()) {
+    const ssize_t n = ::write(fd, s.data() + off, s.size() - off);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw ConfigError(path, std::string("journal write failed: ") + std::strerror(errno));
+    }
+    off += static_cast<size_t>(n);
+  }
+}
+
+}  // namespace
+
+Journal::Journal(const std::string& path, const SweepConfig& cfg, const Shard& shard, bool sharded,
+                 std::vector<CellResult>& cells, size_t& loaded)
+    : path_(path) {
+  loaded = 0;
+  const Json want = header(cfg, shard, sharded);
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (in) {
+      std::stringstream ss;
+      ss << in.rdbuf();
+      text = ss.str();
+    }
+  }
+  size_t good_end = 0;  // bytes of complete, valid lines
+  if (!text.empty()) {
+    const size_t nl = text.find('\n');
+    if (nl == std::string::npos) {
+      text.clear();  // not even a whole header: start over
+    } else {
+      Json h;
+      try {
+        h = Json::parse(text.substr(0, nl));
+      } catch (const Json::parse_error&) {
+        throw ConfigError(path, "not a reinit sweep journal (first line is not JSON); remove it or choose another output");
+      }
+      if (h.value("journal", "") != "reinit-sweep")
+        throw ConfigError(path, "not a reinit sweep journal; remove it or choose another output");
+      if (h["config_hash"] != want["config_hash"])
+        throw ConfigError(path, "journal was written for a different sweep config (hash " +
+                                    h["config_hash"].get<std::string>() + ", this config " + cfg.hash +
+                                    "); remove it to start over, or use another output path");
+      if (h["shard"] != want["shard"])
+        throw ConfigError(path, "journal was written for shard " + h["shard"].dump() + ", this run is " +
+                                    want["shard"].dump());
+      good_end = nl + 1;
+      size_t pos = nl + 1;
+      while (pos < text.size()) {
+        const size_t e = text.find('\n', pos);
+        if (e == std::string::npos) break;  // torn last line
+        size_t idx = 0;
+        CellResult c;
+        try {
+          c = cell_from_json(Json::parse(text.substr(pos, e - pos)), idx);
+        } catch (const std::exception&) {
+          break;  // a damaged line ends what can be trusted
+        }
+        if (idx >= cells.size() || !shard.owns(idx)) break;
+        if (!cells[idx].done) ++loaded;
+        cells[idx] = c;
+        pos = e + 1;
+        good_end = pos;
+      }
+    }
+  }
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT, 0644);
+  if (fd_ < 0) throw ConfigError(path, std::string("cannot open journal: ") + std::strerror(errno));
+  if (text.empty()) {
+    if (::ftruncate(fd_, 0) != 0) throw ConfigError(path, "cannot truncate journal");
+    write_all(fd_, want.dump() + "\n", path_);
+  } else if (::ftruncate(fd_, static_cast<off_t>(good_end)) != 0) {
+    throw ConfigError(path, "cannot truncate the journal's torn tail");
+  }
+  ::lseek(fd_, 0, SEEK_END);
+  ::fsync(fd_);
+  last_sync_ = now_s();
+}
+
+Journal::~Journal() {
+  if (fd_ >= 0) {
+    ::fsync(fd_);
+    ::close(fd_);
+  }
+}
+
+void Journal::append(size_t index, const CellResult& c) {
+  write_all(fd_, cell_to_json(index, c).dump() + "\n", path_);
+  if (now_s() - last_sync_ > 2.0) sync();
+}
+
+void Journal::sync() {
+  ::fdatasync(fd_);
+  last_sync_ = now_s();
+}
+
+void Journal::remove() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+  ::unlink(path_.c_str());
+}
+
+}  // namespace reinit

@@ -1,0 +1,37 @@
+// Checkpoint journal of a sweep: finished cells appended as JSON lines beside the output, so a
+// killed run (kill -9 included) loses no finished cell and a rerun redoes only the rest.
+// The first line names the config hash and shard; a journal of another sweep is refused.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sweep/survival_map.h"
+
+namespace reinit {
+
+class Journal {
+ public:
+  // open or create path for this config and shard; loads finished cells into `cells`
+  // (sized to the grid) and returns how many were loaded. A torn last line (a kill during a
+  // write) is dropped. ConfigError if the journal belongs to another sweep or shard.
+  Journal(const std::string& path, const SweepConfig& cfg, const Shard& shard, bool sharded,
+          std::vector<CellResult>& cells, size_t& loaded);
+  ~Journal();
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+
+  // append one finished cell (callers serialise); data reaches the OS at once, the disk
+  // at least every sync_interval seconds
+  void append(size_t index, const CellResult& c);
+  void sync();
+  void remove();  // after the final map is written
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  double last_sync_ = 0;
+};
+
+}  // namespace reinit

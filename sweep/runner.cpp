@@ -1,0 +1,138 @@
+#include "sweep/runner.h"
+
+#include <chrono>
+#include <memory>
+#include <mutex>
+
+#include <omp.h>
+#include <sys/resource.h>
+
+#include "core/report.h"
+#include "sweep/journal.h"
+
+namespace reinit {
+
+double peak_rss_mb() {
+  struct rusage ru {};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+size_t SnapshotSet::index_of(const SweepConfig& cfg, size_t cell) const {
+  const std::vector<size_t> c = cfg.coords(cell);
+  size_t k = 0;
+  for (int a : axes) k = k * cfg.axes[static_cast<size_t>(a)].values.size() + c[static_cast<size_t>(a)];
+  return k;
+}
+
+Json snapshot_summary(const Snapshot& s) {
+  return Json{{"converged", s.converged}, {"strides", s.strides}, {"residual", num_or_null(s.residual)},
+              {"period", num_or_null(s.period)}, {"time", s.time}};
+}
+
+SnapshotSet make_snapshots(const SweepConfig& cfg, int threads) {
+  SnapshotSet set;
+  const Scenario base = scenario_from_json(cfg.base);
+  if (base.start != StartKind::snapshot) return set;
+  set.axes = cfg.snapshot_axes();
+  size_t n = 1;
+  for (int a : set.axes) n *= cfg.axes[static_cast<size_t>(a)].values.size();
+  set.snaps.resize(n);
+  // each combination: the base with those axes set (other axes do not touch the snapshot)
+  #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : omp_get_max_threads())
+  for (long k = 0; k < static_cast<long>(n); ++k) {
+    Json doc = cfg.base;
+    size_t rest = static_cast<size_t>(k);
+    for (size_t i = set.axes.size(); i-- > 0;) {
+      const Axis& ax = cfg.axes[static_cast<size_t>(set.axes[i])];
+      set_path(doc, ax.path, ax.values[rest % ax.values.size()], "axes");
+      rest /= ax.values.size();
+    }
+    const Scenario sc = scenario_from_json(doc);
+    set.snaps[static_cast<size_t>(k)] = make_snapshot(make_model(sc.model), sc);
+  }
+  return set;
+}
+
+CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell) {
+  const Scenario sc = cfg.cell_scenario(cell);
+  const Model m = make_model(sc.model);
+  const Snapshot* start = nullptr;
+  if (sc.start == StartKind::snapshot) {
+    start = &snaps.snaps[snaps.index_of(cfg, cell)];
+    if (!start->converged) {
+      CellResult c;
+      c.done = true;
+      c.outcome = CellOutcome::no_gait;
+      return c;
+    }
+  }
+  return cell_result_from(simulate(m, sc, start));
+}
+
+SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  SweepOutcome out;
+  SurvivalMap& map = out.map;
+  const size_t n = cfg.cells();
+  map.cells.assign(n, CellResult{});  // preallocated slots, one per cell
+  map.shard = opt.shard;
+  map.sharded = opt.sharded;
+
+  std::unique_ptr<Journal> journal;
+  size_t loaded = 0;
+  if (!opt.journal_path.empty())
+    journal = std::make_unique<Journal>(opt.journal_path, cfg, opt.shard, opt.sharded, map.cells, loaded);
+
+  std::vector<size_t> todo;
+  size_t mine = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!opt.shard.owns(i)) continue;
+    ++mine;
+    if (!map.cells[i].done) todo.push_back(i);
+  }
+  const SnapshotSet snaps = make_snapshots(cfg, threads);
+  for (const Snapshot& s : snaps.snaps) map.snapshots.push_back(snapshot_summary(s));
+
+  std::mutex mu;
+  size_t done = mine - todo.size();
+  std::string first_error;
+  size_t first_error_cell = n;
+  if (opt.progress) opt.progress(done, mine);
+  // dynamic schedule: cells end early when the walker falls or recovers, so their costs
+  // differ by 10x; each cell builds its own walker (the per-thread Data) from the const Model
+  #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long k = 0; k < static_cast<long>(todo.size()); ++k) {
+    if (opt.stop && opt.stop->load()) continue;
+    const size_t cell = todo[static_cast<size_t>(k)];
+    CellResult c;
+    std::string err;
+    try {
+      c = run_cell(cfg, snaps, cell);
+    } catch (const std::exception& e) {
+      err = e.what();
+    }
+    std::lock_guard<std::mutex> lock(mu);
+    if (!err.empty()) {
+      if (cell < first_error_cell) first_error_cell = cell, first_error = err;
+      continue;
+    }
+    map.cells[cell] = c;
+    if (journal) journal->append(cell, c);
+    ++done;
+    if (opt.progress) opt.progress(done, mine);
+  }
+  if (journal) journal->sync();
+  if (!first_error.empty()) throw ConfigError("cell " + std::to_string(first_error_cell), first_error);
+  out.interrupted = done < mine;
+  map.run.threads = threads;
+  map.run.cells_resumed = loaded;
+  map.run.cells_run = done - (mine - todo.size());
+  map.run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  map.run.peak_rss_mb = peak_rss_mb();
+  if (!out.interrupted && journal) journal.reset();
+  return out;
+}
+
+}  // namespace reinit

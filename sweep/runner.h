@@ -1,0 +1,46 @@
+// Running a sweep: one shared const Model per distinct model, one walker (Data) per cell run
+// on its thread, results into preallocated slots, OpenMP across cells, a journal for resume.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "sweep/grid.h"
+#include "sweep/survival_map.h"
+
+namespace reinit {
+
+struct SweepOptions {
+  std::string journal_path;  // "" = no journal
+  Shard shard;
+  bool sharded = false;
+  int threads = 0;           // 0 = OpenMP's default
+  // called (serialised) after each finished cell with done/total counts
+  std::function<void(size_t done, size_t total)> progress;
+  const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT/SIGTERM) to stop early
+};
+
+struct SweepOutcome {
+  SurvivalMap map;
+  bool interrupted = false;
+};
+
+// the steady-gait snapshots a sweep needs: one per distinct value combination of the axes
+// that change the model, dt, start or snapshot settings
+struct SnapshotSet {
+  std::vector<int> axes;            // indices of those axes
+  std::vector<Snapshot> snaps;      // by combination, row-major over `axes`
+  size_t index_of(const SweepConfig& cfg, size_t cell) const;
+};
+SnapshotSet make_snapshots(const SweepConfig& cfg, int threads);
+Json snapshot_summary(const Snapshot& s);
+
+// one cell, from its scenario (what `reinit simulate` of cell_json gives)
+CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell);
+
+SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt);
+
+double peak_rss_mb();
+
+}  // namespace reinit

@@ -1,0 +1,216 @@
+#include "sweep/survival_map.h"
+
+#include <cstring>
+#include <sstream>
+
+#include "core/report.h"
+
+namespace reinit {
+
+namespace {
+const char* const kClasses[] = {"walking", "fell_forward", "fell_backward", "diverged", "no_gait"};
+
+std::string csv_number(const Json& v) {
+  if (v.is_null()) return "";
+  return v.dump();
+}
+}  // namespace
+
+const char* cell_outcome_name(CellOutcome o) { return kClasses[static_cast<int>(o)]; }
+
+CellOutcome cell_outcome_from(Outcome o) {
+  switch (o) {
+    case Outcome::walking: return CellOutcome::walking;
+    case Outcome::fell_forward: return CellOutcome::fell_forward;
+    case Outcome::fell_backward: return CellOutcome::fell_backward;
+    case Outcome::diverged: return CellOutcome::diverged;
+  }
+  return CellOutcome::diverged;
+}
+
+CellResult cell_result_from(const RunResult& r) {
+  CellResult c;
+  c.done = true;
+  c.outcome = cell_outcome_from(r.outcome);
+  c.bsps_survived = r.bsps_after_push;
+  if (r.outcome != Outcome::walking)
+    c.time_to_fall = r.fall_time - (std::isfinite(r.first_push_time) ? r.first_push_time : 0.0);
+  c.distance = r.distance;
+  c.min_hip_height = r.min_hip_height;
+  c.steps_to_recover = r.steps_to_recover;
+  return c;
+}
+
+Json cell_to_json(size_t index, const CellResult& c) {
+  return Json{{"i", index},
+              {"o", static_cast<int>(c.outcome)},
+              {"b", c.bsps_survived},
+              {"t", num_or_null(c.time_to_fall)},
+              {"d", num_or_null(c.distance)},
+              {"h", num_or_null(c.min_hip_height)},
+              {"r", c.steps_to_recover}};
+}
+
+CellResult cell_from_json(const Json& j, size_t& index) {
+  auto num = [&](const char* k) { return j.at(k).is_null() ? NAN : j.at(k).get<double>(); };
+  CellResult c;
+  index = j.at("i").get<size_t>();
+  const int o = j.at("o").get<int>();
+  if (o < 0 || o > 4) throw std::runtime_error("bad outcome code");
+  c.outcome = static_cast<CellOutcome>(o);
+  c.bsps_survived = j.at("b").get<int>();
+  c.time_to_fall = num("t");
+  c.distance = num("d");
+  c.min_hip_height = num("h");
+  c.steps_to_recover = j.at("r").get<int>();
+  c.done = true;
+  return c;
+}
+
+bool same_bits(const CellResult& a, const CellResult& b) {
+  auto eq = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0 || (std::isnan(x) && std::isnan(y)); };
+  return a.done == b.done && a.outcome == b.outcome && a.bsps_survived == b.bsps_survived &&
+         eq(a.time_to_fall, b.time_to_fall) && eq(a.distance, b.distance) &&
+         eq(a.min_hip_height, b.min_hip_height) && a.steps_to_recover == b.steps_to_recover;
+}
+
+Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
+  Json j;
+  j["format"] = "reinit-survival-map";
+  j["format_version"] = 1;
+  j["reinit_version"] = version();
+  j["git_commit"] = git_commit();
+  j["config_hash"] = cfg.hash;
+  j["axes"] = cfg.echo["axes"];
+  j["shape"] = cfg.shape();
+  j["cells"] = cfg.cells();
+  j["outcome_classes"] = Json::array();
+  for (const char* c : kClasses) j["outcome_classes"].push_back(c);
+  Json o = Json::array(), b = Json::array(), t = Json::array(), d = Json::array(), h = Json::array(),
+       r = Json::array();
+  for (const CellResult& c : m.cells) {
+    if (!c.done) {
+      for (Json* a : {&o, &b, &t, &d, &h, &r}) a->push_back(nullptr);
+      continue;
+    }
+    o.push_back(cell_outcome_name(c.outcome));
+    b.push_back(c.bsps_survived);
+    t.push_back(num_or_null(c.time_to_fall));
+    d.push_back(num_or_null(c.distance));
+    h.push_back(num_or_null(c.min_hip_height));
+    r.push_back(c.steps_to_recover >= 0 ? Json(c.steps_to_recover) : Json(nullptr));
+  }
+  j["results"] = {{"outcome", o}, {"bsps_survived", b}, {"time_to_fall", t}, {"distance", d},
+                  {"min_hip_height", h}, {"steps_to_recover", r}};
+  j["markers"] = {{"phi_c_normal", cfg.base["model"]["posture"]["phi_c_normal"]},
+                  {"horizon", cfg.horizon}};
+  j["snapshots"] = m.snapshots;
+  Json run = {{"dt", cfg.base["dt"]},
+              {"threads", m.run.threads},
+              {"wall_time_s", m.run.wall_time_s},
+              {"cells_run", m.run.cells_run},
+              {"cells_resumed", m.run.cells_resumed},
+              {"cells_per_s", m.run.wall_time_s > 0 ? static_cast<double>(m.run.cells_run) / m.run.wall_time_s : 0.0},
+              {"peak_rss_mb", m.run.peak_rss_mb}};
+  run["shard"] = m.sharded ? Json{{"index", m.shard.index}, {"count", m.shard.count}} : Json(nullptr);
+  j["run"] = run;
+  j["config"] = cfg.echo;
+  return j;
+}
+
+std::string map_json_to_csv(const Json& map) {
+  std::ostringstream o;
+  const Json& axes = map["axes"];
+  const Json& res = map["results"];
+  const char* const cols[] = {"outcome", "bsps_survived", "time_to_fall", "distance", "min_hip_height",
+                              "steps_to_recover"};
+  o << "cell";
+  for (const Json& a : axes) o << "," << a["path"].get<std::string>();
+  for (const char* c : cols) o << "," << c;
+  o << "\n";
+  const size_t n = map["cells"].get<size_t>();
+  std::vector<size_t> shape;
+  for (const Json& a : axes) shape.push_back(a["values"].size());
+  for (size_t i = 0; i < n; ++i) {
+    o << i;
+    std::vector<size_t> c(shape.size());
+    size_t rest = i;
+    for (size_t k = shape.size(); k-- > 0;) {
+      c[k] = rest % shape[k];
+      rest /= shape[k];
+    }
+    for (size_t k = 0; k < shape.size(); ++k) o << "," << axes[k]["values"][c[k]].dump();
+    for (const char* col : cols) {
+      const Json& v = res[col][i];
+      o << "," << (v.is_string() ? v.get<std::string>() : csv_number(v));
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string map_to_csv(const SweepConfig& cfg, const SurvivalMap& m) {
+  return map_json_to_csv(map_to_json(cfg, m));
+}
+
+Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string>& names) {
+  if (shards.empty()) throw ConfigError("merge", "no shard maps given");
+  int count = -1;
+  std::string hash;
+  std::vector<int> owner;
+  Json out;
+  double wall = 0, rss = 0;
+  size_t run = 0, resumed = 0;
+  for (size_t s = 0; s < shards.size(); ++s) {
+    const Json& j = shards[s];
+    const std::string& nm = names[s];
+    if (!j.is_object() || j.value("format", "") != "reinit-survival-map")
+      throw ConfigError(nm, "not a reinit survival map");
+    if (!j["run"]["shard"].is_object())
+      throw ConfigError(nm, "not a shard map (made without --shard I/N)");
+    const int idx = j["run"]["shard"]["index"].get<int>(), cnt = j["run"]["shard"]["count"].get<int>();
+    if (s == 0) {
+      count = cnt;
+      hash = j["config_hash"].get<std::string>();
+      owner.assign(static_cast<size_t>(count), -1);
+      out = j;
+    }
+    if (cnt != count)
+      throw ConfigError(nm, "shard of " + std::to_string(cnt) + " where " + names[0] + " is one of " + std::to_string(count));
+    if (j["config_hash"].get<std::string>() != hash)
+      throw ConfigError(nm, "config hash " + j["config_hash"].get<std::string>() + " differs from " + names[0] + "'s " + hash + ": shards of different sweeps");
+    if (idx < 0 || idx >= count) throw ConfigError(nm, "shard index " + std::to_string(idx) + " out of range");
+    if (owner[static_cast<size_t>(idx)] >= 0)
+      throw ConfigError(nm, "shard " + std::to_string(idx) + "/" + std::to_string(count) + " given twice (also " + names[static_cast<size_t>(owner[static_cast<size_t>(idx)])] + ")");
+    owner[static_cast<size_t>(idx)] = static_cast<int>(s);
+    wall += j["run"]["wall_time_s"].get<double>();
+    rss = std::max(rss, j["run"]["peak_rss_mb"].get<double>());
+    run += j["run"]["cells_run"].get<size_t>();
+    resumed += j["run"]["cells_resumed"].get<size_t>();
+  }
+  std::string missing;
+  for (int i = 0; i < count; ++i)
+    if (owner[static_cast<size_t>(i)] < 0) missing += (missing.empty() ? "" : ", ") + std::to_string(i) + "/" + std::to_string(count);
+  if (!missing.empty()) throw ConfigError("merge", "missing shard(s) " + missing);
+  const size_t n = out["cells"].get<size_t>();
+  for (auto& [key, arr] : out["results"].items()) {
+    for (size_t i = 0; i < n; ++i) {
+      const Json& src = shards[static_cast<size_t>(owner[i % static_cast<size_t>(count)])];
+      arr[i] = src["results"][key][i];
+    }
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (out["results"]["outcome"][i].is_null())
+      throw ConfigError(names[static_cast<size_t>(owner[i % static_cast<size_t>(count)])],
+                        "cell " + std::to_string(i) + " has no result: the shard did not finish");
+  out["run"]["shard"] = nullptr;
+  out["run"]["merged_from"] = count;
+  out["run"]["wall_time_s"] = wall;
+  out["run"]["cells_run"] = run;
+  out["run"]["cells_resumed"] = resumed;
+  out["run"]["cells_per_s"] = wall > 0 ? static_cast<double>(run) / wall : 0.0;
+  out["run"]["peak_rss_mb"] = rss;
+  return out;
+}
+
+}  // namespace reinit

@@ -1,0 +1,64 @@
+// Per-cell results of a sweep and the survival map they form (docs/sweep.md has the format).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/config_io.h"
+#include "core/simulate.h"
+#include "sweep/grid.h"
+
+namespace reinit {
+
+// outcome classes of a cell; no_gait: its model reached no steady gait to start from
+enum class CellOutcome : std::uint8_t { walking, fell_forward, fell_backward, diverged, no_gait };
+const char* cell_outcome_name(CellOutcome o);
+CellOutcome cell_outcome_from(Outcome o);
+
+struct CellResult {
+  bool done = false;
+  CellOutcome outcome = CellOutcome::walking;
+  int bsps_survived = 0;        // BSPs after the last push ended [1]
+  double time_to_fall = NAN;    // fall time after the first push onset [s]
+  double distance = NAN;        // hip travel of the run [m]
+  double min_hip_height = NAN;  // [m]
+  int steps_to_recover = -1;    // BSPs after the last push until back at the snapshot [1]
+};
+
+CellResult cell_result_from(const RunResult& r);
+Json cell_to_json(size_t index, const CellResult& c);           // one journal line
+CellResult cell_from_json(const Json& j, size_t& index);         // throws on a bad line
+bool same_bits(const CellResult& a, const CellResult& b);
+
+struct Shard {
+  int index = 0, count = 1;  // this run covers cells with cell % count == index
+  bool owns(size_t cell) const { return static_cast<int>(cell % static_cast<size_t>(count)) == index; }
+};
+
+struct RunInfo {
+  double wall_time_s = 0;
+  int threads = 1;
+  size_t cells_run = 0;      // cells computed by this process (not taken from a journal)
+  size_t cells_resumed = 0;  // cells taken from the journal
+  double peak_rss_mb = 0;
+};
+
+struct SurvivalMap {
+  std::vector<CellResult> cells;  // all cells of the grid; a shard fills only its own
+  Shard shard;
+  bool sharded = false;
+  std::vector<Json> snapshots;    // one summary per distinct snapshot
+  RunInfo run;
+};
+
+// the map document; `run` holds what differs between runs (timing, threads, shard)
+Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m);
+std::string map_to_csv(const SweepConfig& cfg, const SurvivalMap& m);
+
+// merge shard documents into the map an unsplit run gives; ConfigError for missing,
+// duplicate or mismatched shards
+Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string>& names);
+std::string map_json_to_csv(const Json& map);
+
+}  // namespace reinit

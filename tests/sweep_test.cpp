@@ -1,0 +1,247 @@
+// The sweep engine: cells agree with single runs, threads and shards do not change a bit,
+// a killed run resumes to the same map, and bad sweep configs are refused by name.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "sweep/journal.h"
+#include "sweep/runner.h"
+#include "tests/test_util.h"
+
+using namespace reinit;
+namespace fs = std::filesystem;
+
+namespace {
+
+// a small push x phi_c grid on short runs
+Json small_sweep(int n_force, int n_phi, int horizon = 4) {
+  return Json::parse(R"({
+    "base": {"pushes": [{"force": 60, "onset": {"after": "left_bsp", "index": 1, "delay": 0.25}}],
+             "phi_c_schedule": {"values": [-0.1]}, "stop": {"duration": 8}},
+    "axes": [{"name": "push force", "path": "pushes[0].force", "linspace": {"start": 20, "stop": 120, "count": )" +
+                     std::to_string(n_force) + R"(}},
+             {"path": "phi_c_schedule.values[0]", "linspace": {"start": -0.3, "stop": 0.05, "count": )" +
+                     std::to_string(n_phi) + R"(}}],
+    "horizon": )" + std::to_string(horizon) + "}");
+}
+
+std::string tmpdir() {
+  static std::string d = [] {
+    char t[] = "/tmp/reinit_sweep_XXXXXX";
+    return std::string(mkdtemp(t));
+  }();
+  return d;
+}
+
+std::string put(const std::string& name, const Json& j) {
+  const std::string p = tmpdir() + "/" + name;
+  std::ofstream(p) << j.dump(2);
+  return p;
+}
+
+int sh(const std::string& args, std::string* err = nullptr) {
+  const std::string ef = tmpdir() + "/err.txt";
+  const int st = std::system((std::string(REINIT_BINARY) + " " + args + " >/dev/null 2>" + ef).c_str());
+  if (err) {
+    std::ifstream in(ef);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    *err = ss.str();
+  }
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+bool same_cells(const SurvivalMap& a, const SurvivalMap& b) {
+  if (a.cells.size() != b.cells.size()) return false;
+  for (size_t i = 0; i < a.cells.size(); ++i)
+    if (!same_bits(a.cells[i], b.cells[i])) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("1-D and 2-D sweep cells equal single simulations of the same scenario", "[sweep]") {
+  const Json one_d = Json::parse(R"({
+    "base": {"pushes": [{"force": 60, "onset": {"after": "left_bsp", "index": 1, "delay": 0.25}}],
+             "stop": {"duration": 8}},
+    "axes": [{"name": "push force", "path": "pushes[0].force", "values": [20, 60, 100, 140]}],
+    "horizon": 6})");
+  for (const Json& j : {one_d, small_sweep(3, 3, 6)}) {
+    const SweepConfig cfg = sweep_from_json(j);
+    SweepOptions opt;
+    opt.threads = 2;
+    const SweepOutcome r = run_sweep(cfg, opt);
+    REQUIRE(!r.interrupted);
+    const Scenario base = scenario_from_json(cfg.base);
+    const Model m = make_model(base.model);
+    const Snapshot snap = make_snapshot(m, base);
+    bool saw_walk = false, saw_fall = false;
+    for (size_t i = 0; i < cfg.cells(); ++i) {
+      const Scenario sc = scenario_from_json(cfg.cell_json(i));
+      const CellResult c = cell_result_from(simulate(make_model(sc.model), sc, &snap));
+      INFO("cell " << i);
+      CHECK(same_bits(c, r.map.cells[i]));
+      saw_walk |= c.outcome == CellOutcome::walking;
+      saw_fall |= c.outcome != CellOutcome::walking;
+    }
+    CHECK(saw_walk);  // the grids straddle the survival boundary
+    CHECK(saw_fall);
+  }
+}
+
+TEST_CASE("a cell replayed through 'reinit simulate' gives the map's numbers", "[sweep][cli]") {
+  const std::string cfg = put("replay.json", small_sweep(3, 2));
+  REQUIRE(sh("sweep " + cfg + " -o " + tmpdir() + "/replay_map.json") == 0);
+  const Json map = read_json_file(tmpdir() + "/replay_map.json");
+  for (int cell : {0, 3, 5}) {
+    const std::string sc = tmpdir() + "/cell.json", out = tmpdir() + "/cell_out.json";
+    REQUIRE(std::system((std::string(REINIT_BINARY) + " sweep " + cfg + " --cell " + std::to_string(cell) + " > " + sc).c_str()) == 0);
+    REQUIRE(sh("simulate " + sc + " -o " + out) == 0);
+    const Json r = read_json_file(out)["result"];
+    INFO("cell " << cell);
+    CHECK(r["outcome"] == map["results"]["outcome"][cell]);
+    CHECK(r["distance"] == map["results"]["distance"][cell]);
+    CHECK(r["min_hip_height"] == map["results"]["min_hip_height"][cell]);
+  }
+}
+
+TEST_CASE("1 thread and 2 threads give the same map, bit for bit", "[sweep][determinism]") {
+  const SweepConfig cfg = sweep_from_json(small_sweep(4, 3));
+  SweepOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const SweepOutcome a = run_sweep(cfg, one), b = run_sweep(cfg, two);
+  CHECK(same_cells(a.map, b.map));
+  CHECK(map_to_json(cfg, a.map)["results"] == map_to_json(cfg, b.map)["results"]);
+}
+
+TEST_CASE("shards merged equal the unsplit map; missing and mismatched shards are refused",
+          "[sweep][shard]") {
+  const std::string cfg = put("shard.json", small_sweep(4, 3));
+  const std::string d = tmpdir();
+  REQUIRE(sh("sweep " + cfg + " -o " + d + "/full.json") == 0);
+  for (int i = 0; i < 3; ++i)
+    REQUIRE(sh("sweep " + cfg + " -o " + d + "/s" + std::to_string(i) + ".json --shard " + std::to_string(i) + "/3 -j 1") == 0);
+  REQUIRE(sh("merge -o " + d + "/merged.json " + d + "/s2.json " + d + "/s0.json " + d + "/s1.json --csv " + d + "/merged.csv") == 0);
+  const Json full = read_json_file(d + "/full.json"), merged = read_json_file(d + "/merged.json");
+  CHECK(full["results"] == merged["results"]);
+  CHECK(full["axes"] == merged["axes"]);
+  CHECK(full["config_hash"] == merged["config_hash"]);
+  std::ifstream csv(d + "/merged.csv");
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  CHECK(lines == 1 + 12);
+
+  std::string err;
+  CHECK(sh("merge -o " + d + "/m2.json " + d + "/s0.json " + d + "/s1.json", &err) == 2);
+  CHECK_THAT(err, Catch::Matchers::Contains("missing shard") && Catch::Matchers::Contains("2/3"));
+  CHECK(sh("merge -o " + d + "/m2.json " + d + "/s0.json " + d + "/s0.json " + d + "/s1.json", &err) == 2);
+  CHECK_THAT(err, Catch::Matchers::Contains("given twice"));
+  const std::string other = put("other.json", small_sweep(4, 2));
+  REQUIRE(sh("sweep " + other + " -o " + d + "/o1.json --shard 1/3") == 0);
+  CHECK(sh("merge -o " + d + "/m2.json " + d + "/s0.json " + d + "/o1.json " + d + "/s2.json", &err) == 2);
+  CHECK_THAT(err, Catch::Matchers::Contains("config hash"));
+}
+
+TEST_CASE("a sweep killed with SIGKILL resumes to the uninterrupted map", "[sweep][resume]") {
+  const std::string d = tmpdir();
+  const std::string cfg = put("kill.json", small_sweep(12, 10, 6));  // 120 cells, ~1.5 s on 1 thread
+  REQUIRE(sh("sweep " + cfg + " -o " + d + "/ref.json -j 2") == 0);
+  const std::string out = d + "/killed.json", journal = out + ".journal";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    ::execl(REINIT_BINARY, REINIT_BINARY, "sweep", cfg.c_str(), "-o", out.c_str(), "-j", "1",
+            static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // wait until some cells are journalled, then kill -9
+  size_t lines = 0;
+  for (int k = 0; k < 400 && lines < 20; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::ifstream in(journal);
+    lines = 0;
+    for (std::string l; std::getline(in, l);) ++lines;
+  }
+  ::kill(pid, SIGKILL);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  REQUIRE(WIFSIGNALED(st));
+  REQUIRE(fs::exists(journal));
+  REQUIRE(!fs::exists(out));  // no partial map
+  // tear the last line as a kill during a write would
+  { std::ofstream(journal, std::ios::app) << "{\"i\": 7, \"o\""; }
+  REQUIRE(sh("sweep " + cfg + " -o " + out + " -j 2") == 0);
+  const Json a = read_json_file(d + "/ref.json"), b = read_json_file(out);
+  CHECK(a["results"] == b["results"]);
+  CHECK(b["run"]["cells_resumed"].get<size_t>() >= 18);
+  CHECK(b["run"]["cells_resumed"].get<size_t>() + b["run"]["cells_run"].get<size_t>() == 120);
+  CHECK(!fs::exists(journal));  // removed once the map holds every cell
+}
+
+TEST_CASE("a journal from another sweep config is refused", "[sweep][resume]") {
+  const std::string d = tmpdir();
+  const std::string a = put("ja.json", small_sweep(2, 2)), b = put("jb.json", small_sweep(3, 2));
+  const SweepConfig ca = sweep_from_json(read_json_file(a));
+  {
+    std::vector<CellResult> cells(ca.cells());
+    size_t loaded = 0;
+    Journal j(d + "/shared.json.journal", ca, Shard{}, false, cells, loaded);  // a's journal
+  }
+  std::string err;
+  CHECK(sh("sweep " + b + " -o " + d + "/shared.json", &err) == 2);
+  CHECK_THAT(err, Catch::Matchers::Contains("different sweep config"));
+  CHECK(fs::exists(d + "/shared.json.journal"));  // left untouched
+  CHECK(!fs::exists(d + "/shared.json"));
+}
+
+TEST_CASE("bad sweep configs exit 2 naming the field", "[sweep][config]") {
+  using Catch::Matchers::Contains;
+  struct Case {
+    const char* name;
+    const char* text;
+    const char* field;
+  };
+  const Case cases[] = {
+      {"unknown_path", R"({"axes": [{"path": "model.joints.k_rr", "values": [1, 2]}]})", "axes[0].path"},
+      {"empty_axis", R"({"axes": [{"path": "model.joints.k_r", "values": []}]})", "axes[0].values"},
+      {"bad_count", R"({"axes": [{"path": "dt", "linspace": {"start": 1e-4, "stop": 5e-4, "count": 0}}]})", "axes[0].linspace.count"},
+      {"fractional_count", R"({"axes": [{"path": "dt", "linspace": {"start": 1e-4, "stop": 5e-4, "count": 2.5}}]})", "axes[0].linspace.count"},
+      {"conflicting", R"({"axes": [{"path": "model.neural.gamma", "values": [0.3]}, {"path": "model.neural.gamma", "values": [0.2]}]})", "axes[1].path"},
+      {"bad_value", R"({"axes": [{"path": "model.body.m1", "values": [48, -1]}]})", "axes[0].values[1]"},
+      {"no_axes", R"({"base": {}})", "axes"},
+      {"bad_base", R"({"base": {"dt": "x"}, "axes": [{"path": "dt", "values": [1e-4]}]})", "base.dt"},
+      {"not_a_number", R"({"axes": [{"path": "model.readings.inertia", "values": [1]}]})", "axes[0].path"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.name);
+    std::string err;
+    CHECK(sh("sweep " + put(std::string(c.name) + ".json", Json::parse(c.text)) + " -o " + tmpdir() + "/bad.json", &err) == 2);
+    CHECK_THAT(err, Contains(c.field));
+  }
+  std::string err;
+  CHECK(sh("sweep " + put("ok.json", small_sweep(2, 1)) + " -o " + tmpdir() + "/x.json --shard 3/3", &err) == 2);
+  CHECK_THAT(err, Contains("--shard"));
+}
+
+TEST_CASE("a model axis gets one snapshot per value, and the demo config loads", "[sweep]") {
+  const SweepConfig cfg = sweep_from_json(Json::parse(R"({
+    "base": {"stop": {"duration": 3}, "phi_c_schedule": {"reference": "start"}},
+    "axes": [{"path": "model.joints.k_r", "values": [1500, 2000]}, {"path": "phi_c_schedule.values[0]", "values": [-0.1]}],
+    "horizon": 2})"));
+  const SnapshotSet s = make_snapshots(cfg, 2);
+  CHECK(s.snaps.size() == 2);
+  CHECK(s.index_of(cfg, 0) == 0);
+  CHECK(s.index_of(cfg, 1) == 1);
+  CHECK(s.snaps[0].x != s.snaps[1].x);
+  const SweepConfig demo = sweep_from_json(read_json_file(test::source_path("configs/sweep_demo.json")));
+  CHECK(demo.cells() > 500);
+}
