@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Sweep benchmarks (docs/sweep.md quotes their output):
+#  1. cells/s of the demo sweep with 1 and 2 threads (scaling efficiency);
+#  2. the same sweep the naive way (each cell from the start state over a fixed horizon, no
+#     early exit) against snapshot start + early exit, and each lever alone;
+#  3. peak memory of a 200 x 200 sweep against a 20 x 20 one (short cells).
+#   bench/sweep_bench.sh [build-dir]      (default build/release)
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$here/build/release}"
+reinit="$build/reinit"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+py=/usr/bin/python3
+
+# variants of the demo config
+$py - "$here/configs/sweep_demo.json" "$work" <<'PY'
+import json, sys, copy
+demo = json.load(open(sys.argv[1])); out = sys.argv[2]
+def save(name, cfg): json.dump(cfg, open(f"{out}/{name}.json", "w"), indent=1)
+save("fast", demo)
+# naive: from the start state, the push at the same gait phase (the snapshot is taken at the
+# 20th left BSP, so left BSP 2 after it is left BSP 22 from the start), a fixed horizon of
+# 20 s of transient + push + 10 s, no stop on recovery or horizon (falls still end a run)
+naive = copy.deepcopy(demo)
+naive["base"]["start"] = "initial"
+naive["base"]["pushes"][0]["onset"]["index"] = 22
+naive["base"]["stop"]["duration"] = 34.0
+naive["horizon"] = 100000
+naive["early_exit"] = False
+save("naive", naive)
+snap_only = copy.deepcopy(demo)
+snap_only["base"]["stop"]["duration"] = 14.0
+snap_only["horizon"] = 100000
+snap_only["early_exit"] = False
+save("snapshot_only", snap_only)
+exit_only = copy.deepcopy(naive)
+exit_only["horizon"] = demo["horizon"]
+exit_only["early_exit"] = True
+save("early_exit_only", exit_only)
+for n, name in ((20, "mem20"), (200, "mem200")):
+    m = copy.deepcopy(demo)
+    m["base"]["pushes"][0]["onset"] = {"after": "left_bsp", "index": 0, "delay": 0.0}
+    m["base"]["stop"]["duration"] = 1.0
+    m["axes"][0]["linspace"]["count"] = n
+    m["axes"][1]["linspace"]["count"] = n
+    m["horizon"] = 0
+    save(name, m)
+PY
+
+run() {  # name threads -> prints wall time and cells/s from the map
+  local name=$1 threads=$2
+  /usr/bin/time -f "%M" -o "$work/$name.$threads.rss" \
+    "$reinit" sweep "$work/$name.json" -o "$work/$name.$threads.map.json" -j "$threads" 2>/dev/null
+  $py - "$work/$name.$threads.map.json" "$work/$name.$threads.rss" "$name" "$threads" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1])); rss = int(open(sys.argv[2]).read().split()[-1]) / 1024
+r = m["run"]
+print(json.dumps({"sweep": sys.argv[3], "threads": int(sys.argv[4]), "cells": m["cells"],
+                  "wall_time_s": round(r["wall_time_s"], 3), "cells_per_s": round(r["cells_per_s"], 1),
+                  "peak_rss_mb": round(rss, 1)}))
+PY
+}
+
+echo "# machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p'), reinit $("$reinit" --version)"
+run fast 1
+run fast 2
+run naive 2
+run snapshot_only 2
+run early_exit_only 2
+run mem20 2
+run mem200 2
+# the naive and the fast sweep must agree on the outcome of every cell they share a meaning for
+$py - "$work/fast.2.map.json" "$work/naive.2.map.json" <<'PY'
+import json, sys
+a = json.load(open(sys.argv[1]))["results"]["outcome"]; b = json.load(open(sys.argv[2]))["results"]["outcome"]
+same = sum(x == y for x, y in zip(a, b))
+print(json.dumps({"outcome_agreement_fast_vs_naive": round(same / len(a), 4), "cells": len(a)}))
+PY
