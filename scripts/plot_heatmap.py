@@ -1,0 +1,289 @@
+#!/usr/bin/python3
+"""Survival heatmap of a `reinit sweep` map: outcome class per cell, phi_c_normal and the
+unmodulated survival threshold marked, optionally the BSPs survived or the steps to recover
+written in each cell.
+
+  reinit sweep SWEEP.json -o map.json
+  scripts/plot_heatmap.py map.json -o heatmap.png
+
+2-D maps are drawn as they are (push force across, phi_c up, when the map has such axes);
+other maps are sliced: choose the two drawn axes with --x/--y and fix the rest with
+--slice AXIS=VALUE (nearest grid value; the first value by default). AXIS is an axis index,
+its path ("pushes[0].force") or its name ("push force"). --list prints the axes.
+"""
+
+import sys
+
+import numpy as np
+
+import reinit_plotlib as rp
+
+OVERLAYS = {
+    "none": None,
+    "bsps": ("bsps_survived", "numbers: BSPs survived after the push"),
+    "recover": ("steps_to_recover", "numbers: steps to recover (blank: did not recover)"),
+}
+
+
+def parse_args(argv=None):
+    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
+    p.add_argument("map", help="survival map JSON written by 'reinit sweep SWEEP.json -o map.json'")
+    rp.add_output_args(p, "heatmap.png")
+    p.add_argument("--x", dest="xaxis", default=None, metavar="AXIS",
+                   help="axis drawn across (default: the push-force axis, else the last axis)")
+    p.add_argument("--y", dest="yaxis", default=None, metavar="AXIS",
+                   help="axis drawn up (default: the phi_c axis, else the first other axis)")
+    p.add_argument("--slice", action="append", default=[], metavar="AXIS=VALUE",
+                   help="fix an axis that is not drawn at the grid value nearest VALUE "
+                        "(repeatable; unfixed axes take their first value)")
+    p.add_argument("--overlay", choices=sorted(OVERLAYS), default="none",
+                   help="write a number in each cell: 'bsps' = BSPs survived, "
+                        "'recover' = steps to recover (default: none)")
+    p.add_argument("--no-threshold", action="store_true",
+                   help="do not mark the unmodulated survival threshold")
+    p.add_argument("--list", action="store_true", help="print the map's axes and exit")
+    p.add_argument("--width", type=float, default=7.0, help="figure width [in] (default: %(default)s)")
+    p.add_argument("--height", type=float, default=4.6, help="figure height [in] (default: %(default)s)")
+    return p.parse_args(argv)
+
+
+def choose_axes(m, args):
+    n = len(m.axes)
+    if args.xaxis is not None:
+        xk = m.find_axis(args.xaxis)
+    else:
+        pk = m.push_axis()
+        xk = pk if pk is not None else n - 1
+    if n == 1:
+        if args.yaxis is not None:
+            raise rp.InputError(m.path, "the map has one axis; --y does not apply")
+        return xk, None
+    if args.yaxis is not None:
+        yk = m.find_axis(args.yaxis)
+    else:
+        ck = m.phi_c_axis()
+        yk = ck if (ck is not None and ck != xk) else next(k for k in range(n) if k != xk)
+    if yk == xk:
+        raise rp.InputError(m.path, "--x and --y name the same axis (%s)" % m.axes[xk]["name"])
+    return xk, yk
+
+
+def slice_indices(m, args, drawn):
+    """Index per axis: None for drawn axes, the nearest grid index for fixed ones."""
+    fixed = {}
+    for s in args.slice:
+        if "=" not in s:
+            raise rp.InputError(m.path, "--slice %r: expected AXIS=VALUE" % s)
+        key, val = s.rsplit("=", 1)
+        k = m.find_axis(key)
+        if k in drawn:
+            raise rp.InputError(m.path, "--slice %r: axis '%s' is drawn, not sliced" % (s, m.axes[k]["name"]))
+        try:
+            v = float(val)
+        except ValueError:
+            raise rp.InputError(m.path, "--slice %r: %r is not a number" % (s, val))
+        fixed[k] = int(np.argmin(np.abs(m.axes[k]["values"] - v)))
+    idx = []
+    for k in range(len(m.axes)):
+        if k in drawn:
+            idx.append(None)
+        else:
+            if k not in fixed:
+                print("plot_heatmap: axis '%s' not drawn: fixed at its first value %g "
+                      "(choose with --slice)" % (m.axes[k]["name"], m.axes[k]["values"][0]),
+                      file=sys.stderr)
+            idx.append(fixed.get(k, 0))
+    return idx
+
+
+def take_2d(arr, idx, xk, yk):
+    """arr sliced at idx, as [y, x] (a single row when yk is None)."""
+    sub = arr[tuple(slice(None) if i is None else i for i in idx)]
+    if yk is None:
+        return sub.reshape(1, -1)
+    return sub if yk < xk else sub.T
+
+
+def unmodulated_threshold(m, idx):
+    """(push magnitude, index along the push axis, phi_c used, phi_c index) or None.
+
+    Along the push axis, the largest |force| still 'walking' at the phi_c grid value nearest
+    phi_c_normal; other axes as sliced. None when the map has no push or no phi_c axis."""
+    pk, ck = m.push_axis(), m.phi_c_axis()
+    if pk is None:
+        return None
+    sel = list(idx)
+    sel[pk] = slice(None)
+    phi_used, ci = None, None
+    if ck is not None:
+        normal = m.marker("phi_c_normal")
+        ci = int(np.argmin(np.abs(m.axes[ck]["values"] - normal)))
+        sel[ck] = ci
+        phi_used = float(m.axes[ck]["values"][ci])
+    for k in range(len(sel)):
+        if sel[k] is None:
+            if len(m.axes) == 1 or k == pk:
+                sel[k] = slice(None)
+            else:
+                return None  # a second drawn axis that is not phi_c: no single threshold
+    line = m.result("outcome")[tuple(sel)]
+    forces = np.abs(m.axes[pk]["values"])
+    walking = np.array([o == "walking" for o in line])
+    if not walking.any():
+        return (None, None, phi_used, ci)
+    j = int(np.argmax(np.where(walking, forces, -np.inf)))
+    return (float(forces[j]), j, phi_used, ci)
+
+
+def fmt_num(v):
+    return ("%.4g" % v).replace("-", "\u2212")
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    m = rp.SurvivalMap(args.map)
+    if args.list:
+        for k, a in enumerate(m.axes):
+            print("%d: %s  path=%s  unit=%s  %d values %g..%g" % (
+                k, a["name"], a["path"], a["unit"] or "-", len(a["values"]), a["values"][0], a["values"][-1]))
+        return 0
+    paths = rp.output_paths(args)  # fail on a bad extension before the work
+    xk, yk = choose_axes(m, args)
+    drawn = [k for k in (xk, yk) if k is not None]
+    idx = slice_indices(m, args, drawn)
+    overlay = OVERLAYS[args.overlay]
+    over = m.result(overlay[0]) if overlay else None
+    need_normal = m.phi_c_axis() is not None and (m.phi_c_axis() in drawn or not args.no_threshold)
+    normal = m.marker("phi_c_normal") if need_normal else None
+
+    plt = rp.use_headless_backend()
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    outcome = take_2d(m.result("outcome"), idx, xk, yk)
+    present = [c for c in m.classes if (outcome == c).any()]
+    colors = rp.class_colors(m.classes)
+    code = {c: i for i, c in enumerate(present)}
+    codes = np.vectorize(lambda o: code[o])(outcome).astype(float)
+    cmap = ListedColormap([colors[c] for c in present])
+    norm = BoundaryNorm(np.arange(len(present) + 1) - 0.5, len(present))
+
+    xa = m.axes[xk]
+    xe = rp.cell_edges(xa["values"])
+    ye = rp.cell_edges(m.axes[yk]["values"]) if yk is not None else np.array([0.0, 1.0])
+    ny, nx = codes.shape
+
+    fig, ax = plt.subplots(figsize=(args.width, args.height))
+    ax.grid(False)
+    small = nx <= 40 and ny <= 40
+    ax.pcolormesh(xe, ye, codes, cmap=cmap, norm=norm, shading="flat", antialiased=False,
+                  edgecolors="white" if small else "none", linewidth=0.4 if small else 0)
+    ax.set_xlim(min(xe), max(xe))
+    ax.set_ylim(min(ye), max(ye))
+    ax.set_xlabel(rp.axis_label(xa))
+    if nx <= 14:
+        ax.set_xticks(xa["values"])
+        ax.set_xticklabels([fmt_num(v) for v in xa["values"]])
+    if yk is not None:
+        ya = m.axes[yk]
+        ax.set_ylabel(rp.axis_label(ya))
+        if ny <= 14:
+            ax.set_yticks(ya["values"])
+            ax.set_yticklabels([fmt_num(v) for v in ya["values"]])
+    else:
+        ax.set_yticks([])
+
+    handles = [Patch(facecolor=colors[c], edgecolor="none",
+                     label="%s (%d)" % (rp.OUTCOME_LABELS.get(c, c), int((outcome == c).sum())))
+               for c in present]
+
+    # phi_c_normal: a line across the phi_c axis when it is drawn
+    ck = m.phi_c_axis()
+    for k, draw in ((xk, ax.axvline), (yk, ax.axhline)):
+        if k is not None and k == ck:
+            lo, hi = sorted((min(xe), max(xe)) if k == xk else (min(ye), max(ye)))
+            inside = lo <= normal <= hi
+            if inside:
+                draw(normal, color="black", lw=1.2, ls="--", zorder=2)
+                # arrowheads outside both ends, so the mark reads even under the numbers
+                for end in (0.0, 1.0):
+                    if k == yk:
+                        ax.plot([end], [normal], transform=ax.get_yaxis_transform(), clip_on=False,
+                                marker=">" if end == 0.0 else "<", color="black", ms=6, zorder=5)
+                    else:
+                        ax.plot([normal], [end], transform=ax.get_xaxis_transform(), clip_on=False,
+                                marker="^" if end == 0.0 else "v", color="black", ms=6, zorder=5)
+            handles.append(Line2D([], [], color="black", lw=1.3, ls="--",
+                                  label="\u03c6c_normal = %s %s%s" % (fmt_num(normal), m.axes[k]["unit"],
+                                                                    "" if inside else " (outside the map)")))
+
+    # the unmodulated survival threshold
+    if not args.no_threshold:
+        th = unmodulated_threshold(m, idx)
+        if th is not None:
+            force, j, phi_used, ci = th
+            pk = m.push_axis()
+            unit = m.axes[pk]["unit"]
+            at = "" if phi_used is None else " at \u03c6c = %s %s" % (fmt_num(phi_used), m.axes[ck]["unit"])
+            if force is None:
+                handles.append(Line2D([], [], color="none",
+                                      label="unmodulated threshold: no push survived%s" % at))
+            else:
+                pv = float(m.axes[pk]["values"][j])
+                star = None
+                if pk == xk:
+                    ax.axvline(pv, color="black", lw=1.0, ls=":")
+                    if yk is not None and yk == ck:
+                        star = (pv, phi_used)
+                    elif yk is None:
+                        star = (pv, 0.5)
+                elif pk == yk:
+                    ax.axhline(pv, color="black", lw=1.0, ls=":")
+                    if xk == ck:
+                        star = (phi_used, pv)
+                if star is not None:
+                    ax.plot(*star, marker="*", ms=13, mfc="white", mec="black", mew=1.0, ls="none")
+                handles.append(Line2D([], [], color="black", lw=1.0, ls=":", marker="*", ms=10,
+                                      mfc="white", mec="black",
+                                      label="unmodulated survival threshold:\nlargest walking |%s|%s\n"
+                                            "(grid value nearest \u03c6c_normal) = %s %s"
+                                            % (m.axes[pk]["name"], at, fmt_num(force), unit)))
+
+    if over is not None:
+        vals = take_2d(over, idx, xk, yk)
+        bbox = ax.get_window_extent().transformed(fig.dpi_scale_trans.inverted())
+        cell_pt = 72.0 * min(bbox.width / nx, bbox.height / ny)
+        size = min(9.0, 0.42 * cell_pt)
+        if size < 3.5:
+            print("plot_heatmap: cells too small to write numbers in; --overlay skipped", file=sys.stderr)
+        else:
+            xc = np.asarray(xa["values"], float)
+            yc = np.asarray(m.axes[yk]["values"], float) if yk is not None else np.array([0.5])
+            for iy in range(ny):
+                for ix in range(nx):
+                    v = vals[iy, ix]
+                    if np.isfinite(v):
+                        ax.text(xc[ix], yc[iy], "%d" % round(v), ha="center", va="center", fontsize=size, zorder=4,
+                                color=rp.text_color_on(colors[outcome[iy, ix]]))
+        handles.append(Line2D([], [], color="none", label=overlay[1]))
+
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0,
+              frameon=False, title="outcome (cells)", alignment="left")
+
+    fixed = ["%s = %s %s" % (m.axes[k]["name"], fmt_num(m.axes[k]["values"][i]), m.axes[k]["unit"])
+             for k, i in enumerate(idx) if i is not None]
+    horizon = m.markers.get("horizon")
+    title = args.title or ("Survival map" + (" (walking = %s BSPs after the last push)" % horizon
+                                             if horizon is not None else ""))
+    ax.set_title(title + ("\n" + ", ".join(fixed) if fixed else ""), loc="left")
+    prov = "reinit %s, commit %s, config %s" % (m.doc.get("reinit_version", "?"),
+                                               str(m.doc.get("git_commit", "?"))[:10],
+                                               str(m.doc.get("config_hash", "?"))[:12])
+    fig.text(0.995, 0.005, prov, ha="right", va="bottom", fontsize=6, color="#555555")
+    rp.save_figure(fig, args)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(rp.main_guard(main))

@@ -1,0 +1,509 @@
+"""Shared helpers for reinit's plotting scripts (scripts/plot_*.py, scripts/animate_*.py).
+
+Reads only what `reinit` writes: the JSON summary and the CSV/JSON trajectory of
+`reinit simulate`, and the survival map of `reinit sweep` (format "reinit-survival-map").
+Bad input raises InputError, which `main_guard` turns into a one-line message naming the file
+and the field, and exit code 2.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+# Okabe & Ito (2008), "Color Universal Design": distinguishable under the common colour-vision
+# deficiencies. Outcome classes get fixed colours so every figure reads the same way.
+OKABE_ITO = {
+    "black": "#000000",
+    "orange": "#E69F00",
+    "sky_blue": "#56B4E9",
+    "bluish_green": "#009E73",
+    "yellow": "#F0E442",
+    "blue": "#0072B2",
+    "vermillion": "#D55E00",
+    "reddish_purple": "#CC79A7",
+}
+GREY = "#999999"
+
+OUTCOME_COLORS = {
+    "walking": OKABE_ITO["bluish_green"],
+    "fell_forward": OKABE_ITO["vermillion"],
+    "fell_backward": OKABE_ITO["blue"],
+    "diverged": OKABE_ITO["reddish_purple"],
+    "no_gait": OKABE_ITO["yellow"],
+}
+# for classes a future map may add: colours not used above (never black, white or grey, which
+# markers, text and anti-aliasing use)
+SPARE_COLORS = [OKABE_ITO["sky_blue"], OKABE_ITO["orange"]]
+
+OUTCOME_LABELS = {
+    "walking": "walking (survived)",
+    "fell_forward": "fell forward",
+    "fell_backward": "fell backward",
+    "diverged": "diverged (numerics)",
+    "no_gait": "no steady gait",
+}
+
+# legs: left solid blue, right dashed orange, in every trajectory figure
+LEG_COLORS = {"left": OKABE_ITO["blue"], "right": OKABE_ITO["orange"]}
+LEG_STYLES = {"left": "-", "right": "--"}
+PUSH_COLOR = OKABE_ITO["vermillion"]
+PUSH_SHADE = dict(color=OKABE_ITO["vermillion"], alpha=0.15, lw=0)
+
+MAP_FORMAT = "reinit-survival-map"
+MAP_VERSIONS = (1,)
+
+FIGURE_FORMATS = ("png", "svg", "pdf")
+
+
+class InputError(Exception):
+    """Bad or incomplete input: the message names the file and the field."""
+
+    def __init__(self, path, message):
+        super().__init__("%s: %s" % (path, message))
+        self.path = path
+
+
+def main_guard(main):
+    """Run main(); on InputError print 'PROG: error: FILE: what' to stderr and exit 2."""
+    prog = os.path.basename(sys.argv[0])
+    try:
+        return main()
+    except InputError as e:
+        print("%s: error: %s" % (prog, e), file=sys.stderr)
+        sys.exit(2)
+
+
+# ---------------------------------------------------------------------------------------------
+# input
+
+
+def load_json(path):
+    try:
+        with open(path, "r", encoding="utf-8") as f:
+            return json.load(f)
+    except OSError as e:
+        raise InputError(path, "cannot read: %s" % e.strerror)
+    except json.JSONDecodeError as e:
+        raise InputError(path, "not valid JSON (line %d, column %d: %s)" % (e.lineno, e.colno, e.msg))
+
+
+def need(obj, dotted, path, kind=None):
+    """obj[dotted] for a dotted key path ('config.model.body.m1'); InputError naming the field."""
+    cur = obj
+    done = []
+    for key in dotted.split("."):
+        if not isinstance(cur, dict) or key not in cur:
+            raise InputError(path, "missing field '%s'" % dotted)
+        cur = cur[key]
+        done.append(key)
+    if kind == "number":
+        if isinstance(cur, bool) or not isinstance(cur, (int, float)) or not math.isfinite(cur):
+            raise InputError(path, "field '%s' is not a finite number (got %r)" % (dotted, cur))
+    elif kind is not None and not isinstance(cur, kind):
+        names = kind.__name__ if isinstance(kind, type) else "/".join(k.__name__ for k in kind)
+        raise InputError(path, "field '%s' should be a %s (got %s)" % (dotted, names, type(cur).__name__))
+    return cur
+
+
+def has(obj, dotted):
+    cur = obj
+    for key in dotted.split("."):
+        if not isinstance(cur, dict) or key not in cur:
+            return False
+        cur = cur[key]
+    return True
+
+
+class Trajectory:
+    """Columns of a `reinit simulate -t` trajectory as float arrays: traj['knee_l']."""
+
+    def __init__(self, path, columns, data):
+        self.path = path
+        self.columns = list(columns)
+        self._data = data  # 2-D float array, one column per name
+
+    def __contains__(self, name):
+        return name in self.columns
+
+    def __getitem__(self, name):
+        if name not in self.columns:
+            raise InputError(self.path, "missing column '%s'" % name)
+        return self._data[:, self.columns.index(name)]
+
+    def __len__(self):
+        return self._data.shape[0]
+
+    def require(self, *names):
+        missing = [n for n in names if n not in self.columns]
+        if missing:
+            raise InputError(self.path, "missing column%s %s" % ("s" if len(missing) > 1 else "",
+                                                                 ", ".join("'%s'" % m for m in missing)))
+
+    def window(self, t0=None, t1=None):
+        """A copy holding only the rows with t0 <= t <= t1."""
+        t = self["t"]
+        keep = np.ones(len(t), bool)
+        if t0 is not None:
+            keep &= t >= t0
+        if t1 is not None:
+            keep &= t <= t1
+        if not keep.any():
+            raise InputError(self.path, "no rows with t in [%s, %s] (t runs %.3f..%.3f s)"
+                             % (t0, t1, t[0], t[-1]))
+        return Trajectory(self.path, self.columns, self._data[keep])
+
+
+def load_trajectory(path, required=("t",)):
+    """Read a trajectory written by `reinit simulate -t FILE.csv|FILE.json`."""
+    if path.lower().endswith(".json"):
+        doc = load_json(path)
+        columns = need(doc, "columns", path, list)
+        rows = need(doc, "rows", path, list)
+        try:
+            data = np.array([[np.nan if v is None else float(v) for v in r] for r in rows], float)
+        except (TypeError, ValueError):
+            raise InputError(path, "field 'rows' holds a non-numeric value")
+        if data.ndim != 2 or (len(rows) and data.shape[1] != len(columns)):
+            raise InputError(path, "field 'rows': each row must have %d values" % len(columns))
+    else:
+        try:
+            with open(path, "r", encoding="utf-8", newline="") as f:
+                reader = csv.reader(f)
+                columns = next(reader, None)
+                if not columns:
+                    raise InputError(path, "empty file (expected a CSV header)")
+                columns = [c.strip() for c in columns]
+                rows = []
+                for lineno, r in enumerate(reader, start=2):
+                    if not r:
+                        continue
+                    if len(r) != len(columns):
+                        raise InputError(path, "line %d has %d values, the header %d"
+                                         % (lineno, len(r), len(columns)))
+                    try:
+                        rows.append([float(v) for v in r])
+                    except ValueError:
+                        raise InputError(path, "line %d: a value is not a number" % lineno)
+        except OSError as e:
+            raise InputError(path, "cannot read: %s" % e.strerror)
+        data = np.array(rows, float).reshape(len(rows), len(columns))
+    if data.shape[0] < 2:
+        raise InputError(path, "fewer than two rows")
+    traj = Trajectory(path, columns, data)
+    traj.require(*required)
+    return traj
+
+
+class Summary:
+    """The JSON summary of `reinit simulate -o`."""
+
+    def __init__(self, path):
+        self.path = path
+        self.doc = load_json(path)
+        if not isinstance(self.doc, dict):
+            raise InputError(path, "expected a JSON object (the summary of 'reinit simulate')")
+
+    def get(self, dotted, kind=None):
+        return need(self.doc, dotted, self.path, kind)
+
+    def body(self):
+        """Masses [kg], segment lengths [m] and g [m/s^2] of config.model.body."""
+        keys = ["m1", "m2", "m3", "m4", "m5", "l1", "l2", "l3", "l4", "g"]
+        return {k: float(self.get("config.model.body." + k, "number")) for k in keys}
+
+    def body_weight(self):
+        """Total weight [N]: (m1 + ... + m5) g."""
+        b = self.body()
+        return (b["m1"] + b["m2"] + b["m3"] + b["m4"] + b["m5"]) * b["g"]
+
+    def phi_c_normal(self):
+        return float(self.get("config.model.posture.phi_c_normal", "number"))
+
+    def bsps(self):
+        """The result's BSPs as a list of dicts (index, leg, t2, ...); may be empty."""
+        bsps = self.get("result.bsps", list)
+        for i, b in enumerate(bsps):
+            for k in ("leg", "t2"):
+                need(b, k, self.path)  # a BSP without its time or leg is no BSP
+        return bsps
+
+    def outcome(self):
+        return str(self.get("result.outcome"))
+
+
+def push_intervals(traj, tol=1e-12):
+    """[(t_start, t_end, peak force)] of the intervals where the trajectory's push != 0."""
+    traj.require("t", "push")
+    t, f = traj["t"], traj["push"]
+    on = np.abs(f) > tol
+    out = []
+    i, n = 0, len(t)
+    while i < n:
+        if on[i]:
+            j = i
+            while j + 1 < n and on[j + 1]:
+                j += 1
+            # the samples are decimated: extend each interval by half a sample either side
+            dt_lo = 0.5 * (t[i] - t[i - 1]) if i > 0 else 0.0
+            dt_hi = 0.5 * (t[j + 1] - t[j]) if j + 1 < n else 0.0
+            seg = f[i:j + 1]
+            peak = seg[np.argmax(np.abs(seg))]
+            out.append((t[i] - dt_lo, t[j] + dt_hi, float(peak)))
+            i = j + 1
+        else:
+            i += 1
+    return out
+
+
+def shade_pushes(ax, pushes, label=True):
+    """Shade push intervals on a time axis; returns the legend handle (or None)."""
+    handle = None
+    for k, (a, b, _) in enumerate(pushes):
+        h = ax.axvspan(a, b, **PUSH_SHADE, label="push" if (label and k == 0) else None)
+        handle = handle or h
+    return handle
+
+
+def default_window(traj, summary, before=1.0, after=3.0):
+    """(t0, t1) around the pushes: `before` s before the first to `after` s after the last,
+    clipped to the run; the whole run when it has no push."""
+    t = traj["t"]
+    pushes = push_intervals(traj)
+    if not pushes:
+        return float(t[0]), float(t[-1])
+    return max(float(t[0]), pushes[0][0] - before), min(float(t[-1]), pushes[-1][1] + after)
+
+
+def leg_points(traj, body, i=None):
+    """Hip, knees and ankles [m] from x1..x6: knee = hip + l1 (sin x3, -cos x3) etc.
+    With i, one sample; otherwise arrays. Returns dict of (x, y) pairs."""
+    sl = slice(None) if i is None else i
+    hx, hy = traj["x1"][sl], traj["x2"][sl]
+    out = {"hip": (hx, hy)}
+    for leg, th, sh, lt, ls in (("left", "x3", "x4", "l1", "l2"), ("right", "x5", "x6", "l3", "l4")):
+        a, b = traj[th][sl], traj[sh][sl]
+        kx, ky = hx + body[lt] * np.sin(a), hy - body[lt] * np.cos(a)
+        ax_, ay = kx + body[ls] * np.sin(b), ky - body[ls] * np.cos(b)
+        out["knee_" + leg] = (kx, ky)
+        out["ankle_" + leg] = (ax_, ay)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# survival maps
+
+
+class SurvivalMap:
+    """A `reinit sweep` survival map; results reshaped to the grid (C order)."""
+
+    RESULT_FIELDS = ("outcome", "bsps_survived", "time_to_fall", "distance", "min_hip_height",
+                     "steps_to_recover")
+
+    def __init__(self, path):
+        self.path = path
+        doc = load_json(path)
+        if not isinstance(doc, dict):
+            raise InputError(path, "expected a JSON object (a survival map of 'reinit sweep')")
+        fmt = need(doc, "format", path)
+        if fmt != MAP_FORMAT:
+            raise InputError(path, "field 'format' is %r, expected %r" % (fmt, MAP_FORMAT))
+        ver = need(doc, "format_version", path)
+        if ver not in MAP_VERSIONS:
+            raise InputError(path, "field 'format_version' is %r; this script reads version %s"
+                             % (ver, ", ".join(map(str, MAP_VERSIONS))))
+        self.doc = doc
+        axes = need(doc, "axes", path, list)
+        if not axes:
+            raise InputError(path, "field 'axes' is empty")
+        self.axes = []
+        for k, a in enumerate(axes):
+            where = "axes[%d]" % k
+            if not isinstance(a, dict):
+                raise InputError(path, "field '%s' should be an object" % where)
+            for f in ("path", "values"):
+                if f not in a:
+                    raise InputError(path, "missing field '%s.%s'" % (where, f))
+            vals = a["values"]
+            if not isinstance(vals, list) or not vals or not all(
+                    isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals):
+                raise InputError(path, "field '%s.values' should be a non-empty list of numbers" % where)
+            self.axes.append({"name": str(a.get("name") or a["path"]), "path": str(a["path"]),
+                              "unit": str(a.get("unit", "")), "values": np.array(vals, float)})
+        shape = need(doc, "shape", path, list)
+        if [len(a["values"]) for a in self.axes] != shape:
+            raise InputError(path, "field 'shape' %s does not match the axes' value counts %s"
+                             % (shape, [len(a["values"]) for a in self.axes]))
+        self.shape = tuple(int(s) for s in shape)
+        cells = int(np.prod(self.shape))
+        if "cells" in doc and doc["cells"] != cells:
+            raise InputError(path, "field 'cells' is %r, the shape has %d" % (doc["cells"], cells))
+        self.classes = list(need(doc, "outcome_classes", path, list))
+        need(doc, "results", path, dict)
+        self.results = {}
+        for f in self.RESULT_FIELDS:
+            vals = need(doc, "results." + f, path, list) if f == "outcome" else doc["results"].get(f)
+            if vals is None:
+                continue  # optional per-cell fields; asked for by name when needed
+            if len(vals) != cells:
+                raise InputError(path, "field 'results.%s' has %d entries, the grid %d cells"
+                                 % (f, len(vals), cells))
+            if f == "outcome":
+                arr = np.array([str(v) for v in vals], dtype=object)
+            else:
+                arr = np.array([np.nan if v is None else float(v) for v in vals], float)
+            self.results[f] = arr.reshape(self.shape)
+        unknown = sorted(set(self.results["outcome"].ravel()) - set(self.classes))
+        if unknown:
+            raise InputError(path, "field 'results.outcome' holds %s, not in 'outcome_classes'"
+                             % ", ".join(repr(u) for u in unknown))
+        self.markers = doc.get("markers", {}) if isinstance(doc.get("markers", {}), dict) else {}
+
+    def result(self, field):
+        if field not in self.results:
+            raise InputError(self.path, "missing field 'results.%s'" % field)
+        return self.results[field]
+
+    def marker(self, name):
+        return float(need(self.doc, "markers." + name, self.path, "number"))
+
+    def find_axis(self, key):
+        """Axis index by index ('0'), path or name (case-insensitive)."""
+        key = str(key).strip()
+        if key.lstrip("-").isdigit():
+            k = int(key)
+            if -len(self.axes) <= k < len(self.axes):
+                return k % len(self.axes)
+        for k, a in enumerate(self.axes):
+            if key == a["path"] or key.lower() == a["name"].lower():
+                return k
+        raise InputError(self.path, "no axis %r (axes: %s)" % (
+            key, "; ".join("%d: %s (%s)" % (k, a["name"], a["path"]) for k, a in enumerate(self.axes))))
+
+    def push_axis(self):
+        for k, a in enumerate(self.axes):
+            if is_push_force_path(a["path"]):
+                return k
+        return None
+
+    def phi_c_axis(self):
+        """The axis that sets the knee target: the first phi_c_schedule value, else phi_c_normal."""
+        cand = [k for k, a in enumerate(self.axes) if is_phi_c_path(a["path"])]
+        return cand[0] if cand else None
+
+
+def is_push_force_path(p):
+    return p.startswith("pushes[") and p.endswith("].force")
+
+
+def is_phi_c_path(p):
+    return p.startswith("phi_c_schedule.values[") or p == "model.posture.phi_c_normal"
+
+
+def axis_label(axis):
+    unit = axis.get("unit") or ""
+    return "%s [%s]" % (axis["name"], unit) if unit and unit != "1" else axis["name"]
+
+
+def cell_edges(values):
+    """Edges of cells centred on (possibly unevenly spaced, ascending or descending) values."""
+    v = np.asarray(values, float)
+    if len(v) == 1:
+        half = 0.5 * (abs(v[0]) * 0.1 if v[0] != 0 else 1.0)
+        return np.array([v[0] - half, v[0] + half])
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
+
+
+def class_colors(classes):
+    """Colour per outcome class: fixed for the known ones, spare Okabe-Ito colours for others."""
+    out, spare = {}, list(SPARE_COLORS)
+    for c in classes:
+        if c in OUTCOME_COLORS:
+            out[c] = OUTCOME_COLORS[c]
+        else:
+            out[c] = spare.pop(0) if spare else GREY
+    return out
+
+
+def text_color_on(hex_color):
+    """Black or white, whichever reads better on hex_color (WCAG relative luminance)."""
+    r, g, b = (int(hex_color[i:i + 2], 16) / 255.0 for i in (1, 3, 5))
+    lin = [c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in (r, g, b)]
+    lum = 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
+    return "black" if lum > 0.22 else "white"
+
+
+# ---------------------------------------------------------------------------------------------
+# command line and output
+
+
+def make_parser(description, epilog=None):
+    return argparse.ArgumentParser(description=description, epilog=epilog,
+                                   formatter_class=argparse.RawDescriptionHelpFormatter)
+
+
+def add_output_args(p, default_name):
+    p.add_argument("-o", "--output", default=default_name,
+                   help="output file; the extension picks the format: .png, .svg or .pdf "
+                        "(default: %(default)s)")
+    p.add_argument("--also", nargs="+", default=[], choices=FIGURE_FORMATS, metavar="FMT",
+                   help="also write these formats next to the output, same stem (png, svg, pdf)")
+    p.add_argument("--dpi", type=float, default=150, help="raster resolution (default: %(default)s)")
+    p.add_argument("--title", default=None, help="figure title (default: made from the input)")
+
+
+def add_trajectory_args(p):
+    p.add_argument("summary", help="JSON summary written by 'reinit simulate CONFIG -o SUMMARY.json'")
+    p.add_argument("trajectory", help="trajectory written by 'reinit simulate CONFIG -t TRAJ.csv' "
+                                       "(or .json)")
+    p.add_argument("--t0", type=float, default=None, help="start of the time window [s]")
+    p.add_argument("--t1", type=float, default=None, help="end of the time window [s]")
+
+
+def output_paths(args):
+    out = args.output
+    stem, ext = os.path.splitext(out)
+    ext = ext.lower().lstrip(".")
+    if ext not in FIGURE_FORMATS:
+        raise InputError(out, "output extension must be one of .%s" % ", .".join(FIGURE_FORMATS))
+    paths = [out] + [stem + "." + f for f in args.also if f != ext]
+    return paths
+
+
+def save_figure(fig, args):
+    """Write the figure to -o and every --also format; prints the paths; returns them."""
+    paths = output_paths(args)
+    for p in paths:
+        d = os.path.dirname(p)
+        if d:
+            os.makedirs(d, exist_ok=True)
+        meta = {"Software": "reinit scripts (matplotlib)"} if p.lower().endswith(".png") else None
+        fig.savefig(p, dpi=args.dpi, metadata=meta)
+        print(p)
+    return paths
+
+
+def use_headless_backend():
+    """Agg unless MPLBACKEND says otherwise, so the scripts run without a display."""
+    import matplotlib
+    if not os.environ.get("MPLBACKEND"):
+        matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    plt.rcParams.update({
+        "figure.constrained_layout.use": True,
+        "axes.grid": True,
+        "grid.alpha": 0.3,
+        "axes.spines.top": False,
+        "axes.spines.right": False,
+        "font.size": 9,
+        "legend.fontsize": 8,
+        "svg.fonttype": "none",
+        "svg.hashsalt": "reinit",
+        "pdf.fonttype": 42,
+    })
+    return plt

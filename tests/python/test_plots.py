@@ -1,0 +1,400 @@
+"""Headless tests of scripts/plot_*.py and scripts/animate_stick_figure.py.
+
+The data come from the reinit binary ($REINIT_BINARY) run on small scenarios written here into
+a temporary directory: `reinit simulate` for the trajectory figures, `reinit sweep` on 3x3 grids
+for the heatmap. Run with
+  REINIT_BINARY=build/release/reinit REINIT_SOURCE_DIR=. MPLBACKEND=Agg \
+    /usr/bin/python3 -m unittest discover -s tests/python -v
+"""
+
+import copy
+import json
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import unittest
+
+SOURCE_DIR = os.environ.get("REINIT_SOURCE_DIR") or os.path.abspath(
+    os.path.join(os.path.dirname(__file__), "..", ".."))
+SCRIPTS = os.path.join(SOURCE_DIR, "scripts")
+sys.path.insert(0, SCRIPTS)
+
+import numpy as np  # noqa: E402
+
+import reinit_plotlib as rp  # noqa: E402
+
+PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def find_binary():
+    b = os.environ.get("REINIT_BINARY")
+    if b:
+        return b
+    for cand in ("build/release/reinit", "build/plots/reinit"):
+        p = os.path.join(SOURCE_DIR, cand)
+        if os.path.exists(p):
+            return p
+    return None
+
+
+def hex_rgb(h):
+    return np.array([int(h[i:i + 2], 16) for i in (1, 3, 5)], int)
+
+
+def png_info(path):
+    """(width, height) from the IHDR chunk; asserts the signature."""
+    with open(path, "rb") as f:
+        head = f.read(33)
+    if head[:8] != PNG_SIGNATURE:
+        raise AssertionError("%s is not a PNG (signature %r)" % (path, head[:8]))
+    if head[12:16] != b"IHDR":
+        raise AssertionError("%s: first chunk is not IHDR" % path)
+    return struct.unpack(">II", head[16:24])
+
+
+def color_fraction(path, hex_color, tol=3):
+    """Fraction of the PNG's pixels within tol (per channel) of hex_color."""
+    from PIL import Image
+    with Image.open(path) as im:
+        rgb = np.asarray(im.convert("RGB"), int)
+    close = np.all(np.abs(rgb - hex_rgb(hex_color)) <= tol, axis=-1)
+    return close.mean()
+
+
+SCENARIO = {
+    "_comment": "test: two backward pushes after BSPs 2 and 3, short run",
+    "start": "snapshot",
+    "pushes": [
+        {"force": 40.0, "duration": 0.1, "onset": {"after": "any_bsp", "index": 2, "delay": 0.15}},
+        {"force": 40.0, "duration": 0.1, "onset": {"after": "any_bsp", "index": 3, "delay": 0.15}},
+    ],
+    "phi_c_schedule": {"reference": "push", "push": 0, "values": [-0.05, 0.0]},
+    "stop": {"duration": 4.0},
+    "output": {"every": 10},
+}
+
+SWEEP_BASE = {
+    "start": "snapshot",
+    "pushes": [{"force": 0.0, "duration": 0.1, "onset": {"after": "left_bsp", "index": 2, "delay": 0.25}}],
+    "phi_c_schedule": {"reference": "push", "push": 0, "values": []},
+    "stop": {"duration": 12.0},
+}
+
+# 3x3 (one push, 0.25 s after left BSP 2): without a push the gait walks at phi_c_normal;
+# 160 N falls at every phi_c of this grid within the horizon
+SWEEP_MIXED = {
+    "base": SWEEP_BASE,
+    "axes": [{"name": "phi_c after the push", "path": "phi_c_schedule.values[0]", "values": [-0.3, -0.1, 0.0]},
+             {"name": "push force", "path": "pushes[0].force", "values": [0.0, 60.0, 160.0]}],
+    "horizon": 10,
+}
+
+# small pushes near phi_c_normal only: every cell walks
+SWEEP_WALKING = {
+    "base": SWEEP_BASE,
+    "axes": [{"name": "phi_c after the push", "path": "phi_c_schedule.values[0]",
+              "linspace": {"start": -0.15, "stop": -0.1, "count": 2}},
+             {"name": "push force", "path": "pushes[0].force", "values": [0.0, 20.0]}],
+    "horizon": 10,
+}
+
+FELL = ("fell_forward", "fell_backward")
+
+
+def synthetic_map(outcomes, axes, extra=None):
+    """A map following the reinit-survival-map contract, for slicing and error tests."""
+    shape = [len(a["values"]) for a in axes]
+    flat = list(np.array(outcomes, dtype=object).reshape(-1))
+    n = len(flat)
+    m = {"format": "reinit-survival-map", "format_version": 1, "reinit_version": "test",
+         "git_commit": "test", "config_hash": "test", "axes": axes, "shape": shape, "cells": n,
+         "outcome_classes": ["walking", "fell_forward", "fell_backward", "diverged", "no_gait"],
+         "results": {"outcome": flat, "bsps_survived": [3 if o == "walking" else 1 for o in flat],
+                     "time_to_fall": [None if o == "walking" else 5.0 for o in flat],
+                     "distance": [1.0] * n, "min_hip_height": [0.8] * n,
+                     "steps_to_recover": [2 if o == "walking" else None for o in flat]},
+         "markers": {"phi_c_normal": -0.1, "horizon": 3}, "run": {}, "config": {}}
+    if extra:
+        m.update(extra)
+    return m
+
+
+class PlotTestBase(unittest.TestCase):
+    tmp = None
+
+    @classmethod
+    def setUpClass(cls):
+        cls.binary = find_binary()
+        if not cls.binary or not os.path.exists(cls.binary):
+            raise AssertionError("set REINIT_BINARY to the reinit executable (got %r)" % cls.binary)
+        cls.tmp = tempfile.mkdtemp(prefix="reinit_plots_")
+
+    @classmethod
+    def tearDownClass(cls):
+        if cls.tmp and not os.environ.get("REINIT_KEEP_TEST_OUTPUT"):
+            shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    @classmethod
+    def path(cls, name):
+        return os.path.join(cls.tmp, name)
+
+    @classmethod
+    def reinit(cls, *args):
+        r = subprocess.run([cls.binary] + list(args), capture_output=True, text=True, timeout=120)
+        if r.returncode != 0:
+            raise AssertionError("reinit %s failed (%d): %s" % (" ".join(args), r.returncode, r.stderr))
+        return r
+
+    def script(self, name, *args, expect=0):
+        env = dict(os.environ, MPLBACKEND="Agg")
+        r = subprocess.run([PYTHON, os.path.join(SCRIPTS, name)] + list(args), capture_output=True,
+                           text=True, timeout=120, env=env)
+        self.assertEqual(r.returncode, expect, "%s %s: exit %d\nstdout: %s\nstderr: %s"
+                         % (name, " ".join(args), r.returncode, r.stdout, r.stderr))
+        return r
+
+    def assert_png(self, path, min_w=400, min_h=200, max_bytes=2_000_000):
+        self.assertTrue(os.path.isfile(path), "%s not written" % path)
+        size = os.path.getsize(path)
+        self.assertGreater(size, 5_000, "%s is suspiciously small (%d bytes)" % (path, size))
+        self.assertLess(size, max_bytes, "%s is too large (%d bytes)" % (path, size))
+        w, h = png_info(path)
+        self.assertGreaterEqual(w, min_w)
+        self.assertGreaterEqual(h, min_h)
+        self.assertLess(w, 5000)
+        self.assertLess(h, 5000)
+        return w, h
+
+
+class TrajectoryFigures(PlotTestBase):
+    """Fig. 4, 5, 6, the gait overview and the animation, on one short pushed run."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        with open(cls.path("pushes.json"), "w") as f:
+            json.dump(SCENARIO, f)
+        cls.reinit("simulate", cls.path("pushes.json"), "-o", cls.path("summary.json"), "-t", cls.path("traj.csv"))
+        cls.reinit("simulate", cls.path("pushes.json"), "-o", cls.path("summary2.json"), "-t", cls.path("traj.json"))
+
+    def test_inputs_have_pushes(self):
+        traj = rp.load_trajectory(self.path("traj.csv"))
+        pushes = rp.push_intervals(traj)
+        self.assertEqual(len(pushes), 2)
+        for a, b, f in pushes:
+            self.assertAlmostEqual(f, 40.0)
+            self.assertAlmostEqual(b - a, 0.1, delta=0.02)
+        # CSV and JSON trajectories read alike
+        tj = rp.load_trajectory(self.path("traj.json"))
+        self.assertEqual(tj.columns, traj.columns)
+        np.testing.assert_allclose(tj["T_r2"], traj["T_r2"], rtol=1e-6, atol=1e-9)
+
+    def test_body_weight_from_summary(self):
+        s = rp.Summary(self.path("summary.json"))
+        b = s.doc["config"]["model"]["body"]
+        self.assertAlmostEqual(s.body_weight(), sum(b["m%d" % i] for i in range(1, 6)) * b["g"])
+
+    def test_leg_geometry_matches_reinit_ankles(self):
+        # the figures' ankles (from x1..x6 and l1..l4) are where reinit puts them
+        traj = rp.load_trajectory(self.path("traj.csv"))
+        pts = rp.leg_points(traj, rp.Summary(self.path("summary.json")).body())
+        for leg, c in (("left", "l"), ("right", "r")):
+            np.testing.assert_allclose(pts["ankle_" + leg][0], traj["ankle_%sx" % c], atol=1e-5)
+
+    def test_stick_figure_fig4(self):
+        out = self.path("fig4.png")
+        self.script("plot_stick_figure.py", self.path("summary.json"), self.path("traj.csv"), "-o", out)
+        w, h = self.assert_png(out, min_w=800)
+        self.assertGreater(w, h, "Fig. 4 is a wide strip")
+        self.assertGreater(color_fraction(out, rp.LEG_COLORS["left"]), 1e-3)
+        self.assertGreater(color_fraction(out, rp.LEG_COLORS["right"]), 1e-3)
+        self.assertGreater(color_fraction(out, rp.PUSH_COLOR), 1e-5, "push arrows in the push colour")
+
+    def test_stick_figure_json_trajectory_and_window(self):
+        out = self.path("fig4_json.svg")
+        self.script("plot_stick_figure.py", self.path("summary2.json"), self.path("traj.json"), "-o", out,
+                    "--t0", "1.0", "--t1", "2.5", "--interval", "0.05")
+        with open(out, "rb") as f:
+            self.assertIn(b"<svg", f.read(2000))
+
+    def test_knee_posture_fig5(self):
+        out = self.path("fig5.png")
+        self.script("plot_knee_posture.py", self.path("summary.json"), self.path("traj.csv"), "-o", out,
+                    "--also", "pdf")
+        self.assert_png(out)
+        with open(self.path("fig5.pdf"), "rb") as f:
+            self.assertEqual(f.read(5), b"%PDF-")
+
+    def test_knee_torque_fig6(self):
+        out = self.path("fig6.png")
+        self.script("plot_knee_torque.py", self.path("summary.json"), self.path("traj.csv"), "-o", out)
+        self.assert_png(out)
+        self.assertGreater(color_fraction(out, rp.LEG_COLORS["left"]), 1e-4)
+
+    def test_gait_overview(self):
+        out = self.path("gait.png")
+        self.script("plot_gait_overview.py", self.path("summary.json"), self.path("traj.csv"), "-o", out,
+                    "--strides", "1")
+        self.assert_png(out)
+
+    def test_animation_gif(self):
+        from PIL import Image
+        out = self.path("walk.gif")
+        self.script("animate_stick_figure.py", self.path("summary.json"), self.path("traj.csv"), "-o", out,
+                    "--t0", "1.5", "--t1", "2.0", "--max-frames", "6", "--dpi", "50")
+        with open(out, "rb") as f:
+            self.assertIn(f.read(6), (b"GIF89a", b"GIF87a"))
+        with Image.open(out) as im:
+            self.assertGreaterEqual(im.n_frames, 2)
+            self.assertGreater(im.size[0], 100)
+
+    def test_missing_column_is_exit_2(self):
+        traj = rp.load_trajectory(self.path("traj.csv"))
+        keep = [c for c in traj.columns if c != "T_r2"]
+        bad = self.path("no_torque.csv")
+        with open(bad, "w") as f:
+            f.write(",".join(keep) + "\n")
+            for i in range(len(traj)):
+                f.write(",".join("%.9g" % traj[c][i] for c in keep) + "\n")
+        r = self.script("plot_knee_torque.py", self.path("summary.json"), bad, "-o", self.path("x.png"), expect=2)
+        self.assertIn("no_torque.csv", r.stderr)
+        self.assertIn("T_r2", r.stderr)
+        self.assertFalse(os.path.exists(self.path("x.png")))
+
+    def test_missing_summary_field_is_exit_2(self):
+        with open(self.path("summary.json")) as f:
+            s = json.load(f)
+        del s["config"]["model"]["body"]["m3"]
+        bad = self.path("summary_no_m3.json")
+        with open(bad, "w") as f:
+            json.dump(s, f)
+        for script in ("plot_knee_torque.py", "plot_stick_figure.py"):
+            r = self.script(script, bad, self.path("traj.csv"), "-o", self.path("y.png"), expect=2)
+            self.assertIn("summary_no_m3.json", r.stderr)
+            self.assertIn("config.model.body.m3", r.stderr)
+
+    def test_help(self):
+        for script in ("plot_heatmap.py", "plot_stick_figure.py", "plot_knee_posture.py", "plot_knee_torque.py",
+                       "plot_gait_overview.py", "animate_stick_figure.py"):
+            r = self.script(script, "--help")
+            self.assertIn("usage:", r.stdout)
+            self.assertIn("reinit", r.stdout)
+
+
+class Heatmap(PlotTestBase):
+    """plot_heatmap.py on maps made by `reinit sweep`, and on contract-shaped maps for slicing."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        for name, cfg in (("mixed", SWEEP_MIXED), ("walking", SWEEP_WALKING)):
+            with open(cls.path("sweep_%s.json" % name), "w") as f:
+                json.dump(cfg, f)
+            cls.reinit("sweep", cls.path("sweep_%s.json" % name), "-o", cls.path("map_%s.json" % name))
+
+    def test_sweep_map_follows_the_contract(self):
+        m = rp.SurvivalMap(self.path("map_mixed.json"))
+        self.assertEqual(m.shape, (3, 3))
+        self.assertEqual(m.push_axis(), 1)
+        self.assertEqual(m.phi_c_axis(), 0)
+        self.assertEqual(m.axes[1]["unit"], "N")
+        self.assertEqual(m.axes[0]["unit"], "rad")
+        out = m.result("outcome")
+        self.assertEqual(out[1, 0], "walking", "no push at phi_c_normal walks\n%s" % out)
+        self.assertTrue(np.isin(out[:, 2], FELL).all(), "160 N: falls at every phi_c\n%s" % out)
+
+    def test_mixed_map_shows_walking_and_falling(self):
+        out = self.path("heat_mixed.png")
+        self.script("plot_heatmap.py", self.path("map_mixed.json"), "-o", out, "--overlay", "bsps",
+                    "--also", "svg", "pdf")
+        self.assert_png(out, min_w=600, min_h=400)
+        self.assertGreater(color_fraction(out, rp.OUTCOME_COLORS["walking"]), 0.01)
+        m = rp.SurvivalMap(self.path("map_mixed.json"))
+        for c in FELL:
+            frac = color_fraction(out, rp.OUTCOME_COLORS[c])
+            if (m.result("outcome") == c).any():
+                self.assertGreater(frac, 0.01, c)
+            else:
+                self.assertEqual(frac, 0.0, c)
+        with open(self.path("heat_mixed.svg"), "rb") as f:
+            self.assertIn(b"<svg", f.read(2000))
+        with open(self.path("heat_mixed.pdf"), "rb") as f:
+            self.assertEqual(f.read(5), b"%PDF-")
+
+    def test_all_walking_map_has_no_fall_colour(self):
+        out = self.path("heat_walking.png")
+        self.script("plot_heatmap.py", self.path("map_walking.json"), "-o", out, "--overlay", "recover")
+        self.assert_png(out)
+        m = rp.SurvivalMap(self.path("map_walking.json"))
+        self.assertTrue((m.result("outcome") == "walking").all(), m.result("outcome"))
+        self.assertGreater(color_fraction(out, rp.OUTCOME_COLORS["walking"]), 0.05)
+        for c in FELL + ("diverged", "no_gait"):
+            self.assertEqual(color_fraction(out, rp.OUTCOME_COLORS[c]), 0.0, c)
+
+    def test_threshold_is_largest_walking_push_at_phi_c_normal(self):
+        import plot_heatmap
+        m = rp.SurvivalMap(self.path("map_mixed.json"))
+        force, j, phi, ci = plot_heatmap.unmodulated_threshold(m, [None, None])
+        self.assertAlmostEqual(phi, -0.1)
+        row = m.result("outcome")[ci]
+        walking_forces = [abs(v) for v, o in zip(m.axes[1]["values"], row) if o == "walking"]
+        self.assertEqual(force, max(walking_forces))
+
+    def test_nd_map_sliced_by_flags(self):
+        # 3-D: delay x phi_c x force; at delay 0.1 every cell walks, at 0.3 the big push falls
+        axes = [{"name": "push delay", "path": "pushes[0].onset.delay", "unit": "s", "values": [0.1, 0.3]},
+                {"name": "phi_c", "path": "phi_c_schedule.values[0]", "unit": "rad", "values": [-0.2, -0.1, 0.0]},
+                {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": [0.0, 50.0, 100.0, 150.0]}]
+        out = np.full((2, 3, 4), "walking", dtype=object)
+        out[1, :, 2:] = "fell_backward"
+        path = self.path("map3d.json")
+        with open(path, "w") as f:
+            json.dump(synthetic_map(out, axes), f)
+        import plot_heatmap
+        m = rp.SurvivalMap(path)
+        self.assertEqual(plot_heatmap.unmodulated_threshold(m, [1, None, None])[0], 50.0)
+        self.assertEqual(plot_heatmap.unmodulated_threshold(m, [0, None, None])[0], 150.0)
+        a, b = self.path("slice_a.png"), self.path("slice_b.png")
+        self.script("plot_heatmap.py", path, "-o", a, "--slice", "push delay=0.12")
+        self.script("plot_heatmap.py", path, "-o", b, "--slice", "0=0.29")
+        self.assertEqual(color_fraction(a, rp.OUTCOME_COLORS["fell_backward"]), 0.0)
+        self.assertGreater(color_fraction(b, rp.OUTCOME_COLORS["fell_backward"]), 0.01)
+        # other axes drawn: force against delay at phi_c = 0
+        c = self.path("slice_c.png")
+        self.script("plot_heatmap.py", path, "-o", c, "--y", "pushes[0].onset.delay", "--slice", "phi_c=0")
+        self.assertGreater(color_fraction(c, rp.OUTCOME_COLORS["fell_backward"]), 0.01)
+        r = self.script("plot_heatmap.py", path, "--list")
+        self.assertIn("pushes[0].onset.delay", r.stdout)
+        r = self.script("plot_heatmap.py", path, "-o", c, "--slice", "nonsense=1", expect=2)
+        self.assertIn("nonsense", r.stderr)
+
+    def test_bad_maps_are_exit_2(self):
+        with open(self.path("map_mixed.json")) as f:
+            good = json.load(f)
+        cases = {
+            "no_outcome": ("results.outcome", lambda m: m["results"].pop("outcome")),
+            "no_axes": ("axes", lambda m: m.pop("axes")),
+            "bad_shape": ("shape", lambda m: m.__setitem__("shape", [9, 1])),
+            "no_marker": ("markers.phi_c_normal", lambda m: m["markers"].pop("phi_c_normal")),
+            "wrong_format": ("format", lambda m: m.__setitem__("format", "something-else")),
+        }
+        for name, (field, spoil) in cases.items():
+            m = copy.deepcopy(good)
+            spoil(m)
+            bad = self.path("bad_%s.json" % name)
+            with open(bad, "w") as f:
+                json.dump(m, f)
+            r = self.script("plot_heatmap.py", bad, "-o", self.path("bad.png"), expect=2)
+            self.assertIn("bad_%s.json" % name, r.stderr, name)
+            self.assertIn(field, r.stderr, name)
+        r = self.script("plot_heatmap.py", self.path("does_not_exist.json"), expect=2)
+        self.assertIn("does_not_exist.json", r.stderr)
+        self.assertFalse(os.path.exists(self.path("bad.png")))
+
+
+if __name__ == "__main__":
+    unittest.main()
