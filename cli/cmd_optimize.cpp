@@ -1,5 +1,74 @@
+// reinit optimize: search a phi_c schedule that carries the gait through a series of pushes
+// (optimizer/optimize.h, docs/optimizer.md). Ctrl-C ends the search with the best so far and
+// still writes the output (exit 130); a second Ctrl-C kills the process.
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
 #include "cli/commands.h"
+#include "optimizer/optimize.h"
 
 namespace reinit::cli {
-void add_optimize(CLI::App&) {}
+
+namespace {
+
+std::atomic<bool> g_interrupt{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT flag must be lock-free");
+
+extern "C" void on_sigint(int) {
+  g_interrupt.store(true);
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process
+}
+
+}  // namespace
+
+void add_optimize(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "optimize", "Search a phi_c schedule (one knee target per BSP) that survives a series of pushes");
+  static std::string config, out = "-";
+  static bool quiet = false;
+  sub->add_option("config", config, "optimize JSON: scenario, optimize, objective, verify "
+                                    "(see configs/optimize_*.json and docs/optimizer.md)")
+      ->required();
+  sub->add_option("-o,--output", out, "result JSON path ('-' = stdout)");
+  sub->add_flag("-q,--quiet", quiet, "no progress on stderr");
+  register_command(sub, [] {
+    const OptimizeConfig c = optimize_config_from_json(read_json_file(config));
+    g_interrupt = false;
+    auto* previous = std::signal(SIGINT, on_sigint);
+    OptimizeOutput o;
+    try {
+      o = run_optimize(c, &g_interrupt, !quiet);
+    } catch (...) {
+      std::signal(SIGINT, previous);
+      throw;
+    }
+    std::signal(SIGINT, previous);
+    Json j = metadata();
+    j["config_file"] = config;
+    for (auto it = o.json.begin(); it != o.json.end(); ++it) j[it.key()] = std::move(it.value());
+    write_output(out, j.dump(2) + "\n");
+    if (!quiet) {
+      std::fprintf(stderr, "reinit: best schedule [");
+      const Json& s = j["schedule"];
+      for (size_t i = 0; i < s.size(); ++i) std::fprintf(stderr, "%s%.4f", i ? ", " : "", s[i].get<double>());
+      std::fprintf(stderr, "] rad: %s (objective %s), re-simulated: %s\n",
+                   o.survives ? "survives" : "falls", j["objective"].dump().c_str(),
+                   j["verified"]["outcome"].get<std::string>().c_str());
+      if (j.contains("constant_scan"))
+        std::fprintf(stderr, "reinit: constant phi_c surviving ranges: %s\n",
+                     j["constant_scan"]["surviving_ranges"].dump().c_str());
+    }
+    if (!o.error.empty()) {
+      std::fprintf(stderr, "reinit: failed: the objective threw: %s (best so far written)\n", o.error.c_str());
+      return 1;
+    }
+    if (o.interrupted) {
+      std::fprintf(stderr, "reinit: interrupted: best so far written\n");
+      return 130;
+    }
+    return 0;
+  });
+}
+
 }  // namespace reinit::cli

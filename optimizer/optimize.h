@@ -1,2 +1,159 @@
-// phi_c schedule optimisation with NLopt (issue: optimizer). Placeholder until implemented.
+// reinit optimize: a phi_c schedule (one knee target per BSP of a window after the first push)
+// that carries the gait through a series of pushes, found with NLopt (optimizer/nlopt_driver.h).
+// The objective is in docs/optimizer.md: survive first (any surviving schedule scores below any
+// falling one), then margin.
 #pragma once
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "core/config_io.h"
+#include "core/model.h"
+#include "core/scenario.h"
+#include "core/simulate.h"
+#include "optimizer/nlopt_driver.h"
+
+namespace reinit {
+
+enum class OptMode { schedule, constant };
+
+// the BSPs whose phi_c is free, counted as in a "push"-referenced PhiSchedule of push 0:
+// BSP 0 is the first BSP after the first push's onset; BSPs before `start` keep phi_c_normal
+struct WindowParams {
+  int start = 0;   // first free BSP [1]
+  int length = 4;  // free BSPs [1]
+};
+
+struct SearchParams {
+  OptMode mode = OptMode::schedule;  // "schedule": one phi_c per BSP; "constant": one for all
+  WindowParams window;
+  double lower = -0.25;  // lower bound of every phi_c [rad]
+  double upper = -0.02;  // upper bound [rad]
+  std::string algorithm = "GN_CRS2_LM";     // global stage, NLopt name ("" = none)
+  std::string local_algorithm = "LN_SBPLX";  // local polish, NLopt name ("" = none)
+  int maxeval = 300;         // global-stage evaluations per start [1]
+  int local_maxeval = 150;   // local-stage evaluations per start [1]
+  double maxtime = 1800;     // wall-clock limit of the whole search (0 = none) [s]
+  int starts = 4;            // starts, run in parallel (start 0 from phi_c_normal) [1]
+  int seed = 1;              // seeds each start's x0 and NLopt RNG [1]
+  double local_step = 0.02;  // initial step of the local stage [rad]
+  double xtol_abs = 1e-4;    // local stage stops when a step moves phi_c less than this [rad]
+  int scan_points = 47;      // constant mode: grid over [lower, upper] for the surviving range [1]
+  double scan_tolerance = 1e-3;  // constant mode: range edges refined by bisection to this [rad]
+};
+
+struct ObjectiveParams {
+  double hip_weight = 0.5;     // survivors: weight of the hip-height margin (rest: section) [1]
+  double section_scale = 1.0;  // section distance to the steady gait that scores worst [1]
+};
+
+struct VerifyParams {
+  double duration = 30.0;    // long re-run of the best schedule, no horizon [s]
+  bool pushes_stop = true;   // also re-run with only the first k pushes, phi_c_normal after
+};
+
+struct OptimizeConfig {
+  Scenario scenario;  // the pushes; its stop rule (use stop.horizon) bounds each evaluation
+  SearchParams optimize;
+  ObjectiveParams objective;
+  VerifyParams verify;
+};
+
+template <class V> void visit_fields(WindowParams& w, V& v) {
+  v.integer("start", w.start, 0, 1000);
+  v.integer("length", w.length, 1, 1000);
+}
+
+template <class V> void visit_fields(SearchParams& s, V& v) {
+  v.choice("mode", s.mode, {{"schedule", OptMode::schedule}, {"constant", OptMode::constant}});
+  v.object("window", s.window);
+  v.num("lower", s.lower, "rad", Range{-kPi / 2, kPi / 2});
+  v.num("upper", s.upper, "rad", Range{-kPi / 2, kPi / 2});
+  v.text("algorithm", s.algorithm);
+  v.text("local_algorithm", s.local_algorithm);
+  v.integer("maxeval", s.maxeval, 1, 100000000);
+  v.integer("local_maxeval", s.local_maxeval, 1, 100000000);
+  v.num("maxtime", s.maxtime, "s", kNonNegative);
+  v.integer("starts", s.starts, 1, 100000);
+  v.integer("seed", s.seed, 0, 2147483647);
+  v.num("local_step", s.local_step, "rad", Range{0.0, kPi, true, false});
+  v.num("xtol_abs", s.xtol_abs, "rad", kNonNegative);
+  v.integer("scan_points", s.scan_points, 2, 100000);
+  v.num("scan_tolerance", s.scan_tolerance, "rad", Range{0.0, 1.0, true, false});
+}
+
+template <class V> void visit_fields(ObjectiveParams& o, V& v) {
+  v.num("hip_weight", o.hip_weight, "1", Range{0.0, 1.0});
+  v.num("section_scale", o.section_scale, "1", kPositive);
+}
+
+template <class V> void visit_fields(VerifyParams& p, V& v) {
+  v.num("duration", p.duration, "s", Range{0.0, 1e6, true, false});
+  v.flag("pushes_stop", p.pushes_stop);
+}
+
+template <class V> void visit_fields(OptimizeConfig& c, V& v) {
+  v.object("scenario", c.scenario);
+  v.object("optimize", c.optimize);
+  v.object("objective", c.objective);
+  v.object("verify", c.verify);
+}
+
+// parse and validate (ConfigError naming the field, e.g.
+// "optimize.algorithm: unknown NLopt algorithm 'GN_FOO'")
+OptimizeConfig optimize_config_from_json(const Json& j);
+void validate(const OptimizeConfig& c);
+
+// what one schedule does
+struct Evaluation {
+  double objective = 0;  // survivors in [0, 1], falls in [1, 2), divergence 3
+  bool survives = false;
+  RunResult run;
+};
+
+// the objective: the scenario with a phi_c schedule, simulated and scored. Thread-safe:
+// evaluate() copies the scenario and only reads the model and snapshot.
+class WalkerObjective {
+ public:
+  // builds the model, the steady-gait snapshot (start "snapshot") and the unpushed hip
+  // reference; ConfigError if the snapshot does not converge
+  explicit WalkerObjective(const OptimizeConfig& c);
+
+  int dimension() const;  // free parameters: window.length, or 1 in constant mode
+  // the full schedule (phi_c per BSP from the first push) for free parameters x
+  std::vector<double> schedule(const std::vector<double>& x) const;
+  double score(const RunResult& r) const;
+  // run `sc` (default: the config's scenario) with this schedule and score it
+  Evaluation evaluate_schedule(const std::vector<double>& values) const;
+  Evaluation evaluate_schedule(const std::vector<double>& values, const Scenario& sc) const;
+  Evaluation evaluate(const std::vector<double>& x) const { return evaluate_schedule(schedule(x)); }
+
+  const Scenario& scenario() const { return sc_; }
+  const Snapshot* snapshot() const { return has_snap_ ? &snap_ : nullptr; }
+  double hip_reference() const { return h_ref_; }  // lowest hip height of the unpushed gait [m]
+
+ private:
+  OptimizeConfig cfg_;
+  Scenario sc_;
+  Model model_;
+  Snapshot snap_;
+  bool has_snap_ = false;
+  double h_ref_ = 0;
+  double h_fall_ = 0;
+};
+
+// everything `reinit optimize` writes, as JSON (config included)
+struct OptimizeOutput {
+  Json json;
+  bool survives = false;
+  bool interrupted = false;
+  std::string error;  // an exception in the objective ("" = none)
+};
+
+// run the search and the independent verification; `interrupt` (may be null) stops it early
+// with the best so far
+OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* interrupt = nullptr,
+                            bool progress = false);
+
+}  // namespace reinit

@@ -1,0 +1,72 @@
+// A multi-start NLopt driver for bound-constrained, derivative-free minimisation: per start an
+// optional global stage then an optional local polish from the best point so far. Starts run in
+// parallel with OpenMP (NLopt evaluates one point at a time within a start); each start has its
+// own slot, its own x0 and its own NLopt RNG seed, so the result does not depend on the thread
+// count. Exceptions in the objective, a stop flag (Ctrl-C) and the time limit all end the search
+// cleanly with the best point seen.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace reinit::opt {
+
+// f(x) to minimise; called concurrently from several threads (one per running start)
+using Objective = std::function<double(const std::vector<double>& x)>;
+
+struct DriverSettings {
+  std::string algorithm = "GN_CRS2_LM";     // global stage, NLopt name ("" = none)
+  std::string local_algorithm = "LN_SBPLX";  // local polish, NLopt name ("" = none)
+  int maxeval = 300;          // evaluations of the global stage, per start [1]
+  int local_maxeval = 150;    // evaluations of the local stage, per start [1]
+  double maxtime = 0;         // wall-clock limit of the whole search (0 = none) [s]
+  int starts = 4;             // independent starts [1]
+  unsigned long seed = 1;     // start k uses x0 and NLopt RNG seeds derived from (seed, k)
+  double local_step = 0;      // initial step of the local stage (0 = 10 % of each bound range) [x]
+  double xtol_abs = 0;        // local stage: stop when a step moves x less than this (0 = off) [x]
+  double bad_value = 1e10;    // what a non-finite objective value counts as [f]
+  std::vector<double> x0;     // start 0 begins here (empty = centre of the bounds); others random
+  const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT) to stop every start
+};
+
+struct StartResult {
+  bool ran = false;               // false: skipped (interrupted or out of time before it began)
+  std::vector<double> x0;         // where it began
+  std::vector<double> x;          // best point of this start
+  double f = 0;                   // its value (HUGE_VAL if nothing was evaluated)
+  std::string global_result;      // NLopt result code string of each stage ("" = stage not run)
+  std::string local_result;
+  int evaluations = 0;            // objective calls, both stages [1]
+  double wall_time = 0;           // [s]
+  std::vector<double> history;    // best-so-far value after each evaluation
+};
+
+struct DriverResult {
+  std::vector<double> x;          // best point over all starts (lowest f, then lowest start)
+  double f = 0;
+  int best_start = -1;            // -1: no evaluation at all
+  std::string result;             // NLopt result string of the best start's last stage, or
+                                  // FORCED_STOP after an interrupt or objective exception
+  int evaluations = 0;            // over all starts [1]
+  double wall_time = 0;           // [s]
+  bool interrupted = false;       // the stop flag ended the search
+  bool timed_out = false;         // maxtime ended the search
+  std::string error;              // message of the first objective exception ("" = none)
+  std::vector<StartResult> starts;
+  std::vector<double> history;    // best so far over the evaluations of start 0, then 1, ...
+};
+
+// NLopt algorithm by name: nlopt_algorithm_from_string, -1 if unknown
+int algorithm_from_name(const std::string& name);
+// why an algorithm cannot be used here as a stage ("" = it can): gradient-based, needs a
+// subsidiary optimizer or constraints; `local` requires a local (LN_) algorithm
+std::string algorithm_unusable(const std::string& name, bool local);
+// the derivative-free algorithms this driver accepts (for messages and docs)
+std::vector<std::string> usable_algorithms(bool local);
+
+DriverResult minimize(const Objective& f, const std::vector<double>& lower,
+                      const std::vector<double>& upper, const DriverSettings& s);
+
+}  // namespace reinit::opt
