@@ -125,6 +125,7 @@ def main(argv=None):
                 ax.axvline(tb, color=rp.LEG_COLORS.get(str(bsp["leg"]), "black"), lw=0.5, alpha=0.5)
 
     for ax in axes[:-1]:
+        ax.grid(axis="x", visible=False)  # the vertical lines are the BSPs
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, borderaxespad=0)
     res = summary.doc.get("result", {})
     info = []

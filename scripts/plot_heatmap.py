@@ -260,12 +260,16 @@ def main(argv=None):
         else:
             xc = np.asarray(xa["values"], float)
             yc = np.asarray(m.axes[yk]["values"], float) if yk is not None else np.array([0.5])
+            from matplotlib import patheffects
             for iy in range(ny):
                 for ix in range(nx):
                     v = vals[iy, ix]
                     if np.isfinite(v):
+                        cell = colors[outcome[iy, ix]]
+                        # a halo in the cell's colour keeps the number legible over marker lines
                         ax.text(xc[ix], yc[iy], "%d" % round(v), ha="center", va="center", fontsize=size, zorder=4,
-                                color=rp.text_color_on(colors[outcome[iy, ix]]))
+                                color=rp.text_color_on(cell),
+                                path_effects=[patheffects.withStroke(linewidth=2.5, foreground=cell)])
         handles.append(Line2D([], [], color="none", label=overlay[1]))
 
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0,

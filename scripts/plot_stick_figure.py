@@ -79,7 +79,7 @@ def main(argv=None):
             break
         nrows += 1
     leg_len = max(body["l1"] + body["l2"], body["l3"] + body["l4"])
-    ytop = float(np.nanmax(traj["x2"])) + 0.14
+    ytop = float(np.nanmax(traj["x2"])) + 0.3  # room for the push arrows and labels
     ybot = -0.14 * leg_len
 
     plt = rp.use_headless_backend()

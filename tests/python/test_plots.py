@@ -294,7 +294,7 @@ class Heatmap(PlotTestBase):
         for name, cfg in (("mixed", SWEEP_MIXED), ("walking", SWEEP_WALKING)):
             with open(cls.path("sweep_%s.json" % name), "w") as f:
                 json.dump(cfg, f)
-            cls.reinit("sweep", cls.path("sweep_%s.json" % name), "-o", cls.path("map_%s.json" % name))
+            cls.reinit("sweep", cls.path("sweep_%s.json" % name), "-o", cls.path("map_%s.json" % name), "-j", "1")
 
     def test_sweep_map_follows_the_contract(self):
         m = rp.SurvivalMap(self.path("map_mixed.json"))
