@@ -35,7 +35,7 @@ Exit status: 0 submitted (or nothing left to do), 2 bad arguments, 1 sbatch fail
 EOF
 }
 
-die() { echo "slurm_submit: error: $*" >&2; exit "${2:-2}"; }
+die() { echo "slurm_submit: error: $1" >&2; exit "${2:-2}"; }
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 config="" shards="" out="" partition="" time_limit="" cpus=1 mem="" merge_time="00:30:00"
