@@ -237,6 +237,7 @@ RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start, Tr
   const double bw = m.body_weight();
   double min_h = w.state()[ix::x2];
   int bsp_after = 0;
+  int streak = 0, streak_start = -1;  // successive left-BSP sections near the snapshot
   const int every = std::max(1, sc.output.every);
   while (w.steps() < max_steps) {
     drv.before_step();
@@ -279,10 +280,17 @@ RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start, Tr
     const bool pushes_over = drv.pushes_over();
     if (pushes_over) bsp_after += ev.n_bsp;
     if (ev.left_bsp && start && pushes_over && !drv.schedule_pending()) {
+      // recovered: recovery_strides successive left-BSP sections within the tolerance of the
+      // snapshot (one close section can still be on its way out of the basin)
       const double dist = section_distance(w.left_bsp_section(), start->section);
       res.last_section_distance = dist;
-      if (dist < stop.recovery_tolerance && res.steps_to_recover < 0) {
-        res.steps_to_recover = bsp_after;
+      if (dist < stop.recovery_tolerance) {
+        if (streak++ == 0) streak_start = bsp_after - 1;
+      } else {
+        streak = 0;
+      }
+      if (streak >= stop.recovery_strides && res.steps_to_recover < 0) {
+        res.steps_to_recover = streak_start;
         if (stop.stop_on_recovery) {
           res.stopped_early = true;
           break;
@@ -300,7 +308,10 @@ RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start, Tr
   res.rk4_steps = w.steps();
   res.steps = static_cast<int>(w.bsps().size());
   res.bsps_after_push = bsp_after;
-  if (res.outcome != Outcome::walking) res.fall_step = res.steps;
+  if (res.outcome != Outcome::walking) {
+    res.fall_step = res.steps;
+    res.steps_to_recover = -1;  // whatever it looked like on the way, it did not recover
+  }
   res.distance = std::isfinite(x[ix::x1]) ? x[ix::x1] - w.x1_start() : NAN;
   res.mean_speed = res.t_end > 0 ? res.distance / res.t_end : 0.0;
   res.min_hip_height = min_h;

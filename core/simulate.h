@@ -34,8 +34,9 @@ struct RunResult {
   double knee_at_bsp = NAN;  // mean phi_2, last half of the run [rad]
   Peaks peak_torque;         // over the whole run (includes limiter spikes in swing)
   Peaks peak_torque_stance;  // each leg's joints only while that foot is on the ground
-  int steps_to_recover = -1;  // BSPs after the last push until the left-BSP section is within
-                              // recovery_tolerance of the snapshot (-1: not seen) [1]
+  int steps_to_recover = -1;  // BSPs after the last push until the first of recovery_strides
+                              // successive left-BSP sections within recovery_tolerance of the
+                              // snapshot (-1: not recovered) [1]
   double last_section_distance = NAN;  // distance of the last left-BSP section to the snapshot [1]
   double first_push_time = NAN;  // onset of the earliest push [s]
   double last_push_end = NAN;    // end of the latest push [s]
