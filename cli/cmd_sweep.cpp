@@ -151,7 +151,7 @@ void add_sweep(CLI::App& app) {
       return 130;
     }
     Json map = map_to_json(cfg, r.map);
-    map["config_file"] = config;
+    map["run"]["config_file"] = config;
     write_file_atomic(out, map.dump() + "\n");
     if (!csv.empty()) write_file_atomic(csv, map_json_to_csv(map));
     ::unlink(opt.journal_path.c_str());  // the map now holds every cell

@@ -245,3 +245,35 @@ TEST_CASE("a model axis gets one snapshot per value, and the demo config loads",
   const SweepConfig demo = sweep_from_json(read_json_file(test::source_path("configs/sweep_demo.json")));
   CHECK(demo.cells() > 500);
 }
+
+TEST_CASE("early exit on recovery agrees with running to the full horizon", "[sweep][early_exit]") {
+  // includes a three-push schedule whose first left-BSP section after the pushes is within the
+  // tolerance although the gait then falls backward: recovery needs successive sections
+  Json j = Json::parse(R"({
+    "base": {"pushes": [
+        {"force": 40, "onset": {"after": "any_bsp", "index": 4, "delay": 0.15}},
+        {"force": 40, "onset": {"after": "any_bsp", "index": 5, "delay": 0.15}},
+        {"force": 40, "onset": {"after": "any_bsp", "index": 6, "delay": 0.15}}],
+      "phi_c_schedule": {"values": [0.1, -0.05, -0.2]}, "stop": {"duration": 20}},
+    "axes": [{"path": "phi_c_schedule.values[0]", "values": [0.1, -0.1]},
+             {"path": "phi_c_schedule.values[1]", "values": [-0.05, 0.1]},
+             {"path": "phi_c_schedule.values[2]", "values": [-0.2, 0.0]}],
+    "horizon": 20})");
+  const SweepConfig with = sweep_from_json(j);
+  j["early_exit"] = false;
+  const SweepConfig without = sweep_from_json(j);
+  SweepOptions opt;
+  const SweepOutcome a = run_sweep(with, opt), b = run_sweep(without, opt);
+  int exited = 0;
+  for (size_t i = 0; i < with.cells(); ++i) {
+    INFO("cell " << i);
+    CHECK(a.map.cells[i].outcome == b.map.cells[i].outcome);
+    exited += a.map.cells[i].steps_to_recover >= 0;
+  }
+  const Scenario sc = with.cell_scenario(0);  // [0.1, -0.05, -0.2]
+  CHECK(sc.phi_c_schedule.values == std::vector<double>{0.1, -0.05, -0.2});
+  CHECK(a.map.cells[0].outcome == CellOutcome::fell_backward);
+  CHECK(a.map.cells[0].steps_to_recover == -1);
+  CHECK(exited >= 1);  // and some cells did stop early, as walking
+  WARN(exited << " of " << with.cells() << " cells stopped early on recovery");
+}
