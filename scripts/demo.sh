@@ -9,9 +9,5 @@ build="$("$here/scripts/setup.sh")"
 mkdir -p "$out"
 "$build/reinit" sweep "$here/configs/sweep_demo.json" --dry-run
 "$build/reinit" sweep "$here/configs/sweep_demo.json" -o "$out/map.json" --csv "$out/map.csv"
-if [ -f "$here/scripts/plot_heatmap.py" ]; then
-  /usr/bin/python3 "$here/scripts/plot_heatmap.py" "$out/map.json" -o "$out/heatmap.png"
-  echo "demo: survival map $out/map.json (CSV $out/map.csv), heatmap $out/heatmap.png"
-else
-  echo "demo: survival map $out/map.json (CSV $out/map.csv)"
-fi
+/usr/bin/python3 "$here/scripts/plot_heatmap.py" "$out/map.json" -o "$out/heatmap.png"
+echo "demo: heatmap $out/heatmap.png (survival map $out/map.json, CSV $out/map.csv)"
