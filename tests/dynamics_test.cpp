@@ -15,6 +15,24 @@ using namespace reinit;
 
 namespace {
 
+State sample_state(const Json& s) {
+  State x;
+  for (int i = 0; i < kStateSize; ++i) x[i] = s["state"][i].get<double>();
+  return x;
+}
+
+// the discrete state of a reference sample (the push is already signed)
+Discrete sample_discrete(const Json& s) {
+  Discrete d;
+  d.contact[0] = s["contact_left"].get<bool>();
+  d.contact[1] = s["contact_right"].get<bool>();
+  d.anchor[0] = s["anchor_left"].get<double>();
+  d.anchor[1] = s["anchor_right"].get<double>();
+  d.phi_c = s["phi_c"].get<double>();
+  d.push = s["push_force_on_x1"].get<double>();
+  return d;
+}
+
 double rel_err(double got, double want) {
   return std::fabs(got - want) / std::max(1.0, std::fabs(want));
 }
@@ -28,15 +46,8 @@ TEST_CASE("rhs matches the reference vectors term by term", "[dynamics][referenc
   double worst = 0;
   for (const Json& s : ref["samples"]) {
     INFO("sample at t = " << s["t"].get<double>() << ": " << s["note"].get<std::string>());
-    State x;
-    for (int i = 0; i < kStateSize; ++i) x[i] = s["state"][i].get<double>();
-    Discrete d;
-    d.contact[0] = s["contact_left"].get<bool>();
-    d.contact[1] = s["contact_right"].get<bool>();
-    d.anchor[0] = s["anchor_left"].get<double>();
-    d.anchor[1] = s["anchor_right"].get<double>();
-    d.phi_c = s["phi_c"].get<double>();
-    d.push = s["push_force_on_x1"].get<double>();
+    const State x = sample_state(s);
+    const Discrete d = sample_discrete(s);
     State dx;
     Terms t;
     rhs(m, d, x, dx, &t);
@@ -68,8 +79,7 @@ TEST_CASE("mass matrix is symmetric positive definite and the Hessian of the kin
   const Model m = make_model(ModelParams{});
   const Json ref = read_json_file(test::reference_path("rhs-vectors.json"));
   for (const Json& s : ref["samples"]) {
-    State x;
-    for (int i = 0; i < kStateSize; ++i) x[i] = s["state"][i].get<double>();
+    const State x = sample_state(s);
     const Mat6 P = mass_matrix(m, x);
     CHECK((P - P.transpose()).cwiseAbs().maxCoeff() == 0.0);
     const Eigen::SelfAdjointEigenSolver<Mat6> es(P);
@@ -95,14 +105,8 @@ TEST_CASE("structured solve equals a dense LLT solve", "[dynamics]") {
   const Model m = make_model(ModelParams{});
   const Json ref = read_json_file(test::reference_path("rhs-vectors.json"));
   for (const Json& s : ref["samples"]) {
-    State x;
-    for (int i = 0; i < kStateSize; ++i) x[i] = s["state"][i].get<double>();
-    Discrete d;
-    d.contact[0] = s["contact_left"].get<bool>();
-    d.contact[1] = s["contact_right"].get<bool>();
-    d.anchor[0] = s["anchor_left"].get<double>();
-    d.anchor[1] = s["anchor_right"].get<double>();
-    d.phi_c = s["phi_c"].get<double>();
+    const State x = sample_state(s);
+    const Discrete d = sample_discrete(s);
     State dx;
     rhs(m, d, x, dx);
     const Vec6 a = mass_matrix(m, x).llt().solve(generalized_forces(m, d, x));
@@ -130,14 +134,8 @@ TEST_CASE("mirroring the legs mirrors the dynamics", "[dynamics][symmetry]") {
     return y;
   };
   for (const Json& s : ref["samples"]) {
-    State x;
-    for (int i = 0; i < kStateSize; ++i) x[i] = s["state"][i].get<double>();
-    Discrete d;
-    d.contact[0] = s["contact_left"].get<bool>();
-    d.contact[1] = s["contact_right"].get<bool>();
-    d.anchor[0] = s["anchor_left"].get<double>();
-    d.anchor[1] = s["anchor_right"].get<double>();
-    d.phi_c = s["phi_c"].get<double>();
+    const State x = sample_state(s);
+    const Discrete d = sample_discrete(s);
     Discrete dm = d;
     std::swap(dm.contact[0], dm.contact[1]);
     std::swap(dm.anchor[0], dm.anchor[1]);
