@@ -52,9 +52,10 @@ void add_optimize(CLI::App& app) {
       std::fprintf(stderr, "reinit: best schedule [");
       const Json& s = j["schedule"];
       for (size_t i = 0; i < s.size(); ++i) std::fprintf(stderr, "%s%.4f", i ? ", " : "", s[i].get<double>());
-      std::fprintf(stderr, "] rad: %s (objective %s), re-simulated: %s\n",
-                   o.survives ? "survives" : "falls", j["objective"].dump().c_str(),
-                   j["verified"]["outcome"].get<std::string>().c_str());
+      std::fprintf(stderr, "] rad: %s (objective %s); re-simulated: %s; %.0f s run: %s\n",
+                   o.recovered ? "survives and recovers" : o.survives ? "survives, not recovered" : "falls",
+                   j["objective"].dump().c_str(), j["verified"]["outcome"].get<std::string>().c_str(),
+                   c.verify.duration, j["long_run"]["outcome"].get<std::string>().c_str());
       if (j.contains("constant_scan"))
         std::fprintf(stderr, "reinit: constant phi_c surviving ranges: %s\n",
                      j["constant_scan"]["surviving_ranges"].dump().c_str());

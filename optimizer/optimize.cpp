@@ -93,16 +93,17 @@ std::vector<double> WalkerObjective::schedule(const std::vector<double>& x) cons
 }
 
 double WalkerObjective::score(const RunResult& r) const {
-  if (r.outcome == Outcome::diverged) return 3.0;
+  if (r.outcome == Outcome::diverged) return 4.0;
   if (r.outcome != Outcome::walking) {
-    if (!std::isfinite(r.fall_time)) return 3.0;
-    return 2.0 - clamp01(r.fall_time / sc_.stop.duration);  // later falls score lower
+    if (!std::isfinite(r.fall_time)) return 4.0;
+    return 3.0 - clamp01(r.fall_time / sc_.stop.duration);  // later falls score lower
   }
   const double hip = clamp01((h_ref_ - r.min_hip_height) / (h_ref_ - h_fall_));
   const double sec = clamp01(r.last_section_distance / cfg_.objective.section_scale);  // NaN -> 1
   const double w = cfg_.objective.hip_weight;
-  const double f = w * hip + (1.0 - w) * sec;
-  return std::isfinite(f) ? f : 3.0;
+  const double margin = w * hip + (1.0 - w) * sec;
+  const double f = r.steps_to_recover >= 0 ? margin : 1.0 + margin;  // back at the gait, or not yet
+  return std::isfinite(f) ? f : 4.0;
 }
 
 Evaluation WalkerObjective::evaluate_schedule(const std::vector<double>& values) const {
@@ -116,6 +117,7 @@ Evaluation WalkerObjective::evaluate_schedule(const std::vector<double>& values,
   e.run = simulate(model_, s, snapshot());
   e.objective = score(e.run);
   e.survives = e.run.outcome == Outcome::walking;
+  e.recovered = e.survives && e.run.steps_to_recover >= 0;
   return e;
 }
 
@@ -127,6 +129,7 @@ Json evaluation_json(const Evaluation& e, bool with_bsps) {
   Json j;
   j["objective"] = num_or_null(e.objective);
   j["survives"] = e.survives;
+  j["recovered"] = e.recovered;
   j["outcome"] = outcome_name(e.run.outcome);
   j["result"] = result_to_json(e.run, with_bsps);
   return j;
@@ -230,7 +233,7 @@ OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* in
   ds.seed = static_cast<unsigned long>(s.seed);
   ds.local_step = s.local_step;
   ds.xtol_abs = s.xtol_abs;
-  ds.bad_value = 3.0;
+  ds.bad_value = 4.0;
   ds.x0.assign(dim, c.scenario.model.posture.phi_c_normal);
   ds.interrupt = interrupt;
   const std::vector<double> lo(dim, s.lower), hi(dim, s.upper);
@@ -254,7 +257,9 @@ OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* in
   const WalkerObjective ver(c);
   const Evaluation v = ver.evaluate_schedule(sched);
   out.survives = v.survives;
+  out.recovered = v.recovered;
   j["survives"] = v.survives;
+  j["recovered"] = v.recovered;
   j["verified"] = evaluation_json(v, true);
   j["verified"]["matches_search"] = res.best_start >= 0 && v.objective == res.f;
 

@@ -106,9 +106,12 @@ OptimizeConfig optimize_config_from_json(const Json& j);
 void validate(const OptimizeConfig& c);
 
 // what one schedule does
+// objective tiers (docs/optimizer.md): [0, 1] walking and back at the steady gait, [1, 2]
+// walking but not yet back, [2, 3) fell (later is lower), 4 diverged or non-finite
 struct Evaluation {
-  double objective = 0;  // survivors in [0, 1], falls in [1, 2), divergence 3
-  bool survives = false;
+  double objective = 0;
+  bool survives = false;   // walking at the end of the run
+  bool recovered = false;  // and a left-BSP section came within stop.recovery_tolerance
   RunResult run;
 };
 
@@ -147,6 +150,7 @@ class WalkerObjective {
 struct OptimizeOutput {
   Json json;
   bool survives = false;
+  bool recovered = false;
   bool interrupted = false;
   std::string error;  // an exception in the objective ("" = none)
 };

@@ -14,6 +14,8 @@
 
 #include <omp.h>
 #include <sys/wait.h>
+#include <csignal>
+#include <cstdio>
 #include <unistd.h>
 
 #include "core/report.h"
@@ -197,34 +199,41 @@ TEST_CASE("the driver gives the same result with 1 and 2 threads", "[optimizer][
   CHECK(c.starts[1].x0 != a.starts[1].x0);
 }
 
-TEST_CASE("the walker objective ranks any survivor above any fall, and later falls above earlier",
+TEST_CASE("the walker objective ranks recovered above walking above a late fall above an early one",
           "[optimizer][objective]") {
   OptimizeConfig c = optimize_config_from_json(Json::parse(kShortConfig));
   const WalkerObjective obj(c);
-  RunResult walk;
+  RunResult walk;  // walking at the end, not back at the steady gait
   walk.outcome = Outcome::walking;
   walk.min_hip_height = 0.51;  // barely above the fall height
   walk.last_section_distance = 5.0;
+  RunResult rec = walk;  // back at the gait, but with the worst margin
+  rec.steps_to_recover = 6;
   RunResult early, late;
   early.outcome = late.outcome = Outcome::fell_backward;
   early.fall_time = 3.0;
   late.fall_time = 9.9;
   RunResult div;
   div.outcome = Outcome::diverged;
-  CHECK(obj.score(walk) <= 1.0);
+  CHECK(obj.score(rec) <= 1.0);
+  CHECK(obj.score(walk) > obj.score(rec));
+  CHECK(obj.score(walk) <= 2.0);
   CHECK(obj.score(late) > obj.score(walk));
   CHECK(obj.score(early) > obj.score(late));
-  CHECK(obj.score(early) < 2.0);
-  CHECK(obj.score(div) == 3.0);
-  RunResult good = walk;
+  CHECK(obj.score(early) < 3.0);
+  CHECK(obj.score(div) == 4.0);
+  RunResult good = rec;
   good.min_hip_height = obj.hip_reference();
   good.last_section_distance = 0.02;
-  CHECK(obj.score(good) < obj.score(walk));
+  CHECK(obj.score(good) < obj.score(rec));
   CHECK(obj.score(good) == Approx(0.5 * 0.02));
+  RunResult nan = good;
+  nan.last_section_distance = NAN;  // no section seen: the worst section term
+  CHECK(obj.score(nan) == Approx(0.5));
   // phi_c_normal falls in this scenario: the case the search must improve on
   const Evaluation base = obj.evaluate_schedule({});
   CHECK_FALSE(base.survives);
-  CHECK(base.objective > 1.0);
+  CHECK(base.objective > 2.0);
   // the window maps to the schedule; constant mode repeats one value
   CHECK(obj.schedule({-0.2, -0.15}) == std::vector<double>{-0.2, -0.15});
   c.optimize.window = {1, 3};
@@ -257,6 +266,7 @@ TEST_CASE("on a short scenario the found schedule re-simulates to the reported o
   CHECK(r.t_end == j["verified"]["result"]["t_end"].get<double>());
   CHECK(r.steps == j["verified"]["result"]["steps"].get<int>());
   CHECK((r.outcome == Outcome::walking) == j["survives"].get<bool>());
+  CHECK((r.outcome == Outcome::walking && r.steps_to_recover >= 0) == j["recovered"].get<bool>());
   const WalkerObjective fresh(c);
   CHECK(fresh.score(r) == j["objective"].get<double>());
   // the search improved on phi_c_normal
@@ -362,4 +372,33 @@ TEST_CASE("the example optimize configs load", "[optimizer][configs]") {
     ++n;
   }
   CHECK(n >= 2);
+}
+
+TEST_CASE("Ctrl-C ends reinit optimize with the best so far written", "[optimizer][cli][interrupt]") {
+  Json j = Json::parse(kShortConfig);
+  j["optimize"]["maxeval"] = 100000;  // far more than 1.5 s of work
+  j["optimize"]["maxtime"] = 60.0;
+  j["verify"]["pushes_stop"] = false;
+  const std::string cfg = opt_write_temp("long.json", j.dump());
+  const std::string out = opt_temp_dir() + "/interrupted.json";
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stderr);
+    execl(REINIT_BINARY, REINIT_BINARY, "optimize", cfg.c_str(), "-o", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  usleep(1500 * 1000);
+  kill(pid, SIGINT);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  REQUIRE(WIFEXITED(st));
+  CHECK(WEXITSTATUS(st) == 130);
+  const Json o = read_json_file(out);
+  CHECK(o["interrupted"] == true);
+  CHECK(o["result"] == "FORCED_STOP");
+  CHECK(o["evaluations"].get<int>() > 0);
+  CHECK(o["evaluations"].get<int>() == static_cast<int>(o["history"].size()));
+  CHECK(o["schedule"].size() == 2);
+  CHECK(o["verified"]["matches_search"] == true);
 }
