@@ -9,14 +9,14 @@ double section_distance(const State& a, const State& b) {
   return (a.tail<kStateSize - 1>() - b.tail<kStateSize - 1>()).cwiseAbs().maxCoeff();
 }
 
-Walker::Walker(const Model& m, double dt) : m_(m), dt_(dt) {
+Walker::Walker(const Model& m, double dt) : m_(&m), dt_(dt) {
   x_.setZero();
   prev_.setZero();
   bsps_.reserve(256);
 }
 
 void Walker::start_initial(const StartParams& s) {
-  const BodyParams& b = m_.params.body;
+  const BodyParams& b = m_->params.body;
   x_.setZero();
   x_[ix::x3] = s.x3;
   x_[ix::x4] = s.x4;
@@ -27,19 +27,19 @@ void Walker::start_initial(const StartParams& s) {
   const double drop_l = b.l1 * std::cos(s.x3) + b.l2 * std::cos(s.x4);
   const double drop_r = b.l3 * std::cos(s.x5) + b.l4 * std::cos(s.x6);
   x_[ix::x2] = std::max(drop_l, drop_r);
-  x_[ix::x2] += std::max(terrain_height(m_.params.ground, ankle(m_, x_, kLeft).x),
-                         terrain_height(m_.params.ground, ankle(m_, x_, kRight).x));
+  x_[ix::x2] += std::max(terrain_height(m_->params.ground, ankle(*m_, x_, kLeft).x),
+                         terrain_height(m_->params.ground, ankle(*m_, x_, kRight).x));
   // (x2 - a) - b need not be exactly 0 when x2 = a + b: raise x2 by ulps until neither foot
   // penetrates, so no ground force (and no foot damping) is on at t = 0 whatever cos() rounds to
-  for (int k = 0; k < 64 && std::min(clearance(m_, x_, kLeft), clearance(m_, x_, kRight)) < 0.0; ++k)
+  for (int k = 0; k < 64 && std::min(clearance(*m_, x_, kLeft), clearance(*m_, x_, kRight)) < 0.0; ++k)
     x_[ix::x2] = std::nextafter(x_[ix::x2], kInf);
   disc_ = Discrete{};
-  disc_.phi_c = m_.params.posture.phi_c_normal;
+  disc_.phi_c = m_->params.posture.phi_c_normal;
   // contact flags set explicitly, independent of the last bit of cos(): a foot within the
   // tolerance of the ground starts anchored where it is
   for (Leg leg : {kLeft, kRight}) {
-    const Ankle a = ankle(m_, x_, leg);
-    const double c = a.y - terrain_height(m_.params.ground, a.x);
+    const Ankle a = ankle(*m_, x_, leg);
+    const double c = a.y - terrain_height(m_->params.ground, a.x);
     disc_.contact[leg] = c <= s.contact_tolerance;
     disc_.anchor[leg] = a.x;
     last_touchdown_[leg] = disc_.contact[leg] ? a.x : NAN;
@@ -79,12 +79,12 @@ StepEvents Walker::advance() {
   StepEvents ev;
   prev_ = x_;
   step_disc_ = disc_;
-  Sys sys{&m_, &disc_, &terms_};
+  Sys sys{m_, &disc_, &terms_};
   rk4_.step(sys, x_, dt_);
   ++n_;
 
   // divergence: non-finite or runaway state is an outcome, never a crash
-  const FallParams& f = m_.params.fall;
+  const FallParams& f = m_->params.fall;
   if (!x_.allFinite() || std::fabs(x_[ix::xd1]) > f.max_speed ||
       std::fabs(x_[ix::xd2]) > f.max_speed ||
       x_.segment<4>(ix::xd3).cwiseAbs().maxCoeff() > f.max_rate) {
@@ -113,9 +113,9 @@ void Walker::touchdown_or_release(StepEvents& ev) {
   BspRecord recs[2];
   double frac[2] = {0, 0};
   for (Leg leg : {kLeft, kRight}) {
-    const Ankle a0 = ankle(m_, prev_, leg), a1 = ankle(m_, x_, leg);
-    const double y0 = a0.y - terrain_height(m_.params.ground, a0.x);
-    const double y1 = a1.y - terrain_height(m_.params.ground, a1.x);
+    const Ankle a0 = ankle(*m_, prev_, leg), a1 = ankle(*m_, x_, leg);
+    const double y0 = a0.y - terrain_height(m_->params.ground, a0.x);
+    const double y1 = a1.y - terrain_height(m_->params.ground, a1.x);
     if (disc_.contact[leg]) {
       if (y1 >= 0.0) disc_.contact[leg] = false;  // release
       continue;
@@ -161,11 +161,11 @@ bool Walker::fell_forward() const {
   int n = 0;
   for (Leg leg : {kLeft, kRight})
     if (disc_.contact[leg]) {
-      sx += ankle(m_, x_, leg).x;
+      sx += ankle(*m_, x_, leg).x;
       ++n;
     }
   if (n == 0) {
-    sx = ankle(m_, x_, kLeft).x + ankle(m_, x_, kRight).x;
+    sx = ankle(*m_, x_, kLeft).x + ankle(*m_, x_, kRight).x;
     n = 2;
   }
   return x_[ix::x1] > sx / n;
@@ -174,11 +174,11 @@ bool Walker::fell_forward() const {
 State Walker::left_bsp_section() {
   // the step's start state and discrete state reproduce the step; find the substep h in
   // (0, dt] where the left ankle height crosses 0
-  Sys sys{&m_, &step_disc_, nullptr};
+  Sys sys{m_, &step_disc_, nullptr};
   auto height_after = [&](double h, State& out) {
     out = prev_;
     if (h > 0) rk4_sub_.step(sys, out, h);
-    return clearance(m_, out, kLeft);
+    return clearance(*m_, out, kLeft);
   };
   State xa, xb;
   double ha = 0.0, hb = dt_;

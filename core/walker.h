@@ -69,7 +69,9 @@ class Walker {
 
   Snapshot snapshot() const;  // valid right after a step with a left BSP
 
-  const Model& model() const { return m_; }
+  const Model& model() const { return *m_; }
+  // change the model between steps (a continuation start ramps parameters this way)
+  void set_model(const Model& m) { m_ = &m; }
   double dt() const { return dt_; }
   long steps() const { return n_; }
   double t() const { return static_cast<double>(n_) * dt_; }
@@ -95,7 +97,7 @@ class Walker {
 
   void touchdown_or_release(StepEvents& ev);
 
-  const Model& m_;
+  const Model* m_;
   double dt_;
   Rk4<State> rk4_, rk4_sub_;
   State x_, prev_;
