@@ -19,25 +19,24 @@ import json, sys, copy
 demo = json.load(open(sys.argv[1])); out = sys.argv[2]
 def save(name, cfg): json.dump(cfg, open(f"{out}/{name}.json", "w"), indent=1)
 save("fast", demo)
-# naive: from the start state, the push at the same gait phase (the snapshot is taken at the
-# 20th left BSP, so left BSP 2 after it is left BSP 22 from the start), a fixed horizon of
-# 20 s of transient + push + 10 s, no stop on recovery or horizon (falls still end a run)
-naive = copy.deepcopy(demo)
-naive["base"]["start"] = "initial"
-naive["base"]["pushes"][0]["onset"]["index"] = 22
-naive["base"]["stop"]["duration"] = 34.0
-naive["horizon"] = 100000
-naive["early_exit"] = False
-save("naive", naive)
-snap_only = copy.deepcopy(demo)
-snap_only["base"]["stop"]["duration"] = 14.0
-snap_only["horizon"] = 100000
-snap_only["early_exit"] = False
-save("snapshot_only", snap_only)
-exit_only = copy.deepcopy(naive)
-exit_only["horizon"] = demo["horizon"]
-exit_only["early_exit"] = True
-save("early_exit_only", exit_only)
+# the snapshot is the state after the 20th left BSP (index 19) from the start state, so the
+# demo's push after left BSP k of the steady gait is the push after left BSP 20 + k from it
+k = demo["base"]["pushes"][0]["onset"]["index"]
+full = demo["base"]["stop"]["duration"]  # the fixed horizon: the base scenario's duration
+def naive_like(start_initial, early):
+    c = copy.deepcopy(demo)
+    if start_initial:
+        c["base"]["start"] = "initial"
+        c["base"]["pushes"][0]["onset"]["index"] = 20 + k
+        c["base"]["stop"]["duration"] = full + 20.6  # 20 strides of 1.0315 s, then the same
+    if not early:  # no early exit: no stop at a fall, at recovery or at the horizon
+        c["base"]["stop"]["stop_on_fall"] = False
+        c["horizon"] = 100000
+        c["early_exit"] = False
+    return c
+save("naive", naive_like(True, False))
+save("snapshot_only", naive_like(False, False))
+save("early_exit_only", naive_like(True, True))
 for n, name in ((20, "mem20"), (200, "mem200")):
     m = copy.deepcopy(demo)
     m["base"]["pushes"][0]["onset"] = {"after": "left_bsp", "index": 0, "delay": 0.0}

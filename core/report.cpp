@@ -36,6 +36,7 @@ Json result_to_json(const RunResult& r, bool with_bsps) {
                                         {"ankle", r.peak_torque_stance.ankle}};
   j["steps_to_recover"] = r.steps_to_recover >= 0 ? Json(r.steps_to_recover) : Json(nullptr);
   j["last_section_distance"] = num_or_null(r.last_section_distance);
+  j["section_distances"] = r.section_distances;
   j["first_push_time"] = num_or_null(r.first_push_time);
   j["last_push_end"] = num_or_null(r.last_push_end);
   j["stopped_early"] = r.stopped_early;

@@ -49,8 +49,9 @@ struct StopParams {
   double duration = 30.0;       // longest simulated time [s]
   int horizon = -1;             // stop as walking this many BSPs after the last push ends (-1: off) [1]
   bool stop_on_recovery = false;  // stop as walking once the gait is back at the snapshot
+  bool stop_on_fall = true;       // end the run at a fall (false: integrate on to duration)
   double recovery_tolerance = 0.15;  // section distance to the snapshot that counts as recovered [1]
-  int recovery_strides = 3;  // successive left BSPs within the tolerance to count as recovered [1]
+  int recovery_strides = 2;  // successive left BSPs within the tolerance to count as recovered [1]
 };
 
 enum class TrajFormat { csv, json };
@@ -104,6 +105,7 @@ template <class V> void visit_fields(StopParams& s, V& v) {
   v.num("duration", s.duration, "s", Range{0.0, 1e6, true, false});
   v.integer("horizon", s.horizon, -1, 100000);
   v.flag("stop_on_recovery", s.stop_on_recovery);
+  v.flag("stop_on_fall", s.stop_on_fall);
   v.num("recovery_tolerance", s.recovery_tolerance, "1", kPositive);
   v.integer("recovery_strides", s.recovery_strides, 1, 1000);
 }

@@ -256,8 +256,10 @@ RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start, Tr
       ps.ankle = std::max(ps.ankle, std::fabs(tm.T_r[o + 2]) / bw);
     }
     if (ev.diverged) {
-      res.outcome = Outcome::diverged;
-      res.fall_time = w.t();
+      if (res.outcome == Outcome::walking) {  // a fall before stays the outcome
+        res.outcome = Outcome::diverged;
+        res.fall_time = w.t();
+      }
       break;
     }
     min_h = std::min(min_h, w.state()[ix::x2]);
@@ -272,11 +274,12 @@ RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start, Tr
       rhs(m, w.disc(), w.state(), dx, &now);
       record_row(w, w.t(), now, w.disc(), *traj);
     }
-    if (ev.fell) {
+    if (ev.fell && res.outcome == Outcome::walking) {
       res.outcome = w.fell_forward() ? Outcome::fell_forward : Outcome::fell_backward;
       res.fall_time = w.t();
-      break;
+      if (stop.stop_on_fall) break;
     }
+    if (res.outcome != Outcome::walking) continue;  // on the ground: only the clock runs on
     const bool pushes_over = drv.pushes_over();
     if (pushes_over) bsp_after += ev.n_bsp;
     if (ev.left_bsp && start && pushes_over && !drv.schedule_pending()) {
@@ -284,6 +287,7 @@ RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start, Tr
       // snapshot (one close section can still be on its way out of the basin)
       const double dist = section_distance(w.left_bsp_section(), start->section);
       res.last_section_distance = dist;
+      res.section_distances.push_back(dist);
       if (dist < stop.recovery_tolerance) {
         if (streak++ == 0) streak_start = bsp_after - 1;
       } else {

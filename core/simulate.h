@@ -38,6 +38,7 @@ struct RunResult {
                               // successive left-BSP sections within recovery_tolerance of the
                               // snapshot (-1: not recovered) [1]
   double last_section_distance = NAN;  // distance of the last left-BSP section to the snapshot [1]
+  std::vector<double> section_distances;  // each left-BSP section after the pushes vs the snapshot [1]
   double first_push_time = NAN;  // onset of the earliest push [s]
   double last_push_end = NAN;    // end of the latest push [s]
   bool stopped_early = false;  // ended by horizon or recovery, before stop.duration
