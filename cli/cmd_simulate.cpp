@@ -29,10 +29,12 @@ void add_simulate(CLI::App& app) {
     if (need_snap) {
       snap = make_snapshot(m, sc);
       if (!snap.converged)
-        throw ConfigError("snapshot", "the steady gait was not reached from the start state (" +
+        throw ConfigError("snapshot", std::string("the steady gait was not reached ") +
+                                          (sc.snapshot.continuation ? "by continuation from the default gait ("
+                                                                    : "from the start state (") +
                                           std::to_string(snap.strides) + " strides, residual " +
                                           format_number(snap.residual) +
-                                          "): use start \"initial\" or other parameters");
+                                          "): try snapshot.continuation, start \"initial\" or other parameters");
     }
     Trajectory tr;
     const bool want_traj = !sc.output.trajectory.empty();

@@ -43,6 +43,10 @@ struct SnapshotParams {
   double tolerance = 0.05;  // Poincare residual (max-norm, left-BSP section) to accept [1]
   int min_strides = 20;     // left BSPs before the residual is tested [1]
   int max_strides = 200;    // give up after this many left BSPs [1]
+  // continuation start: from the default model's steady gait, move every numeric model
+  // parameter linearly to this scenario's over ramp_time, then settle (docs/model.md)
+  bool continuation = false;
+  double ramp_time = 10.0;  // [s]
 };
 
 struct StopParams {
@@ -99,6 +103,8 @@ template <class V> void visit_fields(SnapshotParams& s, V& v) {
   v.num("tolerance", s.tolerance, "1", kPositive);
   v.integer("min_strides", s.min_strides, 1, 100000);
   v.integer("max_strides", s.max_strides, 1, 100000);
+  v.flag("continuation", s.continuation);
+  v.num("ramp_time", s.ramp_time, "s", Range{0.0, 1e4});
 }
 
 template <class V> void visit_fields(StopParams& s, V& v) {

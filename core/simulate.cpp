@@ -180,10 +180,10 @@ void record_row(const Walker& w, double t, const Terms& tm, const Discrete& d, T
 
 }  // namespace
 
-Snapshot make_snapshot(const Model& m, const Scenario& sc) {
-  Walker w(m, sc.dt);
-  w.start_initial(sc.initial);
-  w.disc().phi_c = sc.model.posture.phi_c_normal;
+namespace {
+
+// walk on until successive left-BSP sections repeat within the tolerance
+Snapshot converge(Walker& w, const SnapshotParams& sp, double t_offset) {
   Snapshot best;
   State prev_section;
   double prev_t = NAN;
@@ -203,19 +203,80 @@ Snapshot make_snapshot(const Model& m, const Scenario& sc) {
       s.strides = strides;
       s.residual = res;
       s.period = t_bsp - prev_t;
-      s.time = w.t();
-      s.converged = strides >= sc.snapshot.min_strides && res < sc.snapshot.tolerance;
+      s.time = t_offset + w.t();
+      s.converged = strides >= sp.min_strides && res < sp.tolerance;
       best = s;
-      if (s.converged || strides >= sc.snapshot.max_strides) return best;
+      if (s.converged || strides >= sp.max_strides) return best;
     }
     prev_section = sec;
     prev_t = t_bsp;
   }
   best.converged = false;
-  best.time = w.t();
+  best.time = t_offset + w.t();
   best.strides = strides;
   if (strides < 2) best.residual = NAN;
   return best;
+}
+
+// numbers interpolated leaf by leaf; anything else (names, flags, readings) is taken from b
+Json lerp_json(const Json& a, const Json& b, double t) {
+  if (a.is_number() && b.is_number()) return (1 - t) * a.get<double>() + t * b.get<double>();
+  if (a.is_object() && b.is_object()) {
+    Json out = b;
+    for (auto it = b.begin(); it != b.end(); ++it)
+      if (a.contains(it.key())) out[it.key()] = lerp_json(a[it.key()], it.value(), t);
+    return out;
+  }
+  if (a.is_array() && b.is_array() && a.size() == b.size()) {
+    Json out = Json::array();
+    for (size_t i = 0; i < a.size(); ++i) out.push_back(lerp_json(a[i], b[i], t));
+    return out;
+  }
+  return b;
+}
+
+}  // namespace
+
+Snapshot make_snapshot(const Model& m, const Scenario& sc) {
+  if (!sc.snapshot.continuation) {
+    Walker w(m, sc.dt);
+    w.start_initial(sc.initial);
+    w.disc().phi_c = sc.model.posture.phi_c_normal;
+    return converge(w, sc.snapshot, 0.0);
+  }
+  // continuation: the default model's steady gait, then every numeric model parameter moved
+  // linearly to this model's over ramp_time (piecewise constant, 50 ms pieces), then on to a
+  // steady gait of this model
+  Scenario base = sc;
+  base.model = ModelParams{};
+  base.snapshot.continuation = false;
+  const Model m0 = make_model(base.model);
+  const Snapshot s0 = make_snapshot(m0, base);
+  if (!s0.converged) return s0;
+  Walker w(m0, sc.dt);
+  w.start_from(s0);
+  const Json j0 = to_json(base.model), j1 = to_json(sc.model);
+  const long ramp = std::lround(sc.snapshot.ramp_time / sc.dt);
+  const long piece = std::max(1L, std::lround(0.05 / sc.dt));
+  Model cur = m0;
+  for (long n = 0; n < ramp; ++n) {
+    if (n % piece == 0) {
+      const double t = std::min(1.0, (static_cast<double>(n) + 0.5 * static_cast<double>(piece)) / static_cast<double>(ramp));
+      cur = make_model(from_json<ModelParams>(lerp_json(j0, j1, t), "model"));
+      w.set_model(cur);
+      w.disc().phi_c = cur.params.posture.phi_c_normal;
+    }
+    const StepEvents ev = w.advance();
+    if (ev.diverged || ev.fell) {
+      Snapshot bad;
+      bad.time = s0.time + w.t();
+      bad.residual = NAN;
+      return bad;  // not converged: the gait was lost on the way
+    }
+  }
+  w.set_model(m);
+  w.disc().phi_c = sc.model.posture.phi_c_normal;
+  return converge(w, sc.snapshot, s0.time + w.t());
 }
 
 RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start, Trajectory* traj) {

@@ -8,9 +8,13 @@ reinit="${1:-$here/build/release/reinit}"
 dt="${2:-0.0005}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-row() {  # label, model JSON
-  printf '{"start": "initial", "dt": %s, "stop": {"duration": 20}, "model": %s}\n' "$dt" "$2" > "$work/c.json"
-  "$reinit" simulate "$work/c.json" -o "$work/o.json" --no-bsps 2>/dev/null
+row() {  # label, model JSON[, start]
+  local start="${3:-\"start\": \"initial\"}"
+  printf '{%s, "dt": %s, "stop": {"duration": 20}, "model": %s}\n' "$start" "$dt" "$2" > "$work/c.json"
+  if ! "$reinit" simulate "$work/c.json" -o "$work/o.json" --no-bsps 2>/dev/null; then
+    echo "| $1 | no steady gait to start from | - | - |"
+    return
+  fi
   /usr/bin/python3 -c '
 import json, sys
 r = json.load(open(sys.argv[1]))["result"]
@@ -27,4 +31,9 @@ for r in "inertia end" "bvp_slow time_constant" "weight_direction to_from" "pass
 done
 for s in 1.0 1.1 1.2 1.3 1.4; do
   row "neural.time_scale = $s" "{\"neural\": {\"time_scale\": $s}}"
+done
+# the same time scales reached by continuation from the default gait (10 s ramp), then 20 s
+for s in 1.1 1.15 1.2 1.3 1.35 1.4; do
+  row "neural.time_scale = $s, continuation start" "{\"neural\": {\"time_scale\": $s}}" \
+      '"start": "snapshot", "snapshot": {"continuation": true}'
 done

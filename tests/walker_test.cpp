@@ -173,3 +173,29 @@ TEST_CASE("the posture controller sets the knee at the BSP by phi_c", "[walker][
     prev = b.phi;
   }
 }
+
+TEST_CASE("a continuation start reaches gaits the fixed start cannot", "[walker][continuation]") {
+  // time scale 1.2 falls from the fixed start but walks when reached from the default gait
+  Scenario sc;
+  sc.model.neural.time_scale = 1.2;
+  sc.stop.duration = 10.0;
+  const Model m = make_model(sc.model);
+  const Snapshot fixed = make_snapshot(m, sc);
+  CHECK(!fixed.converged);
+  sc.snapshot.continuation = true;
+  const Snapshot cont = make_snapshot(m, sc);
+  REQUIRE(cont.converged);
+  CHECK(cont.time > sc.snapshot.ramp_time);
+  const RunResult r = simulate(m, sc, &cont);
+  CHECK(r.outcome == Outcome::walking);
+  // a faster CPG (1.2 < 1.25) walks with a shorter step period than the default's 0.516 s
+  CHECK(r.step_period < 0.51);
+  // and at the default parameters the ramp is a no-op: the same gait as the plain snapshot
+  Scenario d;
+  d.snapshot.continuation = true;
+  d.stop.duration = 10.0;
+  const Model md = make_model(d.model);
+  const Snapshot sd = make_snapshot(md, d);
+  REQUIRE(sd.converged);
+  CHECK(simulate(md, d, &sd).step_period == Approx(0.516).epsilon(0.01));
+}
