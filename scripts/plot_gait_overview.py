@@ -52,21 +52,6 @@ def stride_window(traj, summary, strides):
     return float(t[0]), float(t[-1])
 
 
-def spans(t, flag):
-    on = np.asarray(flag) > 0.5
-    out, i, n = [], 0, len(t)
-    while i < n:
-        if on[i]:
-            j = i
-            while j + 1 < n and on[j + 1]:
-                j += 1
-            out.append((t[i], t[min(j + 1, n - 1)] - t[i]))
-            i = j + 1
-        else:
-            i += 1
-    return out
-
-
 def main(argv=None):
     args = parse_args(argv)
     rp.output_paths(args)
@@ -110,7 +95,7 @@ def main(argv=None):
     ag.set_ylabel("ground force\n[%s]" % funit)
 
     for k, (leg, col) in enumerate((("left", "contact_l"), ("right", "contact_r"))):
-        ac.broken_barh(spans(t, traj[col]), (1 - k - 0.35, 0.7), color=rp.LEG_COLORS[leg])
+        ac.broken_barh([(a, b - a) for a, b in rp.flag_spans(t, traj[col])], (1 - k - 0.35, 0.7), color=rp.LEG_COLORS[leg])
     ac.set_yticks([1, 0])
     ac.set_yticklabels(["left", "right"])
     ac.set_ylim(-0.6, 1.6)

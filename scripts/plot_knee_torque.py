@@ -31,22 +31,6 @@ def parse_args(argv=None):
     return p.parse_args(argv)
 
 
-def spans(t, flag):
-    """[(start, end)] where flag > 0.5."""
-    on = np.asarray(flag) > 0.5
-    out, i, n = [], 0, len(t)
-    while i < n:
-        if on[i]:
-            j = i
-            while j + 1 < n and on[j + 1]:
-                j += 1
-            out.append((t[i], t[min(j + 1, n - 1)]))
-            i = j + 1
-        else:
-            i += 1
-    return out
-
-
 def main(argv=None):
     args = parse_args(argv)
     rp.output_paths(args)
@@ -75,7 +59,7 @@ def main(argv=None):
         lo = np.nanmin(tau)
         hi = np.nanmax(tau)
         y = lo - 0.08 * (hi - lo if hi > lo else 1.0)
-        for a, b in spans(t, traj[contact]):
+        for a, b in rp.flag_spans(t, traj[contact]):
             ax.plot([a, b], [y, y], color="black", lw=3, solid_capstyle="butt")
         handles_extra.append(Patch(color="black", label="%s stance (%s)" % (leg.split()[0], contact)))
     peak_key = {"knee": "knee", "hip": "hip", "ankle": "ankle"}[leg.split()[-1]] if leg.split()[-1] in (

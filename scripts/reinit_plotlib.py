@@ -507,3 +507,19 @@ def use_headless_backend():
         "pdf.fonttype": 42,
     })
     return plt
+
+
+def flag_spans(t, flag):
+    """[(start, end)] of the runs where a 0/1 trajectory column (e.g. contact_l) is on."""
+    on = np.asarray(flag) > 0.5
+    out, i, n = [], 0, len(t)
+    while i < n:
+        if on[i]:
+            j = i
+            while j + 1 < n and on[j + 1]:
+                j += 1
+            out.append((t[i], t[min(j + 1, n - 1)]))
+            i = j + 1
+        else:
+            i += 1
+    return out

@@ -16,37 +16,12 @@
 
 using namespace reinit;
 
+using test::Ran;
+using test::temp_dir;
+using test::write_temp;
+
 namespace {
-
-struct Ran {
-  int code;
-  std::string err;
-};
-
-std::string temp_dir() {
-  static std::string dir = [] {
-    char tmpl[] = "/tmp/reinit_cli_XXXXXX";
-    return std::string(mkdtemp(tmpl));
-  }();
-  return dir;
-}
-
-std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string p = temp_dir() + "/" + name;
-  std::ofstream(p) << text;
-  return p;
-}
-
-Ran run(const std::string& args) {
-  const std::string errf = temp_dir() + "/stderr.txt";
-  const std::string cmd = std::string(REINIT_BINARY) + " " + args + " >/dev/null 2>" + errf;
-  const int st = std::system(cmd.c_str());
-  std::ifstream in(errf);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return Ran{WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
-}
-
+Ran run(const std::string& args) { return test::run_reinit(args); }
 }  // namespace
 
 TEST_CASE("each bad config class exits 2 naming the field", "[cli]") {

@@ -31,34 +31,14 @@ double rosenbrock(const std::vector<double>& x) {
   return (1 - x[0]) * (1 - x[0]) + 100 * (x[1] - x[0] * x[0]) * (x[1] - x[0] * x[0]);
 }
 
-std::string opt_temp_dir() {
-  static std::string dir = [] {
-    char tmpl[] = "/tmp/reinit_opt_XXXXXX";
-    return std::string(mkdtemp(tmpl));
-  }();
-  return dir;
-}
+const std::string& opt_temp_dir() { return test::temp_dir(); }
 
 std::string opt_write_temp(const std::string& name, const std::string& text) {
-  const std::string p = opt_temp_dir() + "/" + name;
-  std::ofstream(p) << text;
-  return p;
+  return test::write_temp(name, text);
 }
 
-struct OptRan {
-  int code;
-  std::string err;
-};
-
-OptRan run_reinit(const std::string& args, const std::string& env = "") {
-  const std::string errf = opt_temp_dir() + "/stderr.txt";
-  const std::string cmd = env + " " + std::string(REINIT_BINARY) + " " + args + " >/dev/null 2>" + errf;
-  const int st = std::system(cmd.c_str());
-  std::ifstream in(errf);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return OptRan{WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
-}
+using OptRan = test::Ran;
+using test::run_reinit;
 
 // three 40 N pushes on consecutive steps (phi_c_normal falls), short horizon, tiny budget
 const char* kShortConfig = R"({

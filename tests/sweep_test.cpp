@@ -34,30 +34,14 @@ Json small_sweep(int n_force, int n_phi, int horizon = 4) {
     "horizon": )" + std::to_string(horizon) + "}");
 }
 
-std::string tmpdir() {
-  static std::string d = [] {
-    char t[] = "/tmp/reinit_sweep_XXXXXX";
-    return std::string(mkdtemp(t));
-  }();
-  return d;
-}
+const std::string& tmpdir() { return test::temp_dir(); }
 
-std::string put(const std::string& name, const Json& j) {
-  const std::string p = tmpdir() + "/" + name;
-  std::ofstream(p) << j.dump(2);
-  return p;
-}
+std::string put(const std::string& name, const Json& j) { return test::write_temp(name, j.dump(2)); }
 
 int sh(const std::string& args, std::string* err = nullptr) {
-  const std::string ef = tmpdir() + "/err.txt";
-  const int st = std::system((std::string(REINIT_BINARY) + " " + args + " >/dev/null 2>" + ef).c_str());
-  if (err) {
-    std::ifstream in(ef);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    *err = ss.str();
-  }
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  const test::Ran r = test::run_reinit(args);
+  if (err) *err = r.err;
+  return r.code;
 }
 
 bool same_cells(const SurvivalMap& a, const SurvivalMap& b) {

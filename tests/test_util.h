@@ -1,7 +1,13 @@
 // Shared helpers of the test suite.
 #pragma once
 
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "core/config_io.h"
 #include "core/report.h"
@@ -25,6 +31,37 @@ inline ModelParams conservative_params() {
   j.p_e1 = j.p_v1 = j.p_e2 = j.p_v2 = 0;
   p.posture.enabled = false;
   return p;
+}
+
+// one scratch folder per test run
+inline const std::string& temp_dir() {
+  static const std::string dir = [] {
+    char tmpl[] = "/tmp/reinit_test_XXXXXX";
+    return std::string(mkdtemp(tmpl));
+  }();
+  return dir;
+}
+
+inline std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string p = temp_dir() + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+struct Ran {
+  int code;         // exit status (-1 if killed by a signal)
+  std::string err;  // what it wrote to stderr
+};
+
+// run the built reinit with args (stdout discarded); env is prepended (e.g. "OMP_NUM_THREADS=1")
+inline Ran run_reinit(const std::string& args, const std::string& env = "") {
+  const std::string errf = temp_dir() + "/stderr.txt";
+  const std::string cmd = env + " " + std::string(REINIT_BINARY) + " " + args + " >/dev/null 2>" + errf;
+  const int st = std::system(cmd.c_str());
+  std::ifstream in(errf);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return Ran{WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
 }
 
 }  // namespace reinit::test
