@@ -17,15 +17,14 @@ find_package(CLI11 REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
-# the commit the binary is configured from, stamped into every output
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE REINIT_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET RESULT_VARIABLE _git_rc)
-if(NOT _git_rc EQUAL 0 OR REINIT_GIT_COMMIT STREQUAL "")
-  set(REINIT_GIT_COMMIT "unknown")
-endif()
-configure_file(core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.h @ONLY)
+# the commit the binary is built from (+dirty), stamped into every output; refreshed at every
+# build, the header changes only when the commit does
+set(REINIT_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/core/version.h)
+add_custom_target(reinit_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DDST=${REINIT_VERSION_HEADER}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${REINIT_VERSION_HEADER}
+  COMMENT "version stamp")
 
 # warnings on; results must not depend on the machine: no fast-math, no FMA contraction
 set(REINIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -38,6 +37,7 @@ add_library(reinit_core
 target_include_directories(reinit_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(reinit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(reinit_core PRIVATE ${REINIT_WARNINGS})
+add_dependencies(reinit_core reinit_version)
 
 # ---- sweep: grids, OpenMP runner, journal, shards and merge, survival maps
 file(GLOB REINIT_SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sweep/*.cpp)

@@ -1,0 +1,21 @@
+# Writes the version header with the current git commit (+dirty for uncommitted changes);
+# run at every build, it rewrites the header only when the text changes.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${SRC}
+                OUTPUT_VARIABLE commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR commit STREQUAL "")
+  set(commit "unknown")
+else()
+  execute_process(COMMAND git diff --quiet HEAD -- WORKING_DIRECTORY ${SRC} RESULT_VARIABLE dirty ERROR_QUIET)
+  if(NOT dirty EQUAL 0)
+    set(commit "${commit}+dirty")
+  endif()
+endif()
+set(text "#pragma once\n#define REINIT_VERSION \"${VERSION}\"\n#define REINIT_GIT_COMMIT \"${commit}\"\n")
+if(EXISTS ${DST})
+  file(READ ${DST} old)
+else()
+  set(old "")
+endif()
+if(NOT old STREQUAL text)
+  file(WRITE ${DST} "${text}")
+endif()
