@@ -228,6 +228,15 @@ TEST_CASE("a model axis gets one snapshot per value, and the demo config loads",
   CHECK(s.snaps[0].x != s.snaps[1].x);
   const SweepConfig demo = sweep_from_json(read_json_file(test::source_path("configs/sweep_demo.json")));
   CHECK(demo.cells() > 500);
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(test::source_path("configs"))) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("sweep_", 0) != 0) continue;
+    INFO(name);
+    CHECK_NOTHROW(sweep_from_json(read_json_file(e.path().string())));
+    ++n;
+  }
+  CHECK(n >= 3);
 }
 
 TEST_CASE("early exit on recovery agrees with running to the full horizon", "[sweep][early_exit]") {
