@@ -199,3 +199,53 @@ TEST_CASE("a continuation start reaches gaits the fixed start cannot", "[walker]
   REQUIRE(sd.converged);
   CHECK(simulate(md, d, &sd).step_period == Approx(0.516).epsilon(0.01));
 }
+
+TEST_CASE("scenario forms that must agree do, bit for bit", "[walker][scenario]") {
+  Scenario sc;
+  sc.stop.duration = 6.0;
+  const Model m = make_model(sc.model);
+  const Snapshot snap = make_snapshot(m, sc);
+  REQUIRE(snap.converged);
+  const RunResult plain = simulate(m, sc, &snap);
+  auto same = [](const RunResult& a, const RunResult& b) {
+    if (a.bsps.size() != b.bsps.size()) return false;
+    for (size_t i = 0; i < a.bsps.size(); ++i)
+      if (a.bsps[i].t != b.bsps[i].t || a.bsps[i].phi != b.bsps[i].phi) return false;
+    return a.outcome == b.outcome && a.distance == b.distance && a.min_hip_height == b.min_hip_height;
+  };
+  // a push of 0 N changes nothing
+  Scenario zero = sc;
+  Push p;
+  p.force = 0.0;
+  p.onset.after = OnsetRef::left_bsp;
+  p.onset.index = 1;
+  zero.pushes = {p};
+  CHECK(same(plain, simulate(m, zero, &snap)));
+  // a schedule of phi_c_normal values changes nothing
+  Scenario normal = zero;
+  normal.phi_c_schedule.values = {-0.1, -0.1, -0.1};
+  CHECK(same(plain, simulate(m, normal, &snap)));
+  // the same push by absolute time or as a delay after the BSP at that time
+  Scenario by_bsp = sc;
+  p.force = 40.0;
+  p.onset.delay = 0.2;
+  by_bsp.pushes = {p};
+  const RunResult rb = simulate(m, by_bsp, &snap);
+  REQUIRE(std::isfinite(rb.first_push_time));
+  Scenario by_time = sc;
+  Push q = p;
+  q.onset.after = OnsetRef::time;
+  q.onset.time = rb.first_push_time;
+  by_time.pushes = {q};
+  const RunResult rt = simulate(m, by_time, &snap);
+  CHECK(rt.first_push_time == rb.first_push_time);
+  CHECK(same(rb, rt));
+  CHECK(!same(plain, rb));  // and the push did something
+  // the posture controller switched off equals one whose gains are all zero
+  Scenario off = sc, zero_gain = sc;
+  off.model.posture.enabled = false;
+  zero_gain.model.posture.p_b1 = zero_gain.model.posture.p_b2 = zero_gain.model.posture.alpha = 0.0;
+  off.start = zero_gain.start = StartKind::initial;
+  CHECK(same(simulate(make_model(off.model), off, nullptr),
+             simulate(make_model(zero_gain.model), zero_gain, nullptr)));
+}
