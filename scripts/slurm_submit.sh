@@ -23,14 +23,17 @@ usage: scripts/slurm_submit.sh -c SWEEP.json -n N -o OUT_DIR [options] [-- SBATC
       --max-running K      run at most K array tasks at once (--array=...%K)
       --csv                the merge also writes OUT_DIR/map.csv (one row per cell)
       --estimate           print the cell count and the estimated wall time of one task
-                           (`reinit sweep --dry-run --shard 0/N -j C`, a few seconds here), submit nothing
+                           (`reinit sweep --dry-run --shard 0/N -j C`, a few seconds here),
+                           write and submit nothing
       --sbatch-arg ARG     one extra sbatch argument for both jobs (repeatable);
                            everything after `--` is passed the same way
-      --dry-run            print what would be submitted, submit nothing
+      --dry-run            print the sbatch commands it would run and the paths, write and
+                           submit nothing (OUT_DIR is neither created nor changed)
   -h, --help               this text
 
 A shard is finished when OUT_DIR/shards/shard-I-of-N.json exists and parses as a reinit map.
-Prints the job ids and the output paths; also writes them to OUT_DIR/jobs/last.env.
+Prints the job ids and the output paths; also writes them to OUT_DIR/jobs/last.env (not with
+--dry-run or --estimate).
 Exit status: 0 submitted (or nothing left to do), 2 bad arguments, 1 sbatch failed.
 EOF
 }
@@ -94,15 +97,33 @@ if [ "$estimate" = 1 ]; then
 fi
 [ "$dry_run" = 1 ] || command -v sbatch >/dev/null 2>&1 || die "sbatch not found: is this a Slurm login node?"
 
-mkdir -p "$out"
-out="$(cd "$out" && pwd)"
-mkdir -p "$out/shards" "$out/logs" "$out/jobs"
+# --dry-run writes nothing: OUT_DIR and its files are only read (if they exist) and named
+abs_path() {  # absolute path of $1 without creating it: the nearest existing ancestor + the rest
+  local p="${1%/}" rest=""
+  [ -n "$p" ] || p=/
+  while [ ! -d "$p" ]; do
+    rest="/$(basename "$p")$rest"
+    p="$(dirname "$p")"
+  done
+  p="$(cd "$p" && pwd)"
+  echo "${p%/}$rest"
+}
+if [ "$dry_run" = 1 ]; then
+  out="$(abs_path "$out")"
+  [ -d "$out" ] || echo "slurm_submit: dry run: would create $out (shards/, logs/, jobs/)" >&2
+else
+  mkdir -p "$out"
+  out="$(cd "$out" && pwd)"
+  mkdir -p "$out/shards" "$out/logs" "$out/jobs"
+fi
 [ -n "$job_name" ] || job_name="reinit-$(basename "$config" .json)"
 
 # ---- the output directory belongs to one sweep and one N -------------------------------------
 if [ -f "$out/sweep.json" ]; then
   cmp -s "$config" "$out/sweep.json" || die "$out already holds a different sweep (sweep.json);
   use a new --out, or remove $out to start over"
+elif [ "$dry_run" = 1 ]; then
+  echo "slurm_submit: dry run: would copy $config to $out/sweep.json" >&2
 else
   cp "$config" "$out/sweep.json.tmp" && mv "$out/sweep.json.tmp" "$out/sweep.json"
 fi
@@ -110,6 +131,8 @@ if [ -f "$out/jobs/shards" ]; then
   old_n="$(cat "$out/jobs/shards")"
   [ "$old_n" = "$shards" ] || die "$out was split into $old_n shards, not $shards; pass -n $old_n,
   or use a new --out"
+elif [ "$dry_run" = 1 ]; then
+  echo "slurm_submit: dry run: would record $shards shards in $out/jobs/shards" >&2
 else
   echo "$shards" > "$out/jobs/shards"
 fi
@@ -174,6 +197,9 @@ fi
 
 # ---- the job scripts -------------------------------------------------------------------------
 q() { printf '%q' "$1"; }
+if [ "$dry_run" = 1 ]; then
+  echo "slurm_submit: dry run: would write $out/jobs/shard.sbatch and $out/jobs/merge.sbatch" >&2
+else
 cat > "$out/jobs/shard.sbatch" <<EOF
 #!/bin/bash
 # written by scripts/slurm_submit.sh: array task I runs shard I of $shards
@@ -193,6 +219,7 @@ echo "reinit: merging $shards shards into $(q "$map")" >&2
 exec $(q "$reinit") merge -o $(q "$map")$([ "$csv" = 0 ] || echo " --csv $(q "$out/map.csv")") "\${shards[@]}"
 EOF
 chmod +x "$out/jobs/shard.sbatch" "$out/jobs/merge.sbatch"
+fi
 
 common=(--parsable --chdir="$out")
 [ -z "$partition" ] || common+=(--partition="$partition")
