@@ -1,6 +1,7 @@
 // reinit optimize: search a phi_c schedule that carries the gait through a series of pushes
-// (optimizer/optimize.h, docs/optimizer.md). Ctrl-C ends the search with the best so far and
-// still writes the output (exit 130); a second Ctrl-C kills the process.
+// (optimizer/optimize.h, docs/optimizer.md). Ctrl-C (SIGINT) or SIGTERM (scancel, Slurm
+// preemption) ends the search with the best so far and still writes the output (exit 130); a
+// second signal kills the process.
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -13,11 +14,12 @@ namespace reinit::cli {
 namespace {
 
 std::atomic<bool> g_interrupt{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT flag must be lock-free");
+static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT/SIGTERM flag must be lock-free");
 
-extern "C" void on_sigint(int) {
+extern "C" void on_stop_signal(int) {
   g_interrupt.store(true);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C or SIGTERM ends the process
+  std::signal(SIGTERM, SIG_DFL);
 }
 
 }  // namespace
@@ -35,15 +37,20 @@ void add_optimize(CLI::App& app) {
   register_command(sub, [] {
     const OptimizeConfig c = optimize_config_from_json(read_json_file(config));
     g_interrupt = false;
-    auto* previous = std::signal(SIGINT, on_sigint);
+    auto* previous_int = std::signal(SIGINT, on_stop_signal);
+    auto* previous_term = std::signal(SIGTERM, on_stop_signal);
+    const auto restore = [&] {
+      std::signal(SIGINT, previous_int);
+      std::signal(SIGTERM, previous_term);
+    };
     OptimizeOutput o;
     try {
       o = run_optimize(c, &g_interrupt, !quiet);
     } catch (...) {
-      std::signal(SIGINT, previous);
+      restore();
       throw;
     }
-    std::signal(SIGINT, previous);
+    restore();
     Json j = metadata();
     j["config_file"] = config;
     for (auto it = o.json.begin(); it != o.json.end(); ++it) j[it.key()] = std::move(it.value());

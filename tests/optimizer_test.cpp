@@ -354,13 +354,18 @@ TEST_CASE("the example optimize configs load", "[optimizer][configs]") {
   CHECK(n >= 2);
 }
 
-TEST_CASE("Ctrl-C ends reinit optimize with the best so far written", "[optimizer][cli][interrupt]") {
+TEST_CASE("Ctrl-C (SIGINT) and SIGTERM end reinit optimize with the best so far written",
+          "[optimizer][cli][interrupt]") {
   Json j = Json::parse(kShortConfig);
   j["optimize"]["maxeval"] = 100000;  // far more than 1.5 s of work
   j["optimize"]["maxtime"] = 60.0;
   j["verify"]["pushes_stop"] = false;
   const std::string cfg = opt_write_temp("long.json", j.dump());
-  const std::string out = opt_temp_dir() + "/interrupted.json";
+  // SIGTERM is what scancel and Slurm preemption send
+  const int sig = GENERATE(SIGINT, SIGTERM);
+  INFO("signal " << (sig == SIGINT ? "SIGINT" : "SIGTERM"));
+  const std::string out = opt_temp_dir() + "/interrupted-" + std::to_string(sig) + ".json";
+  std::filesystem::remove(out);
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
@@ -369,7 +374,7 @@ TEST_CASE("Ctrl-C ends reinit optimize with the best so far written", "[optimize
     _exit(127);
   }
   usleep(1500 * 1000);
-  kill(pid, SIGINT);
+  kill(pid, sig);
   int st = 0;
   waitpid(pid, &st, 0);
   REQUIRE(WIFEXITED(st));
