@@ -163,7 +163,7 @@ def main(argv=None):
 
     outcome = take_2d(m.result("outcome"), idx, xk, yk)
     present = [c for c in m.classes if (outcome == c).any()]
-    colors = rp.class_colors(m.classes)
+    colors = rp.class_colors(m.classes, m.path)
     code = {c: i for i, c in enumerate(present)}
     codes = np.vectorize(lambda o: code[o])(outcome).astype(float)
     cmap = ListedColormap([colors[c] for c in present])

@@ -29,16 +29,18 @@ OKABE_ITO = {
 }
 GREY = "#999999"
 
+# Every class a map may list in "outcome_classes". A class not listed here is an InputError
+# (exit 2 naming the class): the scripts do not guess the colour or the meaning of a new one.
 OUTCOME_COLORS = {
     "walking": OKABE_ITO["bluish_green"],
     "fell_forward": OKABE_ITO["vermillion"],
     "fell_backward": OKABE_ITO["blue"],
     "diverged": OKABE_ITO["reddish_purple"],
     "no_gait": OKABE_ITO["yellow"],
+    # reached stop.duration before the horizon after the last push, not back at the steady
+    # gait: no verdict, a neutral grey (Okabe-Ito has none); never counted as walking
+    "undecided": GREY,
 }
-# for classes a future map may add: colours not used above (never black, white or grey, which
-# markers, text and anti-aliasing use)
-SPARE_COLORS = [OKABE_ITO["sky_blue"], OKABE_ITO["orange"]]
 
 OUTCOME_LABELS = {
     "walking": "walking (survived)",
@@ -46,6 +48,7 @@ OUTCOME_LABELS = {
     "fell_backward": "fell backward",
     "diverged": "diverged (numerics)",
     "no_gait": "no steady gait",
+    "undecided": "undecided (run ended first)",
 }
 
 # legs: left solid blue, right dashed orange, in every trajectory figure
@@ -343,6 +346,12 @@ class SurvivalMap:
         if "cells" in doc and doc["cells"] != cells:
             raise InputError(path, "field 'cells' is %r, the shape has %d" % (doc["cells"], cells))
         self.classes = list(need(doc, "outcome_classes", path, list))
+        bad = [c for c in self.classes if not isinstance(c, str)]
+        if bad:
+            raise InputError(path, "field 'outcome_classes' holds %s, not a class name" % repr(bad[0]))
+        new = [c for c in self.classes if c not in OUTCOME_COLORS]
+        if new:
+            raise InputError(path, unknown_classes_message("outcome_classes", new))
         need(doc, "results", path, dict)
         self.results = {}
         for f in self.RESULT_FIELDS:
@@ -419,15 +428,19 @@ def cell_edges(values):
     return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
 
 
-def class_colors(classes):
-    """Colour per outcome class: fixed for the known ones, spare Okabe-Ito colours for others."""
-    out, spare = {}, list(SPARE_COLORS)
-    for c in classes:
-        if c in OUTCOME_COLORS:
-            out[c] = OUTCOME_COLORS[c]
-        else:
-            out[c] = spare.pop(0) if spare else GREY
-    return out
+def unknown_classes_message(field, classes):
+    return ("field '%s' holds the outcome class%s %s, unknown to this script (it knows %s); "
+            "add %s to OUTCOME_COLORS and OUTCOME_LABELS in scripts/reinit_plotlib.py"
+            % (field, "es" if len(classes) > 1 else "", ", ".join(repr(c) for c in classes),
+               ", ".join(OUTCOME_COLORS), "them" if len(classes) > 1 else "it"))
+
+
+def class_colors(classes, path="<map>"):
+    """Fixed colour per outcome class; InputError naming any class without one."""
+    new = [c for c in classes if c not in OUTCOME_COLORS]
+    if new:
+        raise InputError(path, unknown_classes_message("outcome_classes", new))
+    return {c: OUTCOME_COLORS[c] for c in classes}
 
 
 def text_color_on(hex_color):

@@ -7,7 +7,9 @@ for the heatmap. Run with
     /usr/bin/python3 -m unittest discover -s tests/python -v
 """
 
+import contextlib
 import copy
+import io
 import json
 import os
 import shutil
@@ -371,6 +373,81 @@ class Heatmap(PlotTestBase):
         self.assertIn("pushes[0].onset.delay", r.stdout)
         r = self.script("plot_heatmap.py", path, "-o", c, "--slice", "nonsense=1", expect=2)
         self.assertIn("nonsense", r.stderr)
+
+    def test_undecided_cells_are_grey_and_not_walking(self):
+        # hand-made 3x4 map with the sixth class: at phi_c_normal (-0.1) the 100 N cell is
+        # undecided (run ended before the horizon), so the threshold is the 50 N walking cell
+        axes = [{"name": "phi_c", "path": "phi_c_schedule.values[0]", "unit": "rad", "values": [-0.2, -0.1, 0.0]},
+                {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": [0.0, 50.0, 100.0, 150.0]}]
+        out = np.array([["walking", "undecided", "fell_backward", "fell_backward"],
+                        ["walking", "walking", "undecided", "fell_backward"],
+                        ["walking", "walking", "walking", "fell_forward"]], dtype=object)
+        classes = ["walking", "fell_forward", "fell_backward", "diverged", "no_gait", "undecided"]
+        path = self.path("map_undecided.json")
+        with open(path, "w") as f:
+            json.dump(synthetic_map(out, axes, {"outcome_classes": classes}), f)
+        self.assertNotIn(rp.OUTCOME_COLORS["undecided"],
+                         [rp.OUTCOME_COLORS[c] for c in classes if c != "undecided"])
+        self.assertEqual(rp.OUTCOME_COLORS["undecided"], rp.GREY)
+        import plot_heatmap
+        m = rp.SurvivalMap(path)
+        self.assertEqual(m.classes, classes)
+        force, j, phi, ci = plot_heatmap.unmodulated_threshold(m, [None, None])
+        self.assertEqual((force, phi), (50.0, -0.1))
+
+        # in process, to read the legend back from the figure as drawn
+        png = self.path("heat_undecided.png")
+        figs = []
+        save = rp.save_figure
+
+        def keep(fig, args):
+            figs.append(fig)
+            return save(fig, args)
+
+        rp.save_figure = keep
+        try:
+            with contextlib.redirect_stdout(io.StringIO()):
+                self.assertEqual(plot_heatmap.main([path, "-o", png, "--overlay", "bsps"]), 0)
+        finally:
+            rp.save_figure = save
+        self.assert_png(png)
+        labels = [t.get_text() for t in figs[0].axes[0].get_legend().get_texts()]
+        import matplotlib.pyplot as plt
+        plt.close(figs[0])
+        self.assertIn("undecided (run ended first) (2)", labels)
+        self.assertIn("walking (survived) (6)", labels)  # the undecided cells are not counted
+        th = [t for t in labels if t.startswith("unmodulated survival threshold")]
+        self.assertEqual(len(th), 1, labels)
+        self.assertTrue(th[0].endswith("= 50 N"), th[0])
+        # the grey fills the two cells (and its legend patch); a map without it has almost none
+        # (anti-aliased black text and lines pass through grey levels)
+        self.assertGreater(color_fraction(png, rp.GREY, tol=0), 0.01)
+        walking_png = self.path("heat_walking_grey.png")
+        self.script("plot_heatmap.py", self.path("map_walking.json"), "-o", walking_png)
+        self.assertLess(color_fraction(walking_png, rp.GREY, tol=0), 0.002)
+        # the same cells through the script: exit 0
+        self.script("plot_heatmap.py", path, "-o", self.path("heat_undecided2.png"))
+
+    def test_unknown_outcome_class_is_exit_2(self):
+        axes = [{"name": "phi_c", "path": "phi_c_schedule.values[0]", "unit": "rad", "values": [-0.1, 0.0]},
+                {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": [0.0, 50.0]}]
+        classes = ["walking", "fell_forward", "fell_backward", "diverged", "no_gait", "undecided"]
+        for name, cells in (("used", [["walking", "slipped"], ["walking", "walking"]]),
+                            ("listed", [["walking", "walking"], ["walking", "walking"]])):
+            path = self.path("map_class_%s.json" % name)
+            with open(path, "w") as f:
+                json.dump(synthetic_map(np.array(cells, dtype=object), axes,
+                                        {"outcome_classes": classes + ["slipped"]}), f)
+            r = self.script("plot_heatmap.py", path, "-o", self.path("bad_class.png"), expect=2)
+            self.assertIn("map_class_%s.json" % name, r.stderr, name)
+            self.assertIn("'slipped'", r.stderr, name)
+            self.assertIn("outcome_classes", r.stderr, name)
+            self.assertNotIn("Traceback", r.stderr, name)
+            self.assertFalse(os.path.exists(self.path("bad_class.png")))
+            with self.assertRaises(rp.InputError):
+                rp.SurvivalMap(path)
+        with self.assertRaises(rp.InputError):
+            rp.class_colors(["walking", "slipped"])
 
     def test_bad_maps_are_exit_2(self):
         with open(self.path("map_mixed.json")) as f:
