@@ -31,7 +31,7 @@ def naive_like(start_initial, early):
         c["base"]["stop"]["duration"] = full + 20.6  # 20 strides of 1.0315 s, then the same
     if not early:  # no early exit: no stop at a fall, at recovery or at the horizon
         c["base"]["stop"]["stop_on_fall"] = False
-        c["horizon"] = 100000
+        c["horizon"] = -1  # walking = surviving the whole duration
         c["early_exit"] = False
     return c
 save("naive", naive_like(True, False))

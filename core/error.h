@@ -10,11 +10,13 @@ namespace reinit {
 class ConfigError : public std::runtime_error {
  public:
   ConfigError(std::string path, const std::string& message)
-      : std::runtime_error(path.empty() ? message : path + ": " + message), path_(std::move(path)) {}
+      : std::runtime_error(path.empty() ? message : path + ": " + message), path_(std::move(path)),
+        message_(message) {}
   const std::string& path() const { return path_; }
+  const std::string& message() const { return message_; }
 
  private:
-  std::string path_;
+  std::string path_, message_;
 };
 
 }  // namespace reinit

@@ -9,7 +9,12 @@ const char* git_commit() { return REINIT_GIT_COMMIT; }
 
 Scenario scenario_from_json(const Json& j, const std::string& path) {
   Scenario s = from_json<Scenario>(j, path);
-  validate(s);
+  try {
+    validate(s);
+  } catch (const ConfigError& e) {
+    if (path.empty()) throw;
+    throw ConfigError(e.path().empty() ? path : path + "." + e.path(), e.message());
+  }
   return s;
 }
 

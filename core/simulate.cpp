@@ -342,15 +342,27 @@ RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start, Tr
     }
     if (res.outcome != Outcome::walking) continue;  // on the ground: only the clock runs on
     const bool pushes_over = drv.pushes_over();
-    if (pushes_over) bsp_after += ev.n_bsp;
-    if (ev.left_bsp && start && pushes_over && !drv.schedule_pending()) {
+    // BSPs after the last push ended (a BSP inside the push's last step does not count); the
+    // left one's count of post-push BSPs before it
+    int before_left = -1;
+    if (pushes_over) {
+      double first_on, last_end;
+      drv.push_times(first_on, last_end);
+      for (int k = 0; k < ev.n_bsp; ++k) {
+        const BspRecord& r = w.bsps()[w.bsps().size() - ev.n_bsp + k];
+        if (std::isfinite(last_end) && r.t < last_end) continue;
+        if (r.leg == kLeft) before_left = bsp_after;
+        ++bsp_after;
+      }
+    }
+    if (ev.left_bsp && before_left >= 0 && start && !drv.schedule_pending()) {
       // recovered: recovery_strides successive left-BSP sections within the tolerance of the
       // snapshot (one close section can still be on its way out of the basin)
       const double dist = section_distance(w.left_bsp_section(), start->section);
       res.last_section_distance = dist;
       res.section_distances.push_back(dist);
       if (dist < stop.recovery_tolerance) {
-        if (streak++ == 0) streak_start = bsp_after - 1;
+        if (streak++ == 0) streak_start = before_left;
       } else {
         streak = 0;
       }

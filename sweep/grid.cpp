@@ -1,5 +1,6 @@
 #include "sweep/grid.h"
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -96,7 +97,14 @@ void set_path(Json& doc, const std::string& path, double value, const std::strin
   if (!leaf) throw ConfigError(where, "no field '" + path + "' in the scenario ('reinit defaults' lists them)");
   if (!leaf->is_number())
     throw ConfigError(where, "field '" + path + "' is " + json_type_name(*leaf) + ", not a number");
-  *leaf = value;
+  if (leaf->is_number_integer()) {
+    // an integer field (a BSP index, a count) takes whole values only
+    if (!(std::fabs(value) < 9e15) || std::nearbyint(value) != value)
+      throw ConfigError(where, "field '" + path + "' is an integer; value " + format_number(value) + " is not");
+    *leaf = static_cast<long long>(value);
+  } else {
+    *leaf = value;
+  }
 }
 
 bool path_is_number(const Json& doc, const std::string& path) {
@@ -133,15 +141,25 @@ std::vector<size_t> SweepConfig::coords(size_t cell) const {
 Json SweepConfig::cell_json(size_t cell) const {
   Json doc = base;
   const std::vector<size_t> c = coords(cell);
-  for (size_t k = 0; k < axes.size(); ++k)
-    set_path(doc, axes[k].path, axes[k].values[c[k]], "axes[" + std::to_string(k) + "]");
+  // schedule entries last: the list grows with the cell's phi_c_normal, whatever the axis order
+  for (int pass = 0; pass < 2; ++pass)
+    for (size_t k = 0; k < axes.size(); ++k) {
+      const bool schedule = axes[k].path.rfind("phi_c_schedule.values[", 0) == 0;
+      if (schedule != (pass == 1)) continue;
+      set_path(doc, axes[k].path, axes[k].values[c[k]], "axes[" + std::to_string(k) + "]");
+    }
   doc["stop"]["horizon"] = horizon;
   doc["stop"]["stop_on_recovery"] = early_exit;
   return doc;
 }
 
 Scenario SweepConfig::cell_scenario(size_t cell) const {
-  return scenario_from_json(cell_json(cell), "cell " + std::to_string(cell));
+  // errors name the cell and its axis values, then the field
+  std::string where = "cell " + std::to_string(cell) + " [";
+  const std::vector<size_t> c = coords(cell);
+  for (size_t k = 0; k < axes.size(); ++k)
+    where += (k ? ", " : "") + axes[k].path + " = " + format_number(axes[k].values[c[k]]);
+  return scenario_from_json(cell_json(cell), where + "]");
 }
 
 std::vector<int> SweepConfig::snapshot_axes() const {
@@ -168,8 +186,8 @@ SweepConfig sweep_from_json(const Json& j) {
   s.base = to_json(base, &units);
   if (j.contains("horizon")) {
     const Json& h = j["horizon"];
-    if (!h.is_number_integer() || h.get<long long>() < 0 || h.get<long long>() > 100000)
-      throw ConfigError("horizon", "expected an integer in [0, 100000], got " + h.dump());
+    if (!h.is_number_integer() || h.get<long long>() < -1 || h.get<long long>() > 100000)
+      throw ConfigError("horizon", "expected an integer in [-1, 100000] (-1: none), got " + h.dump());
     s.horizon = h.get<int>();
   }
   if (j.contains("early_exit")) {
@@ -218,8 +236,11 @@ SweepConfig sweep_from_json(const Json& j) {
           throw ConfigError(where + ".linspace." + it.key(), "unknown key");
       const double a0 = l["start"].get<double>(), a1 = l["stop"].get<double>();
       const long long n = l["count"].get<long long>();
+      // weighted form: both ends exact, and round values (-0.1 on -0.4..0.1) come out exact
       for (long long i = 0; i < n; ++i)
-        ax.values.push_back(n == 1 ? a0 : a0 + (a1 - a0) * static_cast<double>(i) / static_cast<double>(n - 1));
+        ax.values.push_back(n == 1 ? a0
+                                   : (a0 * static_cast<double>(n - 1 - i) + a1 * static_cast<double>(i)) /
+                                         static_cast<double>(n - 1));
     }
     // each value must be valid where it goes: parse the base with it set
     for (size_t i = 0; i < ax.values.size(); ++i) {

@@ -30,7 +30,8 @@ Json snapshot_summary(const Snapshot& s) {
               {"period", num_or_null(s.period)}, {"time", s.time}};
 }
 
-SnapshotSet make_snapshots(const SweepConfig& cfg, int threads) {
+SnapshotSet make_snapshots(const SweepConfig& cfg, int threads, const Shard& shard,
+                           const std::atomic<bool>* stop) {
   SnapshotSet set;
   const Scenario base = scenario_from_json(cfg.base);
   if (base.start != StartKind::snapshot) return set;
@@ -38,20 +39,55 @@ SnapshotSet make_snapshots(const SweepConfig& cfg, int threads) {
   size_t n = 1;
   for (int a : set.axes) n *= cfg.axes[static_cast<size_t>(a)].values.size();
   set.snaps.resize(n);
+  set.computed.assign(n, 0);
+  // the combinations this shard's cells use
+  std::vector<char> used(n, 0);
+  for (size_t cell = 0; cell < cfg.cells(); ++cell)
+    if (shard.owns(cell)) used[set.index_of(cfg, cell)] = 1;
+  std::vector<size_t> todo;
+  for (size_t k = 0; k < n; ++k)
+    if (used[k]) todo.push_back(k);
+  std::string error;
   // each combination: the base with those axes set (other axes do not touch the snapshot)
   #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : omp_get_max_threads())
-  for (long k = 0; k < static_cast<long>(n); ++k) {
-    Json doc = cfg.base;
-    size_t rest = static_cast<size_t>(k);
-    for (size_t i = set.axes.size(); i-- > 0;) {
-      const Axis& ax = cfg.axes[static_cast<size_t>(set.axes[i])];
-      set_path(doc, ax.path, ax.values[rest % ax.values.size()], "axes");
-      rest /= ax.values.size();
+  for (long i = 0; i < static_cast<long>(todo.size()); ++i) {
+    if (stop && stop->load()) continue;
+    const size_t k = todo[static_cast<size_t>(i)];
+    try {
+      Json doc = cfg.base;
+      size_t rest = k;
+      for (size_t a = set.axes.size(); a-- > 0;) {
+        const Axis& ax = cfg.axes[static_cast<size_t>(set.axes[a])];
+        set_path(doc, ax.path, ax.values[rest % ax.values.size()], "axes");
+        rest /= ax.values.size();
+      }
+      const Scenario sc = scenario_from_json(doc);
+      set.snaps[k] = make_snapshot(make_model(sc.model), sc);
+      set.computed[k] = 1;
+    } catch (const std::exception& e) {
+      #pragma omp critical(reinit_snapshot_error)
+      if (error.empty()) error = e.what();
     }
-    const Scenario sc = scenario_from_json(doc);
-    set.snaps[static_cast<size_t>(k)] = make_snapshot(make_model(sc.model), sc);
   }
+  if (!error.empty()) throw ConfigError("snapshot", error);
   return set;
+}
+
+void validate_cells(const SweepConfig& cfg, const Shard& shard, int threads) {
+  size_t first = cfg.cells();
+  std::string msg;
+  #pragma omp parallel for schedule(dynamic, 256) num_threads(threads > 0 ? threads : omp_get_max_threads())
+  for (long i = 0; i < static_cast<long>(cfg.cells()); ++i) {
+    const size_t cell = static_cast<size_t>(i);
+    if (!shard.owns(cell)) continue;
+    try {
+      cfg.cell_scenario(cell);
+    } catch (const ConfigError& e) {
+      #pragma omp critical(reinit_cell_error)
+      if (cell < first) first = cell, msg = e.what();
+    }
+  }
+  if (first < cfg.cells()) throw ConfigError("", msg);
 }
 
 CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell) {
@@ -67,7 +103,7 @@ CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cel
       return c;
     }
   }
-  return cell_result_from(simulate(m, sc, start));
+  return cell_result_from(simulate(m, sc, start), cfg.horizon);
 }
 
 SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
@@ -80,6 +116,7 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
   map.shard = opt.shard;
   map.sharded = opt.sharded;
 
+  validate_cells(cfg, opt.shard, threads);  // nothing is written for a config that cannot run
   std::unique_ptr<Journal> journal;
   size_t loaded = 0;
   if (!opt.journal_path.empty())
@@ -92,8 +129,9 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
     ++mine;
     if (!map.cells[i].done) todo.push_back(i);
   }
-  const SnapshotSet snaps = make_snapshots(cfg, threads);
-  for (const Snapshot& s : snaps.snaps) map.snapshots.push_back(snapshot_summary(s));
+  const SnapshotSet snaps = make_snapshots(cfg, threads, opt.shard, opt.stop);
+  for (size_t k = 0; k < snaps.snaps.size(); ++k)
+    map.snapshots.push_back(snaps.computed[k] ? snapshot_summary(snaps.snaps[k]) : Json(nullptr));
 
   std::mutex mu;
   size_t done = mine - todo.size();

@@ -31,13 +31,21 @@ struct SweepOutcome {
 struct SnapshotSet {
   std::vector<int> axes;            // indices of those axes
   std::vector<Snapshot> snaps;      // by combination, row-major over `axes`
+  std::vector<char> computed;       // combinations this run computed (a shard needs only some)
   size_t index_of(const SweepConfig& cfg, size_t cell) const;
 };
-SnapshotSet make_snapshots(const SweepConfig& cfg, int threads);
+// only the combinations the shard's cells use; stops early (leaving unconverged slots) when
+// *stop is set
+SnapshotSet make_snapshots(const SweepConfig& cfg, int threads, const Shard& shard = Shard{},
+                           const std::atomic<bool>* stop = nullptr);
 Json snapshot_summary(const Snapshot& s);
 
 // one cell, from its scenario (what `reinit simulate` of cell_json gives)
 CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell);
+
+// parse every cell of the shard (cross-field checks included) before anything runs or is
+// written; ConfigError names the first bad cell, its axis values and the field
+void validate_cells(const SweepConfig& cfg, const Shard& shard, int threads);
 
 SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt);
 

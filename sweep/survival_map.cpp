@@ -8,7 +8,7 @@
 namespace reinit {
 
 namespace {
-const char* const kClasses[] = {"walking", "fell_forward", "fell_backward", "diverged", "no_gait"};
+const char* const kClasses[] = {"walking", "fell_forward", "fell_backward", "diverged", "no_gait", "undecided"};
 
 std::string csv_number(const Json& v) {
   if (v.is_null()) return "";
@@ -28,13 +28,14 @@ CellOutcome cell_outcome_from(Outcome o) {
   return CellOutcome::diverged;
 }
 
-CellResult cell_result_from(const RunResult& r) {
+CellResult cell_result_from(const RunResult& r, int horizon) {
   CellResult c;
   c.done = true;
   c.outcome = cell_outcome_from(r.outcome);
+  if (horizon >= 0 && r.outcome == Outcome::walking && !r.stopped_early) c.outcome = CellOutcome::undecided;
   c.bsps_survived = r.bsps_after_push;
-  if (r.outcome != Outcome::walking)
-    c.time_to_fall = r.fall_time - (std::isfinite(r.first_push_time) ? r.first_push_time : 0.0);
+  if (r.outcome != Outcome::walking && std::isfinite(r.first_push_time))
+    c.time_to_fall = r.fall_time - r.first_push_time;
   c.distance = r.distance;
   c.min_hip_height = r.min_hip_height;
   c.steps_to_recover = r.steps_to_recover;
@@ -56,7 +57,7 @@ CellResult cell_from_json(const Json& j, size_t& index) {
   CellResult c;
   index = j.at("i").get<size_t>();
   const int o = j.at("o").get<int>();
-  if (o < 0 || o > 4) throw std::runtime_error("bad outcome code");
+  if (o < 0 || o > 5) throw std::runtime_error("bad outcome code");
   c.outcome = static_cast<CellOutcome>(o);
   c.bsps_survived = j.at("b").get<int>();
   c.time_to_fall = num("t");
@@ -153,6 +154,36 @@ std::string map_to_csv(const SweepConfig& cfg, const SurvivalMap& m) {
   return map_json_to_csv(map_to_json(cfg, m));
 }
 
+namespace {
+
+// the fields merge reads, with their types and sizes; ConfigError naming the file and field
+void check_shard_map(const Json& j, const std::string& nm) {
+  auto need = [&](bool ok, const std::string& field, const std::string& what) {
+    if (!ok) throw ConfigError(nm, field + ": " + what);
+  };
+  need(j.is_object(), "(top level)", "not a JSON object");
+  need(j.contains("format") && j["format"].is_string() && j["format"] == "reinit-survival-map",
+       "format", "not a reinit survival map");
+  need(j.contains("config_hash") && j["config_hash"].is_string(), "config_hash", "missing or not a string");
+  need(j.contains("cells") && j["cells"].is_number_unsigned(), "cells", "missing or not a cell count");
+  need(j.contains("run") && j["run"].is_object(), "run", "missing");
+  const Json& run = j["run"];
+  need(run.contains("shard") && run["shard"].is_object(), "run.shard",
+       "not a shard map (made without --shard I/N)");
+  for (const char* k : {"index", "count"})
+    need(run["shard"].contains(k) && run["shard"][k].is_number_integer(), std::string("run.shard.") + k,
+         "missing or not an integer");
+  for (const char* k : {"wall_time_s", "peak_rss_mb", "cells_run", "cells_resumed"})
+    need(run.contains(k) && run[k].is_number(), std::string("run.") + k, "missing or not a number");
+  need(j.contains("results") && j["results"].is_object(), "results", "missing");
+  const size_t n = j["cells"].get<size_t>();
+  for (const char* k : {"outcome", "bsps_survived", "time_to_fall", "distance", "min_hip_height", "steps_to_recover"})
+    need(j["results"].contains(k) && j["results"][k].is_array() && j["results"][k].size() == n,
+         std::string("results.") + k, "missing or not an array of " + std::to_string(n) + " cells");
+}
+
+}  // namespace
+
 Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string>& names) {
   if (shards.empty()) throw ConfigError("merge", "no shard maps given");
   int count = -1;
@@ -164,11 +195,9 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
   for (size_t s = 0; s < shards.size(); ++s) {
     const Json& j = shards[s];
     const std::string& nm = names[s];
-    if (!j.is_object() || j.value("format", "") != "reinit-survival-map")
-      throw ConfigError(nm, "not a reinit survival map");
-    if (!j["run"]["shard"].is_object())
-      throw ConfigError(nm, "not a shard map (made without --shard I/N)");
+    check_shard_map(j, nm);
     const int idx = j["run"]["shard"]["index"].get<int>(), cnt = j["run"]["shard"]["count"].get<int>();
+    if (cnt < 1 || cnt > 1000000) throw ConfigError(nm, "run.shard.count: " + std::to_string(cnt) + " is not a shard count");
     if (s == 0) {
       count = cnt;
       hash = j["config_hash"].get<std::string>();
@@ -179,6 +208,8 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
       throw ConfigError(nm, "shard of " + std::to_string(cnt) + " where " + names[0] + " is one of " + std::to_string(count));
     if (j["config_hash"].get<std::string>() != hash)
       throw ConfigError(nm, "config hash " + j["config_hash"].get<std::string>() + " differs from " + names[0] + "'s " + hash + ": shards of different sweeps");
+    if (j["cells"] != out["cells"])
+      throw ConfigError(nm, "has " + j["cells"].dump() + " cells where " + names[0] + " has " + out["cells"].dump());
     if (idx < 0 || idx >= count) throw ConfigError(nm, "shard index " + std::to_string(idx) + " out of range");
     if (owner[static_cast<size_t>(idx)] >= 0)
       throw ConfigError(nm, "shard " + std::to_string(idx) + "/" + std::to_string(count) + " given twice (also " + names[static_cast<size_t>(owner[static_cast<size_t>(idx)])] + ")");
@@ -203,6 +234,13 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
     if (out["results"]["outcome"][i].is_null())
       throw ConfigError(names[static_cast<size_t>(owner[i % static_cast<size_t>(count)])],
                         "cell " + std::to_string(i) + " has no result: the shard did not finish");
+  // each shard computed the snapshots its cells use: take every one from whichever has it
+  if (out.contains("snapshots") && out["snapshots"].is_array())
+    for (size_t k = 0; k < out["snapshots"].size(); ++k)
+      for (const Json& sh : shards)
+        if (out["snapshots"][k].is_null() && sh.contains("snapshots") && sh["snapshots"].is_array() &&
+            k < sh["snapshots"].size() && !sh["snapshots"][k].is_null())
+          out["snapshots"][k] = sh["snapshots"][k];
   out["run"]["shard"] = nullptr;
   out["run"]["merged_from"] = count;
   out["run"]["wall_time_s"] = wall;

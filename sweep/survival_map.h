@@ -11,8 +11,9 @@
 
 namespace reinit {
 
-// outcome classes of a cell; no_gait: its model reached no steady gait to start from
-enum class CellOutcome : std::uint8_t { walking, fell_forward, fell_backward, diverged, no_gait };
+// outcome classes of a cell; no_gait: its model reached no steady gait to start from;
+// undecided: stop.duration ran out before the horizon, with the gait not back at the snapshot
+enum class CellOutcome : std::uint8_t { walking, fell_forward, fell_backward, diverged, no_gait, undecided };
 const char* cell_outcome_name(CellOutcome o);
 CellOutcome cell_outcome_from(Outcome o);
 
@@ -20,13 +21,14 @@ struct CellResult {
   bool done = false;
   CellOutcome outcome = CellOutcome::walking;
   int bsps_survived = 0;        // BSPs after the last push ended [1]
-  double time_to_fall = NAN;    // fall time after the first push onset [s]
+  double time_to_fall = NAN;    // fall time after the first push onset (NaN: no push began) [s]
   double distance = NAN;        // hip travel of the run [m]
   double min_hip_height = NAN;  // [m]
   int steps_to_recover = -1;    // BSPs after the last push until back at the snapshot [1]
 };
 
-CellResult cell_result_from(const RunResult& r);
+// horizon as in the sweep (-1: none, walking means surviving stop.duration)
+CellResult cell_result_from(const RunResult& r, int horizon);
 Json cell_to_json(size_t index, const CellResult& c);           // one journal line
 CellResult cell_from_json(const Json& j, size_t& index);         // throws on a bad line
 bool same_bits(const CellResult& a, const CellResult& b);

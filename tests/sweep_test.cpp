@@ -71,7 +71,7 @@ TEST_CASE("1-D and 2-D sweep cells equal single simulations of the same scenario
     bool saw_walk = false, saw_fall = false;
     for (size_t i = 0; i < cfg.cells(); ++i) {
       const Scenario sc = scenario_from_json(cfg.cell_json(i));
-      const CellResult c = cell_result_from(simulate(make_model(sc.model), sc, &snap));
+      const CellResult c = cell_result_from(simulate(make_model(sc.model), sc, &snap), cfg.horizon);
       INFO("cell " << i);
       CHECK(same_bits(c, r.map.cells[i]));
       saw_walk |= c.outcome == CellOutcome::walking;
