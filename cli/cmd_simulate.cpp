@@ -29,7 +29,7 @@ void add_simulate(CLI::App& app) {
     if (need_snap) {
       snap = make_snapshot(m, sc);
       if (!snap.converged)
-        throw ConfigError("snapshot", std::string("the steady gait was not reached ") +
+        throw std::runtime_error(std::string("snapshot: the steady gait was not reached ") +
                                           (sc.snapshot.continuation ? "by continuation from the default gait ("
                                                                     : "from the start state (") +
                                           std::to_string(snap.strides) + " strides, residual " +

@@ -48,6 +48,8 @@ Json read_json_file(const std::string& path) {
     return Json::parse(ss.str());
   } catch (const Json::parse_error& e) {
     throw ConfigError(path, std::string("malformed JSON: ") + e.what());
+  } catch (const Json::exception& e) {  // e.g. a number too large for a double
+    throw ConfigError(path, std::string("unreadable JSON: ") + e.what());
   }
 }
 

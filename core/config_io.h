@@ -45,6 +45,8 @@ class JsonReader {
     const Json* e = take(name);
     if (!e) return;
     if (!e->is_number_integer()) fail(name, "expected an integer, got " + describe(*e));
+    if (e->is_number_unsigned() && e->get<unsigned long long>() > static_cast<unsigned long long>(hi))
+      fail(name, "value " + e->dump() + " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     const long long x = e->get<long long>();
     if (x < lo || x > hi)
       fail(name, "value " + std::to_string(x) + " out of range [" + std::to_string(lo) + ", " +

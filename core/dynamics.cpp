@@ -211,7 +211,7 @@ void rhs(const Model& m, const Discrete& d, const State& x, State& dxdt, Terms* 
 
   // neurons: tau ud = u - v - u^3/3 + sum_j w f(u_j) + u0 + E_i;  vd = r (u + a - b v)
   const NeuralParams& np = m.params.neural;
-  const double u0 = x[ix::x2] > np.Gamma ? np.gamma : 0.0;
+  const double u0 = x[ix::x2] - terrain_height(m.params.ground, x[ix::x1]) > np.Gamma ? np.gamma : 0.0;
   tm.u0 = u0;
   double in[kNeurons];
   for (int i = 0; i < kNeurons; ++i) in[i] = u0;

@@ -27,12 +27,6 @@ int neuron_index(const std::string& name) {
   return (k >= 1 && k <= 12) ? k - 1 : -1;
 }
 
-std::string neuron_name(int index) {
-  if (index == 12) return "p1";
-  if (index == 13) return "p2";
-  return std::to_string(index + 1);
-}
-
 Model make_model(const ModelParams& p) {
   Model m;
   m.params = p;

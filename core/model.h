@@ -42,6 +42,5 @@ Model make_model(const ModelParams& p);
 
 // parse "1".."12", "p1", "p2" to an index 0..13, or -1
 int neuron_index(const std::string& name);
-std::string neuron_name(int index);
 
 }  // namespace reinit

@@ -7,7 +7,7 @@ namespace reinit {
 template <class Vec>
 class Rk4 {
  public:
-  // advance x by dt in place; returns k1 = f(x_n) through first_slope() afterwards
+  // advance x by dt in place
   template <class Sys>
   void step(const Sys& sys, Vec& x, double dt) {
     const double h2 = 0.5 * dt, h6 = dt / 6.0;
@@ -20,7 +20,6 @@ class Rk4 {
     sys(tmp_, k4_);
     x += h6 * (k1_ + 2.0 * (k2_ + k3_) + k4_);
   }
-  const Vec& first_slope() const { return k1_; }
 
  private:
   Vec k1_, k2_, k3_, k4_, tmp_;

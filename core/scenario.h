@@ -124,7 +124,7 @@ template <class V> void visit_fields(OutputParams& o, V& v) {
 
 template <class V> void visit_fields(Scenario& s, V& v) {
   v.object("model", s.model);
-  v.num("dt", s.dt, "s", Range{0.0, 1e-2, true, false});
+  v.num("dt", s.dt, "s", Range{1e-7, 1e-2});
   v.choice("start", s.start, {{"snapshot", StartKind::snapshot}, {"initial", StartKind::initial}});
   v.object("initial", s.initial);
   v.object("snapshot", s.snapshot);

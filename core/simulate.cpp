@@ -20,6 +20,10 @@ const char* outcome_name(Outcome o) {
 }
 
 void validate(const Scenario& s) {
+  // step counts must fit the integration's counters
+  if (s.stop.duration / s.dt > 4e12)
+    throw ConfigError("stop.duration", "value " + format_number(s.stop.duration) + " is more than 4e12 steps of dt = " +
+                                           format_number(s.dt));
   if (s.snapshot.min_strides > s.snapshot.max_strides)
     throw ConfigError("snapshot.min_strides", "value " + std::to_string(s.snapshot.min_strides) +
                                                   " exceeds snapshot.max_strides (" +
@@ -225,6 +229,33 @@ Json lerp_json(const Json& a, const Json& b, double t) {
     Json out = b;
     for (auto it = b.begin(); it != b.end(); ++it)
       if (a.contains(it.key())) out[it.key()] = lerp_json(a[it.key()], it.value(), t);
+    return out;
+  }
+  if (a.is_array() && b.is_array() && !b.empty() && b[0].is_object() && b[0].contains("from") &&
+      b[0].contains("to")) {
+    // connection lists: each target weight ramps from the default weight of the same
+    // (from, to) pair, or from 0 when the default has none
+    Json out = Json::array();
+    for (const Json& wb : b) {
+      double w0 = 0.0;
+      for (const Json& wa : a)
+        if (wa.is_object() && wa.value("from", "") == wb.value("from", "") && wa.value("to", "") == wb.value("to", ""))
+          w0 = wa.value("w", 0.0);
+      Json e = wb;
+      if (wb.contains("w") && wb["w"].is_number()) e["w"] = (1 - t) * w0 + t * wb["w"].get<double>();
+      out.push_back(e);
+    }
+    // default connections the target lacks fade out
+    for (const Json& wa : a) {
+      bool found = false;
+      for (const Json& wb : b)
+        found = found || (wa.value("from", "") == wb.value("from", "") && wa.value("to", "") == wb.value("to", ""));
+      if (!found && wa.contains("w") && wa["w"].is_number()) {
+        Json e = wa;
+        e["w"] = (1 - t) * wa["w"].get<double>();
+        out.push_back(e);
+      }
+    }
     return out;
   }
   if (a.is_array() && b.is_array() && a.size() == b.size()) {

@@ -59,8 +59,10 @@ void Walker::start_from(const Snapshot& s) {
   x1_start_ = x_[ix::x1];
   last_touchdown_[0] = s.last_touchdown[0];
   last_touchdown_[1] = s.last_touchdown[1];
-  pending_t1_[0] = pending_t1_[1] = NAN;
-  pending_phi1_[0] = pending_phi1_[1] = NAN;
+  for (int leg = 0; leg < 2; ++leg) {
+    pending_t1_[leg] = s.pending_t1[leg];  // already relative to the snapshot: t = 0 there
+    pending_phi1_[leg] = s.pending_phi1[leg];
+  }
   leg_count_[0] = leg_count_[1] = 0;
   bsps_.clear();
 }
@@ -71,6 +73,10 @@ Snapshot Walker::snapshot() const {
   s.disc = disc_;
   s.last_touchdown[0] = last_touchdown_[0];
   s.last_touchdown[1] = last_touchdown_[1];
+  for (int leg = 0; leg < 2; ++leg) {
+    s.pending_t1[leg] = pending_t1_[leg] - t();  // a run from the snapshot starts at t = 0
+    s.pending_phi1[leg] = pending_phi1_[leg];
+  }
   s.dt = dt_;
   return s;
 }
@@ -105,7 +111,8 @@ StepEvents Walker::advance() {
 
   touchdown_or_release(ev);
 
-  if (x_[ix::x2] < f.hip_height) ev.fell = true;
+  // heights from the terrain under the hip
+  if (x_[ix::x2] - terrain_height(m_->params.ground, x_[ix::x1]) < f.hip_height) ev.fell = true;
   return ev;
 }
 
@@ -149,7 +156,6 @@ void Walker::touchdown_or_release(StepEvents& ev) {
   if (ev.n_bsp == 2 && frac[1] < frac[0]) std::swap(recs[0], recs[1]);
   for (int k = 0; k < ev.n_bsp; ++k) {
     recs[k].index = static_cast<int>(bsps_.size());
-    ev.bsp_leg[k] = recs[k].leg;
     if (recs[k].leg == kLeft) ev.left_bsp = true;
     leg_count_[recs[k].leg]++;
     bsps_.push_back(recs[k]);

@@ -33,6 +33,8 @@ struct Snapshot {
   State x = State::Zero();
   Discrete disc;
   double last_touchdown[2] = {NAN, NAN};  // x of each foot's last touchdown [m]
+  double pending_t1[2] = {NAN, NAN};      // posture-neuron onsets awaiting their BSP, as
+  double pending_phi1[2] = {NAN, NAN};    // times relative to the snapshot [s] and knee [rad]
   State section = State::Zero();
   double dt = 0;         // step the snapshot was taken with [s]
   int strides = 0;       // left BSPs walked before it was accepted [1]
@@ -47,7 +49,6 @@ double section_distance(const State& a, const State& b);
 
 struct StepEvents {
   int n_bsp = 0;
-  Leg bsp_leg[2] = {kLeft, kRight};  // in order of crossing
   bool left_bsp = false;
   bool fell = false;
   bool diverged = false;

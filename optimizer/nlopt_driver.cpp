@@ -136,7 +136,11 @@ int algorithm_from_name(const std::string& name) {
 
 std::string algorithm_unusable(const std::string& name, bool local) {
   const int a = algorithm_from_name(name);
-  if (a < 0) return "unknown NLopt algorithm '" + name + "'";
+  if (a < 0) {
+    std::string choices;
+    for (const std::string& n : usable_algorithms(local)) choices += (choices.empty() ? "" : ", ") + n;
+    return "unknown NLopt algorithm '" + name + "' (usable here: " + choices + ")";
+  }
   const std::string desc = nlopt_algorithm_name(static_cast<nlopt_algorithm>(a));
   if (desc.find("NOT COMPILED") != std::string::npos)
     return "NLopt algorithm '" + name + "' is not compiled into this NLopt";

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 namespace reinit {
@@ -93,8 +94,14 @@ Journal::Journal(const std::string& path, const SweepConfig& cfg, const Shard& s
       }
     }
   }
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT, 0644);
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   if (fd_ < 0) throw ConfigError(path, std::string("cannot open journal: ") + std::strerror(errno));
+  // one writer per journal: a second sweep on the same output is refused, not interleaved
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    fd_ = -1;
+    throw ConfigError(path, "another reinit sweep is writing this journal (same output path); wait for it or use another -o");
+  }
   if (text.empty()) {
     if (::ftruncate(fd_, 0) != 0) throw ConfigError(path, "cannot truncate journal");
     write_all(fd_, want.dump() + "\n", path_);
@@ -123,12 +130,5 @@ void Journal::sync() {
   last_sync_ = now_s();
 }
 
-void Journal::remove() {
-  if (fd_ >= 0) {
-    ::close(fd_);
-    fd_ = -1;
-  }
-  ::unlink(path_.c_str());
-}
 
 }  // namespace reinit

@@ -25,7 +25,6 @@ class Journal {
   // at least every sync_interval seconds
   void append(size_t index, const CellResult& c);
   void sync();
-  void remove();  // after the final map is written
   const std::string& path() const { return path_; }
 
  private:

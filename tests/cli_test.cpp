@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "core/config_io.h"
+#include "core/simulate.h"
 #include "tests/test_util.h"
 
 using namespace reinit;
@@ -80,7 +81,17 @@ TEST_CASE("every example scenario in configs/ loads and runs", "[cli][configs]")
     if (e.path().extension() != ".json" || name.rfind("sweep_", 0) == 0 || name.rfind("optimize_", 0) == 0)
       continue;
     INFO(name);
-    CHECK_NOTHROW(scenario_from_json(read_json_file(e.path().string())));
+    const Scenario sc = scenario_from_json(read_json_file(e.path().string()));
+    const Model m = make_model(sc.model);
+    Snapshot snap;
+    if (sc.start == StartKind::snapshot) {
+      snap = make_snapshot(m, sc);
+      REQUIRE(snap.converged);
+    }
+    const RunResult r = simulate(m, sc, sc.start == StartKind::snapshot ? &snap : nullptr);
+    CHECK(r.t_end > 0.0);
+    CHECK(r.steps > 0);
+    CHECK(r.outcome != Outcome::diverged);
     ++n;
   }
   CHECK(n >= 3);

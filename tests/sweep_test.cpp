@@ -82,6 +82,91 @@ TEST_CASE("1-D and 2-D sweep cells equal single simulations of the same scenario
   }
 }
 
+TEST_CASE("a 1-D force sweep equals scenarios built directly, not through the sweep's JSON",
+          "[sweep]") {
+  const SweepConfig cfg = sweep_from_json(Json::parse(R"({
+    "base": {"pushes": [{"force": 1, "onset": {"after": "left_bsp", "index": 1, "delay": 0.25}}],
+             "stop": {"duration": 12}},
+    "axes": [{"path": "pushes[0].force", "values": [30, 90, 150]}], "horizon": 8})"));
+  SweepOptions opt;
+  const SweepOutcome r = run_sweep(cfg, opt);
+  Scenario sc;
+  sc.stop.duration = 12;
+  sc.stop.horizon = 8;
+  sc.stop.stop_on_recovery = true;
+  Push p;
+  p.onset.after = OnsetRef::left_bsp;
+  p.onset.index = 1;
+  p.onset.delay = 0.25;
+  const Model m = make_model(sc.model);
+  const Snapshot snap = make_snapshot(m, sc);
+  const double forces[] = {30, 90, 150};
+  for (int i = 0; i < 3; ++i) {
+    p.force = forces[i];
+    sc.pushes = {p};
+    INFO("force " << forces[i]);
+    CHECK(same_bits(cell_result_from(simulate(m, sc, &snap), 8), r.map.cells[static_cast<size_t>(i)]));
+  }
+  CHECK(r.map.cells[0].outcome == CellOutcome::walking);
+  CHECK(r.map.cells[2].outcome == CellOutcome::fell_backward);
+}
+
+TEST_CASE("integer fields are axes; schedule entries grow with the cell's phi_c_normal; a short "
+          "duration gives undecided cells", "[sweep]") {
+  const SweepConfig cfg = sweep_from_json(Json::parse(R"({
+    "base": {"pushes": [{"force": 30, "onset": {"after": "left_bsp", "index": 0, "delay": 0.2}}],
+             "stop": {"duration": 4}, "snapshot": {"continuation": true}},
+    "axes": [{"path": "phi_c_schedule.values[1]", "values": [-0.12]},
+             {"path": "model.posture.phi_c_normal", "values": [-0.08]},
+             {"path": "pushes[0].onset.index", "values": [0, 1]}],
+    "horizon": 20})"));
+  const Json c0 = cfg.cell_json(0), c1 = cfg.cell_json(1);
+  CHECK(c0["pushes"][0]["onset"]["index"].is_number_integer());
+  CHECK(c1["pushes"][0]["onset"]["index"] == 1);
+  // values[0] is padded with this cell's phi_c_normal (-0.08), whatever the axis order
+  CHECK(c0["phi_c_schedule"]["values"][0].get<double>() == -0.08);
+  CHECK(c0["phi_c_schedule"]["values"][1].get<double>() == -0.12);
+  SweepOptions opt;
+  const SweepOutcome r = run_sweep(cfg, opt);
+  // 4 s cannot hold 20 BSPs after the push: walking cells are undecided, not walking
+  for (const CellResult& c : r.map.cells) CHECK(c.outcome == CellOutcome::undecided);
+  std::string err;
+  CHECK(sh("sweep " + put("frac.json", Json::parse(R"({"axes": [{"path": "pushes[0].onset.index", "values": [0.5]}],
+      "base": {"pushes": [{"force": 1}]}})")) + " -o " + tmpdir() + "/frac_map.json", &err) == 2);
+  CHECK_THAT(err, Catch::Matchers::Contains("axes[0]") && Catch::Matchers::Contains("integer"));
+}
+
+TEST_CASE("cross-field errors are found before anything runs; journals have one writer; bad "
+          "shard maps are refused", "[sweep][config]") {
+  using Catch::Matchers::Contains;
+  const std::string d = tmpdir();
+  // dt 2e-3 with a 1e-3 push is invalid only in combination
+  std::string err;
+  CHECK(sh("sweep " + put("combo.json", Json::parse(R"({"base": {"pushes": [{"force": 10, "duration": 0.1}]},
+      "axes": [{"path": "dt", "values": [5e-4, 2e-3]}, {"path": "pushes[0].duration", "values": [0.1, 0.001]}]})")) +
+           " -o " + d + "/combo_map.json", &err) == 2);
+  CHECK_THAT(err, Contains("cell 3") && Contains("dt = 0.002") && Contains("pushes[0].duration"));
+  CHECK(!fs::exists(d + "/combo_map.json.journal"));
+  // a second sweep on the same output while the first holds the journal is refused
+  const std::string cfg_path = put("lock.json", small_sweep(2, 2));
+  const SweepConfig cfg = sweep_from_json(read_json_file(cfg_path));
+  {
+    std::vector<CellResult> cells(cfg.cells());
+    size_t loaded = 0;
+    Journal held(d + "/locked.json.journal", cfg, Shard{}, false, cells, loaded);
+    CHECK(sh("sweep " + cfg_path + " -o " + d + "/locked.json", &err) == 2);
+    CHECK_THAT(err, Contains("another reinit sweep"));
+  }
+  // merge: a truncated results array and a map without fields are refused by name
+  Json bad = Json::parse(R"({"format": "reinit-survival-map", "config_hash": "x", "cells": 100000,
+      "results": {"outcome": ["walking"]}, "run": {"shard": {"index": 0, "count": 1}, "wall_time_s": 1,
+      "peak_rss_mb": 1, "cells_run": 1, "cells_resumed": 0}})");
+  CHECK(sh("merge -o " + d + "/m.json " + put("bad_shard.json", bad), &err) == 2);
+  CHECK_THAT(err, Contains("results.outcome"));
+  CHECK(sh("merge -o " + d + "/m.json " + put("bare.json", Json::parse(R"({"format": "reinit-survival-map"})")), &err) == 2);
+  CHECK_THAT(err, Contains("config_hash"));
+}
+
 TEST_CASE("a cell replayed through 'reinit simulate' gives the map's numbers", "[sweep][cli]") {
   const std::string cfg = put("replay.json", small_sweep(3, 2));
   REQUIRE(sh("sweep " + cfg + " -o " + tmpdir() + "/replay_map.json") == 0);
@@ -138,7 +223,7 @@ TEST_CASE("shards merged equal the unsplit map; missing and mismatched shards ar
 
 TEST_CASE("a sweep killed with SIGKILL resumes to the uninterrupted map", "[sweep][resume]") {
   const std::string d = tmpdir();
-  const std::string cfg = put("kill.json", small_sweep(12, 10, 6));  // 120 cells, ~1.5 s on 1 thread
+  const std::string cfg = put("kill.json", small_sweep(20, 15, 6));  // 300 cells, ~4 s on 1 thread
   REQUIRE(sh("sweep " + cfg + " -o " + d + "/ref.json -j 2") == 0);
   const std::string out = d + "/killed.json", journal = out + ".journal";
   const pid_t pid = fork();
@@ -167,7 +252,7 @@ TEST_CASE("a sweep killed with SIGKILL resumes to the uninterrupted map", "[swee
   const Json a = read_json_file(d + "/ref.json"), b = read_json_file(out);
   CHECK(a["results"] == b["results"]);
   CHECK(b["run"]["cells_resumed"].get<size_t>() >= 18);
-  CHECK(b["run"]["cells_resumed"].get<size_t>() + b["run"]["cells_run"].get<size_t>() == 120);
+  CHECK(b["run"]["cells_resumed"].get<size_t>() + b["run"]["cells_run"].get<size_t>() == 300);
   CHECK(!fs::exists(journal));  // removed once the map holds every cell
 }
 
