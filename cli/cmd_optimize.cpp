@@ -11,18 +11,6 @@
 
 namespace reinit::cli {
 
-namespace {
-
-std::atomic<bool> g_interrupt{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT/SIGTERM flag must be lock-free");
-
-extern "C" void on_stop_signal(int) {
-  g_interrupt.store(true);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C or SIGTERM ends the process
-  std::signal(SIGTERM, SIG_DFL);
-}
-
-}  // namespace
 
 void add_optimize(CLI::App& app) {
   auto* sub = app.add_subcommand(
@@ -36,21 +24,11 @@ void add_optimize(CLI::App& app) {
   sub->add_flag("-q,--quiet", quiet, "no progress on stderr");
   register_command(sub, [] {
     const OptimizeConfig c = optimize_config_from_json(read_json_file(config));
-    g_interrupt = false;
-    auto* previous_int = std::signal(SIGINT, on_stop_signal);
-    auto* previous_term = std::signal(SIGTERM, on_stop_signal);
-    const auto restore = [&] {
-      std::signal(SIGINT, previous_int);
-      std::signal(SIGTERM, previous_term);
-    };
     OptimizeOutput o;
-    try {
-      o = run_optimize(c, &g_interrupt, !quiet);
-    } catch (...) {
-      restore();
-      throw;
+    {
+      const StopSignals signals;
+      o = run_optimize(c, signals.flag(), !quiet);
     }
-    restore();
     Json j = metadata();
     j["config_file"] = config;
     for (auto it = o.json.begin(); it != o.json.end(); ++it) j[it.key()] = std::move(it.value());

@@ -15,9 +15,6 @@ namespace reinit::cli {
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
-
 Shard parse_shard(const std::string& s) {
   const size_t slash = s.find('/');
   int i = -1, n = -1;
@@ -134,14 +131,13 @@ void add_sweep(CLI::App& app) {
       return 0;
     }
     if (out.empty()) throw ConfigError("--output", "a map path is required (or use --dry-run / --cell)");
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    const StopSignals signals;
     SweepOptions opt;
     opt.journal_path = out + ".journal";
     opt.shard = shard;
     opt.sharded = sharded;
     opt.threads = nthreads;
-    opt.stop = &g_stop;
+    opt.stop = signals.flag();
     Progress bar;
     opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
     const SweepOutcome r = run_sweep(cfg, opt);

@@ -1,5 +1,6 @@
 #include "cli/commands.h"
 
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <utility>
@@ -8,11 +9,33 @@
 namespace reinit::cli {
 
 namespace {
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal flag must be lock-free");
+
+extern "C" void on_stop_signal(int) {
+  g_stop.store(true);
+  std::signal(SIGINT, SIG_DFL);  // a second signal ends the process
+  std::signal(SIGTERM, SIG_DFL);
+}
+
 std::vector<std::pair<CLI::App*, std::function<int()>>>& registry() {
   static std::vector<std::pair<CLI::App*, std::function<int()>>> r;
   return r;
 }
 }  // namespace
+
+StopSignals::StopSignals() {
+  g_stop = false;
+  previous_int_ = std::signal(SIGINT, on_stop_signal);
+  previous_term_ = std::signal(SIGTERM, on_stop_signal);
+}
+
+StopSignals::~StopSignals() {
+  std::signal(SIGINT, previous_int_);
+  std::signal(SIGTERM, previous_term_);
+}
+
+const std::atomic<bool>* StopSignals::flag() const { return &g_stop; }
 
 void register_command(CLI::App* sub, std::function<int()> run) {
   registry().emplace_back(sub, std::move(run));

@@ -2,6 +2,7 @@
 // the one given on the command line and returns the exit code.
 #pragma once
 
+#include <atomic>
 #include <functional>
 
 #include <CLI/CLI.hpp>
@@ -19,6 +20,22 @@ void add_defaults(CLI::App& app);
 void add_sweep(CLI::App& app);     // cli/cmd_sweep.cpp
 void add_merge(CLI::App& app);     // cli/cmd_sweep.cpp
 void add_optimize(CLI::App& app);  // cli/cmd_optimize.cpp
+
+// while alive, SIGINT and SIGTERM (Ctrl-C, scancel, Slurm preemption) set flag() so a long
+// command can stop cleanly with what it has; a second signal ends the process. The previous
+// handlers come back on destruction.
+class StopSignals {
+ public:
+  StopSignals();
+  ~StopSignals();
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  const std::atomic<bool>* flag() const;
+
+ private:
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
+};
 
 // shared helpers
 Scenario load_scenario_file(const std::string& path);

@@ -220,6 +220,9 @@ Json to_json(const T& v, std::map<std::string, std::string>* units = nullptr) {
   return w.take();
 }
 
+// write all of text to fd (retrying short writes and EINTR); ConfigError naming path on failure
+void write_all(int fd, const std::string& text, const std::string& path);
+
 // write text to path atomically: a temp file in the same folder, fsync, rename
 void write_file_atomic(const std::string& path, const std::string& text);
 

@@ -25,17 +25,6 @@ Json header(const SweepConfig& cfg, const Shard& shard, bool sharded) {
               {"shard", sharded ? Json{shard.index, shard.count} : Json(nullptr)}};
 }
 
-void write_all(int fd, const std::string& s, const std::string& path) {
-  size_t off = 0;
-  while (off < s.size()) {
-    const ssize_t n = ::write(fd, s.data() + off, s.size() - off);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw ConfigError(path, std::string("journal write failed: ") + std::strerror(errno));
-    }
-    off += static_cast<size_t>(n);
-  }
-}
 
 }  // namespace
 
