@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "core/config_io.h"
@@ -52,64 +53,78 @@ struct PushState {
 
 class Driver {
  public:
-  Driver(const Scenario& sc, Walker& w) : sc_(sc), w_(w), ps_(sc.pushes.size()) {
-    const double dt = sc.dt;
-    for (size_t i = 0; i < sc.pushes.size(); ++i) {
-      ps_[i].len = std::max(1L, std::lround(sc.pushes[i].duration / dt));
+  Driver(const Scenario& sc, Walker& w) : sc_(&sc), w_(&w), ps_(sc.pushes.size()) {
+    for (size_t i = 0; i < sc.pushes.size(); ++i)
       if (sc.pushes[i].onset.after == OnsetRef::time) ps_[i].on = to_step(sc.pushes[i].onset.time);
-    }
+    set_lengths();
     normal_ = sc.model.posture.phi_c_normal;
     const PhiSchedule& ph = sc.phi_c_schedule;
     if (ph.reference == ScheduleRef::start && !ph.values.empty()) {
       sched_pos_ = 0;
-      w_.disc().phi_c = ph.values[0];
+      w_->disc().phi_c = ph.values[0];
     } else {
-      w_.disc().phi_c = normal_;
+      w_->disc().phi_c = normal_;
     }
   }
 
-  long to_step(double t) const { return static_cast<long>(std::ceil(t / sc_.dt - 1e-9)); }
+  // continue a paused run with another scenario that agrees with it up to this step (the
+  // pushes' durations may differ: they matter from the onset on)
+  void rebind(const Scenario& sc, Walker& w) {
+    sc_ = &sc;
+    w_ = &w;
+    set_lengths();
+  }
+
+  // earliest resolved push onset [steps], -1 if none is resolved yet
+  long first_onset() const {
+    long first = -1;
+    for (const PushState& p : ps_)
+      if (p.on >= 0 && (first < 0 || p.on < first)) first = p.on;
+    return first;
+  }
+
+  long to_step(double t) const { return static_cast<long>(std::ceil(t / sc_->dt - 1e-9)); }
 
   // force and schedule for the coming step n
   void before_step() {
-    const long n = w_.steps();
+    const long n = w_->steps();
     double F = 0.0;
     for (size_t i = 0; i < ps_.size(); ++i) {
       const PushState& p = ps_[i];
       if (p.on < 0 || n < p.on || n >= p.on + p.len) continue;
-      const Push& push = sc_.pushes[i];
+      const Push& push = sc_->pushes[i];
       if (push.shape == PushShape::square) {
         F += push.force;
       } else {
         const double phase = (static_cast<double>(n - p.on) + 0.5) / static_cast<double>(p.len);
         F += push.force * std::sin(kPi * phase);
       }
-      if (n == p.on && sc_.phi_c_schedule.reference == ScheduleRef::push &&
-          static_cast<int>(i) == sc_.phi_c_schedule.push && !sc_.phi_c_schedule.values.empty()) {
+      if (n == p.on && sc_->phi_c_schedule.reference == ScheduleRef::push &&
+          static_cast<int>(i) == sc_->phi_c_schedule.push && !sc_->phi_c_schedule.values.empty()) {
         sched_pos_ = 0;
-        w_.disc().phi_c = sc_.phi_c_schedule.values[0];
+        w_->disc().phi_c = sc_->phi_c_schedule.values[0];
       }
     }
-    w_.disc().push = -F;  // a positive push acts backward on the hip
+    w_->disc().push = -F;  // a positive push acts backward on the hip
   }
 
   void on_bsp(const BspRecord& r) {
     for (size_t i = 0; i < ps_.size(); ++i) {
-      const Onset& o = sc_.pushes[i].onset;
+      const Onset& o = sc_->pushes[i].onset;
       if (ps_[i].on >= 0 || o.after == OnsetRef::time) continue;
       const bool kind = o.after == OnsetRef::any_bsp || (o.after == OnsetRef::left_bsp && r.leg == kLeft) ||
                         (o.after == OnsetRef::right_bsp && r.leg == kRight);
       if (!kind) continue;
-      const int count = o.after == OnsetRef::any_bsp ? r.index : w_.bsp_count(r.leg) - 1;
-      if (count == o.index) ps_[i].on = std::max(to_step(r.t + o.delay), w_.steps());
+      const int count = o.after == OnsetRef::any_bsp ? r.index : w_->bsp_count(r.leg) - 1;
+      if (count == o.index) ps_[i].on = std::max(to_step(r.t + o.delay), w_->steps());
     }
     if (sched_pos_ >= 0) {
       ++sched_pos_;
-      const auto& v = sc_.phi_c_schedule.values;
+      const auto& v = sc_->phi_c_schedule.values;
       if (sched_pos_ < static_cast<int>(v.size())) {
-        w_.disc().phi_c = v[sched_pos_];
+        w_->disc().phi_c = v[sched_pos_];
       } else {
-        w_.disc().phi_c = normal_;
+        w_->disc().phi_c = normal_;
         sched_pos_ = -2;  // finished
       }
     }
@@ -118,7 +133,7 @@ class Driver {
   // every push has started and ended by the end of step n
   bool pushes_over() const {
     for (const PushState& p : ps_)
-      if (p.on < 0 || w_.steps() < p.on + p.len) return false;
+      if (p.on < 0 || w_->steps() < p.on + p.len) return false;
     return true;
   }
   // onset of the earliest and end of the latest resolved push [s] (NaN if none)
@@ -126,18 +141,23 @@ class Driver {
     first = last_end = NAN;
     for (const PushState& p : ps_) {
       if (p.on < 0) continue;
-      const double on = static_cast<double>(p.on) * sc_.dt, end = static_cast<double>(p.on + p.len) * sc_.dt;
+      const double on = static_cast<double>(p.on) * sc_->dt, end = static_cast<double>(p.on + p.len) * sc_->dt;
       if (std::isnan(first) || on < first) first = on;
       if (std::isnan(last_end) || end > last_end) last_end = end;
     }
   }
   bool schedule_pending() const {
-    return sched_pos_ >= 0 || (sched_pos_ == -1 && !sc_.phi_c_schedule.values.empty());
+    return sched_pos_ >= 0 || (sched_pos_ == -1 && !sc_->phi_c_schedule.values.empty());
   }
 
  private:
-  const Scenario& sc_;
-  Walker& w_;
+  void set_lengths() {
+    for (size_t i = 0; i < ps_.size(); ++i)
+      ps_[i].len = std::max(1L, std::lround(sc_->pushes[i].duration / sc_->dt));
+  }
+
+  const Scenario* sc_;
+  Walker* w_;
   std::vector<PushState> ps_;
   double normal_ = 0;
   int sched_pos_ = -1;  // -1 not started, >= 0 index in force, -2 finished
@@ -310,130 +330,216 @@ Snapshot make_snapshot(const Model& m, const Scenario& sc) {
   return converge(w, sc.snapshot, s0.time + w.t());
 }
 
-RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start, Trajectory* traj) {
-  Walker w(m, sc.dt);
-  if (sc.start == StartKind::snapshot) {
-    if (!start) throw ConfigError("start", "start 'snapshot' needs a steady-gait snapshot");
-    w.start_from(*start);
-  } else {
-    w.start_initial(sc.initial);
+namespace {
+
+// the state of one run between steps; copyable, so a run paused before its first push can be
+// resumed by every scenario that agrees with it up to there
+class Run {
+ public:
+  Run(const Model& m, const Scenario& sc, const Snapshot* start, Trajectory* traj)
+      : m_(&m), sc_(&sc), start_(start), traj_(traj), w_(m, sc.dt), drv_(init_walker(w_, sc, start), w_) {
+    if (traj_) {
+      traj_->columns = trajectory_columns();
+      traj_->rows.clear();
+    }
+    min_h_ = w_.state()[ix::x2];
+    limits();
   }
-  Driver drv(sc, w);
-  RunResult res;
-  if (traj) {
-    traj->columns = trajectory_columns();
-    traj->rows.clear();
+
+  Run(const Run& paused, const Model& m, const Scenario& sc) : Run(paused) {
+    m_ = &m;
+    sc_ = &sc;
+    traj_ = nullptr;
+    w_.set_model(m);
+    drv_.rebind(sc, w_);
+    limits();
   }
-  const StopParams& stop = sc.stop;
-  const long max_steps = std::lround(stop.duration / sc.dt);
-  const double bw = m.body_weight();
-  double min_h = w.state()[ix::x2];
-  int bsp_after = 0;
-  int streak = 0, streak_start = -1;  // successive left-BSP sections near the snapshot
-  const int every = std::max(1, sc.output.every);
-  while (w.steps() < max_steps) {
-    drv.before_step();
-    const Discrete d_step = w.disc();
-    const StepEvents ev = w.advance();
-    const Terms& tm = w.terms();
-    res.peak_torque.hip = std::max({res.peak_torque.hip, std::fabs(tm.T_r[0]) / bw, std::fabs(tm.T_r[3]) / bw});
-    res.peak_torque.knee = std::max({res.peak_torque.knee, std::fabs(tm.T_r[1]) / bw, std::fabs(tm.T_r[4]) / bw});
-    res.peak_torque.ankle = std::max({res.peak_torque.ankle, std::fabs(tm.T_r[2]) / bw, std::fabs(tm.T_r[5]) / bw});
+
+  long steps() const { return w_.steps(); }
+  long first_onset() const { return drv_.first_onset(); }
+  long max_steps() const { return max_steps_; }
+
+  // one step and its events; false once the run has ended
+  bool step() {
+    if (done_ || w_.steps() >= max_steps_) return false;
+    const Model& m = *m_;
+    const StopParams& stop = sc_->stop;
+    drv_.before_step();
+    const Discrete d_step = w_.disc();
+    const StepEvents ev = w_.advance();
+    const Terms& tm = w_.terms();
+    RunResult& res = res_;
+    res.peak_torque.hip = std::max({res.peak_torque.hip, std::fabs(tm.T_r[0]) / bw_, std::fabs(tm.T_r[3]) / bw_});
+    res.peak_torque.knee = std::max({res.peak_torque.knee, std::fabs(tm.T_r[1]) / bw_, std::fabs(tm.T_r[4]) / bw_});
+    res.peak_torque.ankle = std::max({res.peak_torque.ankle, std::fabs(tm.T_r[2]) / bw_, std::fabs(tm.T_r[5]) / bw_});
     for (Leg leg : {kLeft, kRight}) {
       if (!d_step.contact[leg]) continue;
       const int o = leg == kLeft ? 0 : 3;
       Peaks& ps = res.peak_torque_stance;
-      ps.hip = std::max(ps.hip, std::fabs(tm.T_r[o]) / bw);
-      ps.knee = std::max(ps.knee, std::fabs(tm.T_r[o + 1]) / bw);
-      ps.ankle = std::max(ps.ankle, std::fabs(tm.T_r[o + 2]) / bw);
+      ps.hip = std::max(ps.hip, std::fabs(tm.T_r[o]) / bw_);
+      ps.knee = std::max(ps.knee, std::fabs(tm.T_r[o + 1]) / bw_);
+      ps.ankle = std::max(ps.ankle, std::fabs(tm.T_r[o + 2]) / bw_);
     }
     if (ev.diverged) {
       if (res.outcome == Outcome::walking) {  // a fall before stays the outcome
         res.outcome = Outcome::diverged;
-        res.fall_time = w.t();
+        res.fall_time = w_.t();
       }
-      break;
+      return end();
     }
-    min_h = std::min(min_h, w.state()[ix::x2]);
-    for (int k = 0; k < ev.n_bsp; ++k) {
-      const BspRecord& r = w.bsps()[w.bsps().size() - ev.n_bsp + k];
-      drv.on_bsp(r);
-    }
-    if (traj && w.steps() % every == 0) {
+    min_h_ = std::min(min_h_, w_.state()[ix::x2]);
+    for (int k = 0; k < ev.n_bsp; ++k) drv_.on_bsp(w_.bsps()[w_.bsps().size() - ev.n_bsp + k]);
+    if (traj_ && w_.steps() % every_ == 0) {
       // forces at the step's end state, with the discrete state now in force
       Terms now;
       State dx;
-      rhs(m, w.disc(), w.state(), dx, &now);
-      record_row(w, w.t(), now, w.disc(), *traj);
+      rhs(m, w_.disc(), w_.state(), dx, &now);
+      record_row(w_, w_.t(), now, w_.disc(), *traj_);
     }
     if (ev.fell && res.outcome == Outcome::walking) {
-      res.outcome = w.fell_forward() ? Outcome::fell_forward : Outcome::fell_backward;
-      res.fall_time = w.t();
-      if (stop.stop_on_fall) break;
+      res.outcome = w_.fell_forward() ? Outcome::fell_forward : Outcome::fell_backward;
+      res.fall_time = w_.t();
+      if (stop.stop_on_fall) return end();
     }
-    if (res.outcome != Outcome::walking) continue;  // on the ground: only the clock runs on
-    const bool pushes_over = drv.pushes_over();
+    if (res.outcome != Outcome::walking) return true;  // on the ground: only the clock runs on
+    const bool pushes_over = drv_.pushes_over();
     // BSPs after the last push ended (a BSP inside the push's last step does not count); the
     // left one's count of post-push BSPs before it
     int before_left = -1;
     if (pushes_over) {
       double first_on, last_end;
-      drv.push_times(first_on, last_end);
+      drv_.push_times(first_on, last_end);
       for (int k = 0; k < ev.n_bsp; ++k) {
-        const BspRecord& r = w.bsps()[w.bsps().size() - ev.n_bsp + k];
+        const BspRecord& r = w_.bsps()[w_.bsps().size() - ev.n_bsp + k];
         if (std::isfinite(last_end) && r.t < last_end) continue;
-        if (r.leg == kLeft) before_left = bsp_after;
-        ++bsp_after;
+        if (r.leg == kLeft) before_left = bsp_after_;
+        ++bsp_after_;
       }
     }
-    if (ev.left_bsp && before_left >= 0 && start && !drv.schedule_pending()) {
+    if (ev.left_bsp && before_left >= 0 && start_ && !drv_.schedule_pending()) {
       // recovered: recovery_strides successive left-BSP sections within the tolerance of the
       // snapshot (one close section can still be on its way out of the basin)
-      const double dist = section_distance(w.left_bsp_section(), start->section);
+      const double dist = section_distance(w_.left_bsp_section(), start_->section);
       res.last_section_distance = dist;
       res.section_distances.push_back(dist);
       if (dist < stop.recovery_tolerance) {
-        if (streak++ == 0) streak_start = before_left;
+        if (streak_++ == 0) streak_start_ = before_left;
       } else {
-        streak = 0;
+        streak_ = 0;
       }
-      if (streak >= stop.recovery_strides && res.steps_to_recover < 0) {
-        res.steps_to_recover = streak_start;
+      if (streak_ >= stop.recovery_strides && res.steps_to_recover < 0) {
+        res.steps_to_recover = streak_start_;
         if (stop.stop_on_recovery) {
           res.stopped_early = true;
-          break;
+          return end();
         }
       }
     }
-    if (stop.horizon >= 0 && pushes_over && bsp_after >= stop.horizon) {
+    if (stop.horizon >= 0 && pushes_over && bsp_after_ >= stop.horizon) {
       res.stopped_early = true;
-      break;
+      return end();
     }
+    return true;
   }
-  const State& x = w.state();
-  drv.push_times(res.first_push_time, res.last_push_end);
-  res.t_end = w.t();
-  res.rk4_steps = w.steps();
-  res.steps = static_cast<int>(w.bsps().size());
-  res.bsps_after_push = bsp_after;
-  if (res.outcome != Outcome::walking) {
-    res.fall_step = res.steps;
-    res.steps_to_recover = -1;  // whatever it looked like on the way, it did not recover
+
+  RunResult finish() {
+    RunResult res = res_;
+    const State& x = w_.state();
+    drv_.push_times(res.first_push_time, res.last_push_end);
+    res.t_end = w_.t();
+    res.rk4_steps = w_.steps();
+    res.steps = static_cast<int>(w_.bsps().size());
+    res.bsps_after_push = bsp_after_;
+    if (res.outcome != Outcome::walking) {
+      res.fall_step = res.steps;
+      res.steps_to_recover = -1;  // whatever it looked like on the way, it did not recover
+    }
+    res.distance = std::isfinite(x[ix::x1]) ? x[ix::x1] - w_.x1_start() : NAN;
+    res.mean_speed = res.t_end > 0 ? res.distance / res.t_end : 0.0;
+    res.min_hip_height = min_h_;
+    res.bsps = w_.bsps();
+    std::vector<double> periods, lengths, knees;
+    for (size_t i = 0; i < res.bsps.size(); ++i) {
+      if (i > 0) periods.push_back(res.bsps[i].t - res.bsps[i - 1].t);
+      if (std::isfinite(res.bsps[i].step_length)) lengths.push_back(res.bsps[i].step_length);
+      knees.push_back(res.bsps[i].phi);
+    }
+    res.step_period = mean_of_tail(periods);
+    res.step_length = mean_of_tail(lengths);
+    res.knee_at_bsp = mean_of_tail(knees);
+    return res;
   }
-  res.distance = std::isfinite(x[ix::x1]) ? x[ix::x1] - w.x1_start() : NAN;
-  res.mean_speed = res.t_end > 0 ? res.distance / res.t_end : 0.0;
-  res.min_hip_height = min_h;
-  res.bsps = w.bsps();
-  std::vector<double> periods, lengths, knees;
-  for (size_t i = 0; i < res.bsps.size(); ++i) {
-    if (i > 0) periods.push_back(res.bsps[i].t - res.bsps[i - 1].t);
-    if (std::isfinite(res.bsps[i].step_length)) lengths.push_back(res.bsps[i].step_length);
-    knees.push_back(res.bsps[i].phi);
+
+ private:
+  // start the walker (before the driver, which sets its phi_c); returns sc for the driver
+  static const Scenario& init_walker(Walker& w, const Scenario& sc, const Snapshot* start) {
+    if (sc.start == StartKind::snapshot) {
+      if (!start) throw ConfigError("start", "start 'snapshot' needs a steady-gait snapshot");
+      w.start_from(*start);
+    } else {
+      w.start_initial(sc.initial);
+    }
+    return sc;
   }
-  res.step_period = mean_of_tail(periods);
-  res.step_length = mean_of_tail(lengths);
-  res.knee_at_bsp = mean_of_tail(knees);
-  return res;
+  void limits() {
+    max_steps_ = std::lround(sc_->stop.duration / sc_->dt);
+    bw_ = m_->body_weight();
+    every_ = std::max(1, sc_->output.every);
+  }
+  bool end() {
+    done_ = true;
+    return false;
+  }
+
+  const Model* m_;
+  const Scenario* sc_;
+  const Snapshot* start_;
+  Trajectory* traj_;
+  Walker w_;
+  Driver drv_;
+  RunResult res_;
+  double min_h_ = 0, bw_ = 1;
+  long max_steps_ = 0;
+  int every_ = 1, bsp_after_ = 0;
+  int streak_ = 0, streak_start_ = -1;  // successive left-BSP sections near the snapshot
+  bool done_ = false;
+};
+
+}  // namespace
+
+// owns copies of the model and scenario it was walked with, so the paused run's pointers stay
+// valid for as long as the prefix is kept
+struct RunPrefix {
+  Model m;
+  Scenario sc;
+  std::optional<Run> run;
+};
+
+RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start, Trajectory* traj) {
+  Run r(m, sc, start, traj);
+  while (r.step()) {
+  }
+  return r.finish();
+}
+
+std::shared_ptr<const RunPrefix> run_prefix(const Model& m, const Scenario& sc, const Snapshot* start) {
+  auto p = std::make_shared<RunPrefix>();
+  p->m = m;
+  p->sc = sc;
+  p->run.emplace(p->m, p->sc, start, nullptr);
+  for (;;) {
+    const long on = p->run->first_onset();
+    if (on >= 0 && p->run->steps() == on) return p;  // paused before the push's first step
+    if (!p->run->step()) return nullptr;              // ended (or fell) before any push
+  }
+}
+
+RunResult simulate_from(const RunPrefix& prefix, const Model& m, const Scenario& sc) {
+  Run r(*prefix.run, m, sc);
+  if (r.steps() > r.max_steps()) throw ConfigError("stop.duration", "shorter than the shared prefix");
+  while (r.step()) {
+  }
+  return r.finish();
 }
 
 std::string Trajectory::to_csv() const {

@@ -3,6 +3,7 @@
 // successive left BSPs).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -61,5 +62,14 @@ Snapshot make_snapshot(const Model& m, const Scenario& sc);
 // run one scenario; start = snapshot (required for start "snapshot" and for recovery checks)
 RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start,
                    Trajectory* traj = nullptr);
+
+// a run paused before the step on which its first push starts (nullptr if it ends first).
+// simulate_from(prefix, m, sc) then equals simulate(m, sc, start) bit for bit for every sc that
+// agrees with the prefix's scenario on everything but the pushes' force, duration and shape
+// and a push-relative phi_c schedule (what happens from the onset on); the sweep shares one
+// prefix among such cells instead of walking the same steps again
+struct RunPrefix;
+std::shared_ptr<const RunPrefix> run_prefix(const Model& m, const Scenario& sc, const Snapshot* start);
+RunResult simulate_from(const RunPrefix& prefix, const Model& m, const Scenario& sc);
 
 }  // namespace reinit

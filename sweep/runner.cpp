@@ -90,7 +90,31 @@ void validate_cells(const SweepConfig& cfg, const Shard& shard, int threads) {
   if (first < cfg.cells()) throw ConfigError("", msg);
 }
 
-CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell) {
+std::shared_ptr<const RunPrefix> PrefixCache::get(const Json& cell_doc, const Model& m, const Scenario& sc,
+                                                  const Snapshot* start) {
+  // the key: the scenario without what acts only from the first onset on
+  Json key = cell_doc;
+  for (Json& p : key["pushes"]) {
+    p.erase("force");
+    p.erase("duration");
+    p.erase("shape");
+  }
+  if (sc.phi_c_schedule.reference == ScheduleRef::push) key["phi_c_schedule"].erase("values");
+  const std::string k = key.dump();
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = prefixes_.find(k);
+    if (it != prefixes_.end()) return it->second;
+    if (prefixes_.size() >= capacity_) return nullptr;
+  }
+  // walked outside the lock; a race walks it twice, with the same result
+  std::shared_ptr<const RunPrefix> p = run_prefix(m, sc, start);
+  std::lock_guard<std::mutex> lock(mu_);
+  return prefixes_.emplace(k, p).first->second;
+}
+
+CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell, PrefixCache* cache) {
+  const Json doc = cfg.cell_json(cell);
   const Scenario sc = cfg.cell_scenario(cell);
   const Model m = make_model(sc.model);
   const Snapshot* start = nullptr;
@@ -102,6 +126,10 @@ CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cel
       c.outcome = CellOutcome::no_gait;
       return c;
     }
+  }
+  if (cache) {
+    const std::shared_ptr<const RunPrefix> p = cache->get(doc, m, sc, start);
+    if (p) return cell_result_from(simulate_from(*p, m, sc), cfg.horizon);
   }
   return cell_result_from(simulate(m, sc, start), cfg.horizon);
 }
@@ -133,6 +161,7 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
   for (size_t k = 0; k < snaps.snaps.size(); ++k)
     map.snapshots.push_back(snaps.computed[k] ? snapshot_summary(snaps.snaps[k]) : Json(nullptr));
 
+  PrefixCache prefixes;
   std::mutex mu;
   size_t done = mine - todo.size();
   std::string first_error;
@@ -147,7 +176,7 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
     CellResult c;
     std::string err;
     try {
-      c = run_cell(cfg, snaps, cell);
+      c = run_cell(cfg, snaps, cell, &prefixes);
     } catch (const std::exception& e) {
       err = e.what();
     }

@@ -4,6 +4,9 @@
 
 #include <atomic>
 #include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 
 #include "sweep/grid.h"
@@ -40,8 +43,25 @@ SnapshotSet make_snapshots(const SweepConfig& cfg, int threads, const Shard& sha
                            const std::atomic<bool>* stop = nullptr);
 Json snapshot_summary(const Snapshot& s);
 
+// shared run prefixes: cells that agree on everything up to the first push's onset (they differ
+// only in push force, duration, shape or a push-relative phi_c schedule) resume one paused run
+// instead of each walking the same steps; bit for bit the same results (tested)
+class PrefixCache {
+ public:
+  explicit PrefixCache(size_t capacity = 64) : capacity_(capacity) {}
+  // the prefix for this cell (walked on first use); nullptr when it has none or the cache is full
+  std::shared_ptr<const RunPrefix> get(const Json& cell_doc, const Model& m, const Scenario& sc,
+                                       const Snapshot* start);
+
+ private:
+  size_t capacity_;
+  std::mutex mu_;
+  std::map<std::string, std::shared_ptr<const RunPrefix>> prefixes_;
+};
+
 // one cell, from its scenario (what `reinit simulate` of cell_json gives)
-CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell);
+CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell,
+                    PrefixCache* cache = nullptr);
 
 // parse every cell of the shard (cross-field checks included) before anything runs or is
 // written; ConfigError names the first bad cell, its axis values and the field

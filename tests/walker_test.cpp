@@ -249,3 +249,46 @@ TEST_CASE("scenario forms that must agree do, bit for bit", "[walker][scenario]"
   CHECK(same(simulate(make_model(off.model), off, nullptr),
              simulate(make_model(zero_gain.model), zero_gain, nullptr)));
 }
+
+TEST_CASE("a run resumed from a shared prefix equals the run from the start, bit for bit",
+          "[walker][prefix]") {
+  Scenario sc;
+  sc.stop.duration = 10.0;
+  sc.stop.horizon = 12;
+  sc.stop.stop_on_recovery = true;
+  Push p;
+  p.onset.after = OnsetRef::any_bsp;
+  p.onset.delay = 0.15;
+  for (int k = 0; k < 3; ++k) {
+    p.onset.index = 2 + k;
+    sc.pushes.push_back(p);
+  }
+  const Model m = make_model(sc.model);
+  const Snapshot snap = make_snapshot(m, sc);
+  REQUIRE(snap.converged);
+  const std::shared_ptr<const RunPrefix> prefix = run_prefix(m, sc, &snap);
+  REQUIRE(prefix);
+  // cells that differ from the prefix's scenario only from the first onset on
+  int walked = 0, fell = 0;
+  for (double F : {10.0, 40.0, 90.0})
+    for (double dur : {0.1, 0.05})
+      for (double phi : {-0.15, 0.05}) {
+        Scenario c = sc;
+        for (Push& q : c.pushes) q.force = F, q.duration = dur;
+        c.pushes[1].shape = PushShape::half_sine;
+        c.phi_c_schedule.values = {phi, -0.1, phi};
+        const RunResult a = simulate(m, c, &snap), b = simulate_from(*prefix, m, c);
+        INFO("F " << F << " duration " << dur << " phi_c " << phi);
+        CHECK(a.outcome == b.outcome);
+        CHECK(a.t_end == b.t_end);
+        CHECK(a.distance == b.distance);
+        CHECK(a.min_hip_height == b.min_hip_height);
+        CHECK(a.steps_to_recover == b.steps_to_recover);
+        CHECK(a.peak_torque.knee == b.peak_torque.knee);
+        REQUIRE(a.bsps.size() == b.bsps.size());
+        for (size_t i = 0; i < a.bsps.size(); ++i) CHECK(a.bsps[i].phi == b.bsps[i].phi);
+        (a.outcome == Outcome::walking ? walked : fell)++;
+      }
+  CHECK(walked > 0);  // the cases span survival and falls
+  CHECK(fell > 0);
+}
