@@ -2,7 +2,8 @@
 # Sweep benchmarks (docs/sweep.md quotes their output):
 #  1. cells/s of the demo sweep with 1 and 2 threads (scaling efficiency);
 #  2. the same sweep the naive way (each cell from the start state over a fixed horizon, no
-#     early exit) against snapshot start + early exit, and each lever alone;
+#     early exit, no shared prefix) against snapshot start + early exit + shared run prefixes,
+#     and each lever alone;
 #  3. peak memory of a 200 x 200 sweep against a 20 x 20 one (short cells).
 #   bench/sweep_bench.sh [build-dir]      (default build/release)
 set -euo pipefail
@@ -47,11 +48,13 @@ for n, name in ((20, "mem20"), (200, "mem200")):
     save(name, m)
 PY
 
-run() {  # name threads -> prints wall time and cells/s from the map
-  local name=$1 threads=$2
+run() {  # name threads [extra sweep flags] -> prints wall time and cells/s from the map
+  local name=$1 threads=$2 label=$1
+  shift 2
+  [ $# -gt 0 ] && label="$name $*"
   /usr/bin/time -f "%M" -o "$work/$name.$threads.rss" \
-    "$reinit" sweep "$work/$name.json" -o "$work/$name.$threads.map.json" -j "$threads" 2>/dev/null
-  $py - "$work/$name.$threads.map.json" "$work/$name.$threads.rss" "$name" "$threads" <<'PY'
+    "$reinit" sweep "$work/$name.json" -o "$work/$name.$threads.map.json" -j "$threads" "$@" 2>/dev/null
+  $py - "$work/$name.$threads.map.json" "$work/$name.$threads.rss" "$label" "$threads" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1])); rss = int(open(sys.argv[2]).read().split()[-1]) / 1024
 r = m["run"]
@@ -62,11 +65,14 @@ PY
 }
 
 echo "# machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p'), reinit $("$reinit" --version)"
+# naive: no lever at all; then each lever alone (snapshot start, early exit, shared run
+# prefixes), then all three (fast)
+run naive 2 --no-prefix
+run snapshot_only 2 --no-prefix
+run early_exit_only 2 --no-prefix
+run naive 2
 run fast 1
 run fast 2
-run naive 2
-run snapshot_only 2
-run early_exit_only 2
 run mem20 2
 run mem200 2
 # the naive and the fast sweep must agree on the outcome of every cell they share a meaning for

@@ -85,13 +85,15 @@ void add_sweep(CLI::App& app) {
   auto* sub = app.add_subcommand("sweep", "Run a sweep config and write a survival map (JSON)");
   static std::string config, out, csv, shard_s, cell_s;
   static int threads = 0;
-  static bool dry_run = false;
+  static bool dry_run = false, no_prefix = false;
   sub->add_option("config", config, "sweep JSON: {base, axes, horizon, early_exit} (docs/sweep.md)")->required();
   sub->add_option("-o,--output", out, "survival map path; its journal is OUTPUT.journal");
   sub->add_option("--csv", csv, "also write one CSV row per cell here");
   sub->add_option("--shard", shard_s, "run only shard I of N (cells with index % N == I), e.g. 0/4");
   sub->add_option("-j,--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
   sub->add_flag("--dry-run", dry_run, "print the cell count and an estimated wall time, run nothing");
+  sub->add_flag("--no-prefix", no_prefix, "walk every cell from its start instead of resuming the run "
+                                         "prefix cells share up to the first push (same results; for benchmarks)");
   sub->add_option("--cell", cell_s, "print the scenario JSON of cell K (replay it with 'reinit simulate')");
   register_command(sub, [] {
     const SweepConfig cfg = sweep_from_json(read_json_file(config));
@@ -137,6 +139,7 @@ void add_sweep(CLI::App& app) {
     opt.shard = shard;
     opt.sharded = sharded;
     opt.threads = nthreads;
+    opt.share_prefixes = !no_prefix;
     opt.stop = signals.flag();
     Progress bar;
     opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };

@@ -176,7 +176,7 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
     CellResult c;
     std::string err;
     try {
-      c = run_cell(cfg, snaps, cell, &prefixes);
+      c = run_cell(cfg, snaps, cell, opt.share_prefixes ? &prefixes : nullptr);
     } catch (const std::exception& e) {
       err = e.what();
     }

@@ -19,6 +19,7 @@ struct SweepOptions {
   Shard shard;
   bool sharded = false;
   int threads = 0;           // 0 = OpenMP's default
+  bool share_prefixes = true;  // resume shared run prefixes (off: every cell from its start)
   // called (serialised) after each finished cell with done/total counts
   std::function<void(size_t done, size_t total)> progress;
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT/SIGTERM) to stop early
