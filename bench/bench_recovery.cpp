@@ -22,6 +22,7 @@
 #include <omp.h>
 
 #include "core/config_io.h"
+#include "core/dynamics.h"
 #include "core/simulate.h"
 #include "sweep/grid.h"
 #include "sweep/runner.h"
@@ -54,6 +55,14 @@ double closest_window(const std::vector<double>& d, int k) {
   return best;
 }
 
+std::string state_name(int i) {
+  static const char* body[] = {"x1", "x2", "x3", "x4", "x5", "x6", "xd1", "xd2", "xd3", "xd4", "xd5", "xd6"};
+  if (i < ix::neurons) return body[i];
+  const int n = (i - ix::neurons) / 2;
+  const char uv = (i - ix::neurons) % 2 ? 'v' : 'u';
+  return n < 12 ? std::string(1, uv) + std::to_string(n + 1) : std::string(1, uv) + "_p" + std::to_string(n - 11);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -72,6 +81,10 @@ int main(int argc, char** argv) {
   std::printf("[\n");
   for (size_t c = 0; c < configs.size(); ++c) {
     const SweepConfig cfg = sweep_from_json(read_json_file(configs[c]));
+    if (cfg.cells() == 0 || cfg.cell_scenario(0).start != StartKind::snapshot) {
+      std::fprintf(stderr, "%s: base.start must be \"snapshot\" (distances are to the snapshot)\n", configs[c].c_str());
+      return 2;
+    }
     const SnapshotSet snaps = make_snapshots(cfg, threads);
     std::vector<Cell> cells(cfg.cells());
     #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
@@ -109,6 +122,22 @@ int main(int argc, char** argv) {
     std::printf("  {\"config\": \"%s\", \"cells\": %zu, \"walking\": %zu, \"falling\": %zu, \"strides_after_push\": %d,\n",
                 configs[c].c_str(), cells.size(), walking, falling, strides);
     std::printf("   \"walking_floor\": {\"max\": %.4f, \"p99\": %.4f},\n", floor_max, floor_p99);
+    if (!snaps.snaps.empty() && snaps.snaps.front().converged) {
+      // the fastest-moving components at the base snapshot's section: a timing offset of
+      // dt seconds shows in them as |dx/dt| dt
+      const Snapshot& s0 = snaps.snaps[snaps.index_of(cfg, 0)];  // cell 0's
+      const Model m0 = make_model(cfg.cell_scenario(0).model);
+      State dx;
+      Discrete d = s0.disc;
+      rhs(m0, d, s0.section, dx);
+      std::vector<int> order(kStateSize - 1);
+      for (int i = 1; i < kStateSize; ++i) order[static_cast<size_t>(i - 1)] = i;
+      std::sort(order.begin(), order.end(), [&](int a, int b) { return std::fabs(dx[a]) > std::fabs(dx[b]); });
+      std::printf("   \"fastest_section_components\": {");
+      for (int k = 0; k < 3; ++k)
+        std::printf("%s\"%s\": %.1f", k ? ", " : "", state_name(order[static_cast<size_t>(k)]).c_str(), dx[order[static_cast<size_t>(k)]]);
+      std::printf("},\n");
+    }
     std::printf("   \"falling_closest_window\": {");
     for (int k = 1; k <= 3; ++k) {
       double best = INFINITY;

@@ -4,8 +4,9 @@
 #  2. the same sweep the naive way (each cell from the start state over a fixed horizon, no
 #     early exit, no shared prefix) against snapshot start + early exit + shared run prefixes,
 #     and each lever alone;
-#  3. peak memory of a 200 x 200 sweep against a 20 x 20 one (short cells).
-#   bench/sweep_bench.sh [build-dir]      (default build/release)
+#  3. the fast sweep with looser recovery tolerances (0.3, 0.5) than the default 0.15;
+#  4. peak memory of a 200 x 200 sweep against a 20 x 20 one (short cells).
+#   bench/sweep_bench.sh [build-dir]      (default build/release; REPEAT=3 runs per timing)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$here/build/release}"
@@ -38,6 +39,12 @@ def naive_like(start_initial, early):
 save("naive", naive_like(True, False))
 save("snapshot_only", naive_like(False, False))
 save("early_exit_only", naive_like(True, True))
+# looser recovery tolerances than the default 0.15: faster, and not safe in every sweep
+# (docs/performance.md, bench/bench_recovery.cpp)
+for tol in (0.3, 0.5):
+    c = copy.deepcopy(demo)
+    c["base"]["stop"]["recovery_tolerance"] = tol
+    save(f"fast_tol{tol}", c)
 for n, name in ((20, "mem20"), (200, "mem200")):
     m = copy.deepcopy(demo)
     m["base"]["pushes"][0]["onset"] = {"after": "left_bsp", "index": 0, "delay": 0.0}
@@ -48,18 +55,29 @@ for n, name in ((20, "mem20"), (200, "mem200")):
     save(name, m)
 PY
 
-run() {  # name threads [extra sweep flags] -> prints wall time and cells/s from the map
-  local name=$1 threads=$2 label=$1
+repeat="${REPEAT:-3}"  # timings on a shared 2-core machine vary by 10-25 %: keep the fastest of REPEAT
+
+run() {  # name threads [extra sweep flags] -> the fastest of $repeat runs: wall time and cells/s
+  local name=$1 threads=$2 label=$1 reps=$repeat
   shift 2
   [ $# -gt 0 ] && label="$name $*"
-  /usr/bin/time -f "%M" -o "$work/$name.$threads.rss" \
-    "$reinit" sweep "$work/$name.json" -o "$work/$name.$threads.map.json" -j "$threads" "$@" 2>/dev/null
-  $py - "$work/$name.$threads.map.json" "$work/$name.$threads.rss" "$label" "$threads" <<'PY'
+  local out="$work/${label// /_}.$threads"  # e.g. naive_--no-prefix.2
+  [ "$name" = mem200 ] && reps=1  # the memory figure, not a timing
+  for ((i = 0; i < reps; i++)); do
+    /usr/bin/time -f "%M" -o "$out.rss.$i" \
+      "$reinit" sweep "$work/$name.json" -o "$out.map.json.$i" -j "$threads" "$@" 2>/dev/null
+  done
+  $py - "$out" "$reps" "$label" "$threads" <<'PY'
 import json, sys
-m = json.load(open(sys.argv[1])); rss = int(open(sys.argv[2]).read().split()[-1]) / 1024
-r = m["run"]
-print(json.dumps({"sweep": sys.argv[3], "threads": int(sys.argv[4]), "cells": m["cells"],
+base, reps = sys.argv[1], int(sys.argv[2])
+maps = [json.load(open(f"{base}.map.json.{i}")) for i in range(reps)]
+rss = max(int(open(f"{base}.rss.{i}").read().split()[-1]) for i in range(reps)) / 1024
+walls = [m["run"]["wall_time_s"] for m in maps]
+best = maps[walls.index(min(walls))]
+r = best["run"]
+print(json.dumps({"sweep": sys.argv[3], "threads": int(sys.argv[4]), "cells": best["cells"],
                   "wall_time_s": round(r["wall_time_s"], 3), "cells_per_s": round(r["cells_per_s"], 1),
+                  "wall_time_s_all": [round(w, 2) for w in walls], "rk4_steps": r["rk4_steps"],
                   "peak_rss_mb": round(rss, 1)}))
 PY
 }
@@ -73,12 +91,29 @@ run early_exit_only 2 --no-prefix
 run naive 2
 run fast 1
 run fast 2
+run fast_tol0.3 2
+run fast_tol0.5 2
 run mem20 2
 run mem200 2
 # the naive and the fast sweep must agree on the outcome of every cell they share a meaning for
-$py - "$work/fast.2.map.json" "$work/naive.2.map.json" <<'PY'
+$py - "$work/fast.2.map.json.0" "$work/naive.2.map.json.0" <<'PY'
 import json, sys
 a = json.load(open(sys.argv[1]))["results"]["outcome"]; b = json.load(open(sys.argv[2]))["results"]["outcome"]
 same = sum(x == y for x, y in zip(a, b))
 print(json.dumps({"outcome_agreement_fast_vs_naive": round(same / len(a), 4), "cells": len(a)}))
+PY
+# the speed-up two ways: wall time (fastest runs, 2 threads) and work (RK4 steps integrated,
+# deterministic: the same on any machine and thread count)
+$py - "$work" "$repeat" <<'PY'
+import json, sys
+w, reps = sys.argv[1], int(sys.argv[2])
+def best(tag):
+    runs = [json.load(open(f"{w}/{tag}.2.map.json.{i}"))["run"] for i in range(reps)]
+    return min(r["wall_time_s"] for r in runs), runs[0]["rk4_steps"]
+nw, ns = best("naive_--no-prefix")
+out = {}
+for tag in ("snapshot_only_--no-prefix", "early_exit_only_--no-prefix", "naive", "fast", "fast_tol0.3", "fast_tol0.5"):
+    fw, fs = best(tag)
+    out[tag] = {"speedup_wall": round(nw / fw, 2), "speedup_work": round(ns / fs, 2)}
+print(json.dumps({"speedup_vs_naive_--no-prefix": out}))
 PY

@@ -542,6 +542,8 @@ RunResult simulate_from(const RunPrefix& prefix, const Model& m, const Scenario&
   return r.finish();
 }
 
+long prefix_steps(const RunPrefix& prefix) { return prefix.run ? prefix.run->steps() : 0; }
+
 std::string Trajectory::to_csv() const {
   std::ostringstream o;
   for (size_t i = 0; i < columns.size(); ++i) o << (i ? "," : "") << columns[i];

@@ -71,5 +71,6 @@ RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start,
 struct RunPrefix;
 std::shared_ptr<const RunPrefix> run_prefix(const Model& m, const Scenario& sc, const Snapshot* start);
 RunResult simulate_from(const RunPrefix& prefix, const Model& m, const Scenario& sc);
+long prefix_steps(const RunPrefix& prefix);  // RK4 steps walked to the pause
 
 }  // namespace reinit

@@ -1,6 +1,7 @@
 #include "sweep/runner.h"
 
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <mutex>
 
@@ -110,10 +111,13 @@ std::shared_ptr<const RunPrefix> PrefixCache::get(const Json& cell_doc, const Mo
   // walked outside the lock; a race walks it twice, with the same result
   std::shared_ptr<const RunPrefix> p = run_prefix(m, sc, start);
   std::lock_guard<std::mutex> lock(mu_);
-  return prefixes_.emplace(k, p).first->second;
+  const auto [it, inserted] = prefixes_.emplace(k, p);
+  if (inserted && p) steps_ += prefix_steps(*p);
+  return it->second;
 }
 
-CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell, PrefixCache* cache) {
+CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell, PrefixCache* cache,
+                    long* steps) {
   const Json doc = cfg.cell_json(cell);
   const Scenario sc = cfg.cell_scenario(cell);
   const Model m = make_model(sc.model);
@@ -129,9 +133,15 @@ CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cel
   }
   if (cache) {
     const std::shared_ptr<const RunPrefix> p = cache->get(doc, m, sc, start);
-    if (p) return cell_result_from(simulate_from(*p, m, sc), cfg.horizon);
+    if (p) {
+      const RunResult r = simulate_from(*p, m, sc);
+      if (steps) *steps = r.rk4_steps - prefix_steps(*p);
+      return cell_result_from(r, cfg.horizon);
+    }
   }
-  return cell_result_from(simulate(m, sc, start), cfg.horizon);
+  const RunResult r = simulate(m, sc, start);
+  if (steps) *steps = r.rk4_steps;
+  return cell_result_from(r, cfg.horizon);
 }
 
 SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
@@ -163,6 +173,7 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
 
   PrefixCache prefixes;
   std::mutex mu;
+  long cell_steps = 0;  // under mu
   size_t done = mine - todo.size();
   std::string first_error;
   size_t first_error_cell = n;
@@ -175,8 +186,9 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
     const size_t cell = todo[static_cast<size_t>(k)];
     CellResult c;
     std::string err;
+    long steps = 0;
     try {
-      c = run_cell(cfg, snaps, cell, opt.share_prefixes ? &prefixes : nullptr);
+      c = run_cell(cfg, snaps, cell, opt.share_prefixes ? &prefixes : nullptr, &steps);
     } catch (const std::exception& e) {
       err = e.what();
     }
@@ -186,6 +198,7 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
       continue;
     }
     map.cells[cell] = c;
+    cell_steps += steps;
     if (journal) journal->append(cell, c);
     ++done;
     if (opt.progress) opt.progress(done, mine);
@@ -198,6 +211,10 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
   map.run.cells_run = done - (mine - todo.size());
   map.run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   map.run.peak_rss_mb = peak_rss_mb();
+  map.run.rk4_steps = cell_steps + prefixes.steps();
+  for (size_t k = 0; k < snaps.snaps.size(); ++k)  // a snapshot's time is its walk from the start
+    if (snaps.computed[k] && std::isfinite(snaps.snaps[k].time) && snaps.snaps[k].dt > 0)
+      map.run.rk4_steps += std::lround(snaps.snaps[k].time / snaps.snaps[k].dt);
   if (!out.interrupted && journal) journal.reset();
   return out;
 }

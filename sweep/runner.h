@@ -53,16 +53,20 @@ class PrefixCache {
   // the prefix for this cell (walked on first use); nullptr when it has none or the cache is full
   std::shared_ptr<const RunPrefix> get(const Json& cell_doc, const Model& m, const Scenario& sc,
                                        const Snapshot* start);
+  // RK4 steps of the prefixes kept (a prefix walked twice by a race is counted once)
+  long steps() const { return steps_.load(); }
 
  private:
   size_t capacity_;
   std::mutex mu_;
   std::map<std::string, std::shared_ptr<const RunPrefix>> prefixes_;
+  std::atomic<long> steps_{0};
 };
 
 // one cell, from its scenario (what `reinit simulate` of cell_json gives)
+// *steps (when given): the RK4 steps the cell integrated beyond its shared prefix
 CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell,
-                    PrefixCache* cache = nullptr);
+                    PrefixCache* cache = nullptr, long* steps = nullptr);
 
 // parse every cell of the shard (cross-field checks included) before anything runs or is
 // written; ConfigError names the first bad cell, its axis values and the field

@@ -112,7 +112,8 @@ Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
               {"cells_run", m.run.cells_run},
               {"cells_resumed", m.run.cells_resumed},
               {"cells_per_s", m.run.wall_time_s > 0 ? static_cast<double>(m.run.cells_run) / m.run.wall_time_s : 0.0},
-              {"peak_rss_mb", m.run.peak_rss_mb}};
+              {"peak_rss_mb", m.run.peak_rss_mb},
+              {"rk4_steps", m.run.rk4_steps}};
   run["shard"] = m.sharded ? Json{{"index", m.shard.index}, {"count", m.shard.count}} : Json(nullptr);
   j["run"] = run;
   j["config"] = cfg.echo;
@@ -192,6 +193,7 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
   Json out;
   double wall = 0, rss = 0;
   size_t run = 0, resumed = 0;
+  long steps = 0;
   for (size_t s = 0; s < shards.size(); ++s) {
     const Json& j = shards[s];
     const std::string& nm = names[s];
@@ -218,6 +220,10 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
     rss = std::max(rss, j["run"]["peak_rss_mb"].get<double>());
     run += j["run"]["cells_run"].get<size_t>();
     resumed += j["run"]["cells_resumed"].get<size_t>();
+    if (steps >= 0 && j["run"].contains("rk4_steps") && j["run"]["rk4_steps"].is_number_integer())
+      steps += j["run"]["rk4_steps"].get<long>();
+    else
+      steps = -1;  // a shard without the count: the sum is unknown
   }
   std::string missing;
   for (int i = 0; i < count; ++i)
@@ -248,6 +254,7 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
   out["run"]["cells_resumed"] = resumed;
   out["run"]["cells_per_s"] = wall > 0 ? static_cast<double>(run) / wall : 0.0;
   out["run"]["peak_rss_mb"] = rss;
+  out["run"]["rk4_steps"] = steps >= 0 ? Json(steps) : Json(nullptr);
   return out;
 }
 

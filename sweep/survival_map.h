@@ -44,6 +44,9 @@ struct RunInfo {
   size_t cells_run = 0;      // cells computed by this process (not taken from a journal)
   size_t cells_resumed = 0;  // cells taken from the journal
   double peak_rss_mb = 0;
+  // RK4 steps this process integrated: snapshots, shared prefixes (each once) and cells. The
+  // sweep's work, independent of timing noise and thread count (a benchmark's cost measure)
+  long rk4_steps = 0;
 };
 
 struct SurvivalMap {

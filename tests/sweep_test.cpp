@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -193,6 +194,32 @@ TEST_CASE("1 thread and 2 threads give the same map, bit for bit", "[sweep][dete
   CHECK(map_to_json(cfg, a.map)["results"] == map_to_json(cfg, b.map)["results"]);
 }
 
+TEST_CASE("the map's rk4_steps is the sweep's work: threads do not change it, shared prefixes cut it",
+          "[sweep][work]") {
+  const SweepConfig cfg = sweep_from_json(small_sweep(3, 3));
+  SweepOptions one, two, plain;
+  one.threads = 1;
+  two.threads = 2;
+  plain.threads = 2;
+  plain.share_prefixes = false;
+  const SweepOutcome a = run_sweep(cfg, one), b = run_sweep(cfg, two), c = run_sweep(cfg, plain);
+  CHECK(a.map.run.rk4_steps == b.map.run.rk4_steps);
+  CHECK(same_cells(a.map, c.map));
+  // without shared prefixes the work is the snapshot's walk plus each cell's whole run
+  const Scenario base = scenario_from_json(cfg.base);
+  const Model m = make_model(base.model);
+  const Snapshot snap = make_snapshot(m, base);
+  long sum = std::lround(snap.time / snap.dt);
+  for (size_t i = 0; i < cfg.cells(); ++i) {
+    const Scenario sc = scenario_from_json(cfg.cell_json(i));
+    sum += simulate(make_model(sc.model), sc, &snap).rk4_steps;
+  }
+  CHECK(c.map.run.rk4_steps == sum);
+  // the 3 cells of each force share the walk to the push: 2 of every 3 walks are saved
+  CHECK(a.map.run.rk4_steps < c.map.run.rk4_steps);
+  CHECK(map_to_json(cfg, a.map)["run"]["rk4_steps"] == a.map.run.rk4_steps);
+}
+
 TEST_CASE("shards merged equal the unsplit map; missing and mismatched shards are refused",
           "[sweep][shard]") {
   const std::string cfg = put("shard.json", small_sweep(4, 3));
@@ -205,6 +232,10 @@ TEST_CASE("shards merged equal the unsplit map; missing and mismatched shards ar
   CHECK(full["results"] == merged["results"]);
   CHECK(full["axes"] == merged["axes"]);
   CHECK(full["config_hash"] == merged["config_hash"]);
+  long shard_steps = 0;  // the merged map's work is its shards' (each walks its own snapshot)
+  for (int i = 0; i < 3; ++i) shard_steps += read_json_file(d + "/s" + std::to_string(i) + ".json")["run"]["rk4_steps"].get<long>();
+  CHECK(merged["run"]["rk4_steps"].get<long>() == shard_steps);
+  CHECK(shard_steps > full["run"]["rk4_steps"].get<long>());
   std::ifstream csv(d + "/merged.csv");
   int lines = 0;
   for (std::string l; std::getline(csv, l);) ++lines;
