@@ -386,3 +386,29 @@ TEST_CASE("early exit on recovery agrees with running to the full horizon", "[sw
   CHECK(exited >= 1);  // and some cells did stop early, as walking
   WARN(exited << " of " << with.cells() << " cells stopped early on recovery");
 }
+
+TEST_CASE("the default recovery rule does not call the knee-stop near miss recovered; a looser one does",
+          "[sweep][early_exit]") {
+  // configs/sweep_knee_stop.json, k_r = 4000 and 20 N (cell 184): two successive left-BSP
+  // sections at 0.501 and 0.288 of the snapshot, then a forward fall (docs/performance.md)
+  const SweepConfig cfg = sweep_from_json(read_json_file(test::source_path("configs/sweep_knee_stop.json")));
+  Scenario sc = cfg.cell_scenario(184);
+  REQUIRE(sc.model.joints.k_r == 4000.0);
+  REQUIRE(sc.pushes[0].force == 20.0);
+  const Model m = make_model(sc.model);
+  const Snapshot snap = make_snapshot(m, sc);
+  REQUIRE(snap.converged);
+  sc.stop.stop_on_recovery = true;
+  sc.stop.horizon = -1;
+  const RunResult strict = simulate(m, sc, &snap);
+  CHECK(strict.outcome == Outcome::fell_forward);
+  REQUIRE(strict.section_distances.size() >= 4);
+  CHECK(strict.section_distances[2] > 0.5);  // the pair that looks recovered to a loose rule
+  CHECK(strict.section_distances[2] < 0.55);
+  CHECK(strict.section_distances[3] < 0.3);
+  sc.stop.recovery_tolerance = 0.55;
+  const RunResult loose = simulate(m, sc, &snap);
+  CHECK(loose.outcome == Outcome::walking);  // stopped as recovered: wrong
+  CHECK(loose.stopped_early);
+  CHECK(loose.steps_to_recover >= 0);
+}
