@@ -91,4 +91,13 @@ if(REINIT_BUILD_BENCH)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE reinit_sweep reinit_optimizer)
   endforeach()
+  if(REINIT_BUILD_TESTS)
+    # the early-exit study keeps working on a small grid with a known near miss: the
+    # one-section rule must show a false recovery, the default rule (k = 2, tol 0.15) none
+    add_test(NAME bench_recovery_smoke
+             COMMAND bench_recovery --strides 20 -j 2 ${CMAKE_SOURCE_DIR}/tests/data/recovery_smoke.json)
+    set_tests_properties(bench_recovery_smoke PROPERTIES TIMEOUT 300
+      PASS_REGULAR_EXPRESSION "\"k\": 1, \"tol\": 0\\.15, \"false_in_horizon\": [1-9]"
+      FAIL_REGULAR_EXPRESSION "\"k\": 2, \"tol\": 0\\.15, \"false_in_horizon\": [1-9]|\"k\": 2, \"tol\": 0\\.15, \"false_in_horizon\": 0, \"false_any_time\": [1-9]")
+  endif()
 endif()
