@@ -27,11 +27,7 @@ Ran run(const std::string& args) { return test::run_reinit(args); }
 
 TEST_CASE("each bad config class exits 2 naming the field", "[cli]") {
   using Catch::Matchers::Contains;
-  struct Case {
-    const char* name;
-    const char* text;
-    const char* field;
-  };
+  using Case = test::BadConfig;
   const Case cases[] = {
       {"wrong_type", R"({"model": {"ground": {"k_g": "stiff"}}})", "model.ground.k_g"},
       {"unknown_key", R"({"stop": {"durration": 3}})", "stop.durration"},

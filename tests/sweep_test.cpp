@@ -305,11 +305,7 @@ TEST_CASE("a journal from another sweep config is refused", "[sweep][resume]") {
 
 TEST_CASE("bad sweep configs exit 2 naming the field", "[sweep][config]") {
   using Catch::Matchers::Contains;
-  struct Case {
-    const char* name;
-    const char* text;
-    const char* field;
-  };
+  using Case = test::BadConfig;
   const Case cases[] = {
       {"unknown_path", R"({"axes": [{"path": "model.joints.k_rr", "values": [1, 2]}]})", "axes[0].path"},
       {"empty_axis", R"({"axes": [{"path": "model.joints.k_r", "values": []}]})", "axes[0].values"},

@@ -14,6 +14,13 @@
 
 namespace reinit::test {
 
+// one row of a bad-config table: a config text and the field its error must name
+struct BadConfig {
+  const char* name;
+  const char* text;
+  const char* field;
+};
+
 inline std::string source_path(const std::string& rel) { return std::string(REINIT_SOURCE_DIR) + "/" + rel; }
 
 // ../shared/reference beside the checkout, as laid out for developers and CI
