@@ -99,5 +99,16 @@ if(REINIT_BUILD_BENCH)
     set_tests_properties(bench_recovery_smoke PROPERTIES TIMEOUT 300
       PASS_REGULAR_EXPRESSION "\"k\": 1, \"tol\": 0\\.15, \"false_in_horizon\": [1-9]"
       FAIL_REGULAR_EXPRESSION "\"k\": 2, \"tol\": 0\\.15, \"false_in_horizon\": [1-9]|\"k\": 2, \"tol\": 0\\.15, \"false_in_horizon\": 0, \"false_any_time\": [1-9]")
+    # --check fails a rule that the grid shows to be wrong (the one-section rule above) ...
+    add_test(NAME bench_recovery_check_fails
+             COMMAND bench_recovery --check --rule 1,0.15 --strides 20 -j 2 ${CMAKE_SOURCE_DIR}/tests/data/recovery_smoke.json)
+    set_tests_properties(bench_recovery_check_fails PROPERTIES TIMEOUT 300
+      PASS_REGULAR_EXPRESSION "\"check\": {\"false_any_time\": [1-9][^}]*\"pass\": false}")
+    # ... and the demo's own rule (tolerance 0.5, looser than the default) holds on the demo's
+    # whole grid, run without early exit to 20 strides after the push
+    add_test(NAME demo_early_exit_check
+             COMMAND bench_recovery --check --strides 20 -j 2 ${CMAKE_SOURCE_DIR}/configs/sweep_demo.json)
+    set_tests_properties(demo_early_exit_check PROPERTIES TIMEOUT 600
+      PASS_REGULAR_EXPRESSION "\"check\": {\"false_any_time\": 0, [^}]*\"pass\": true}")
   endif()
 endif()

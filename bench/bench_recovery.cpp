@@ -10,7 +10,14 @@
 // (largest distance over their last 10 sections) and, for falling cells, the smallest value of
 // "largest of k successive sections" (how close a falling run ever came to looking recovered).
 //
-//   build/release/bench_recovery [--strides N] [-j THREADS] CONFIG.json...
+// --check tests each config's own rule (base.stop.recovery_strides and recovery_tolerance, per
+// cell if an axis sets them; --rule K,TOL checks that rule instead): it passes when no cell met the rule and fell within --strides and
+// every falling cell's closest window of k sections stayed at least --margin (default 2) times
+// the tolerance away; otherwise the exit status is 1. A sweep that sets a looser tolerance than
+// the default for speed is checked this way (CTest demo_early_exit_check runs it on the demo).
+// --dump FILE writes one JSON line per cell (outcome, fall time, sections, BSPs) for study.
+//
+//   build/release/bench_recovery [--strides N] [-j THREADS] [--check [--margin M] [--rule K,TOL]] [--dump FILE] CONFIG.json...
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -35,6 +42,9 @@ struct Cell {
   bool fell = false;
   bool fell_in_horizon = false;  // before the sweep's horizon: the outcome early exit must keep
   std::vector<double> d;  // left-BSP section distances after the pushes
+  int k = 2;              // the cell's own rule: recovery_strides and recovery_tolerance
+  double tol = 0.15;
+  RunResult r;            // kept for --dump
 };
 
 // index of the section at which "k successive within tol" is first met (-1: never)
@@ -67,14 +77,33 @@ std::string state_name(int i) {
 
 int main(int argc, char** argv) {
   int strides = 30, threads = omp_get_max_threads();
+  bool check = false, failed = false;
+  double margin = 2.0, rule_tol = 0;
+  int rule_k = 0;  // --rule K,TOL: check this rule instead of each cell's own
+  FILE* dump = nullptr;  // --dump FILE: one JSON line per cell (outcome, sections, BSPs)
   std::vector<std::string> configs;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--strides") && i + 1 < argc) strides = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "-j") && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--check")) check = true;
+    else if (!std::strcmp(argv[i], "--margin") && i + 1 < argc) margin = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--rule") && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%d,%lf", &rule_k, &rule_tol) != 2 || rule_k < 1 || !(rule_tol > 0)) {
+        std::fprintf(stderr, "--rule: expected K,TOL (K >= 1, TOL > 0), got '%s'\n", argv[i]);
+        return 2;
+      }
+    }
+    else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc) {
+      dump = std::fopen(argv[++i], "w");
+      if (!dump) {
+        std::fprintf(stderr, "--dump: cannot write %s\n", argv[i]);
+        return 2;
+      }
+    }
     else configs.push_back(argv[i]);
   }
-  if (configs.empty()) {
-    std::fprintf(stderr, "usage: %s [--strides N] [-j THREADS] CONFIG.json...\n", argv[0]);
+  if (configs.empty() || strides < 1 || threads < 1 || !(margin > 0)) {
+    std::fprintf(stderr, "usage: %s [--strides N] [-j THREADS] [--check [--margin M] [--rule K,TOL]] [--dump FILE] CONFIG.json...\n", argv[0]);
     return 2;
   }
   const double tols[] = {0.15, 0.3, 0.5, 1.0, 2.0};
@@ -91,6 +120,8 @@ int main(int argc, char** argv) {
     for (long i = 0; i < static_cast<long>(cfg.cells()); ++i) {
       const size_t cell = static_cast<size_t>(i);
       Scenario sc = cfg.cell_scenario(cell);
+      cells[cell].k = rule_k ? rule_k : sc.stop.recovery_strides;
+      cells[cell].tol = rule_k ? rule_tol : sc.stop.recovery_tolerance;
       const Snapshot& start = snaps.snaps[snaps.index_of(cfg, cell)];
       if (!start.converged) continue;
       sc.stop.stop_on_recovery = false;
@@ -102,6 +133,19 @@ int main(int argc, char** argv) {
       cells[cell].fell = r.outcome != Outcome::walking;
       cells[cell].fell_in_horizon = cells[cell].fell && (cfg.horizon < 0 || r.bsps_after_push < cfg.horizon);
       cells[cell].d = r.section_distances;
+      if (dump) cells[cell].r = r;
+    }
+    if (dump) {
+      for (size_t i = 0; i < cells.size(); ++i) {
+        const RunResult& r = cells[i].r;
+        std::fprintf(dump, "{\"config\": %zu, \"cell\": %zu, \"outcome\": \"%s\", \"fall_time\": %.6f, \"push_end\": %.6f, \"d\": [",
+                     c, i, outcome_name(r.outcome), std::isfinite(r.fall_time) ? r.fall_time : -1.0, r.last_push_end);
+        for (size_t k = 0; k < r.section_distances.size(); ++k) std::fprintf(dump, "%s%.5f", k ? "," : "", r.section_distances[k]);
+        std::fprintf(dump, "], \"bsps\": [");
+        for (size_t k = 0; k < r.bsps.size(); ++k)
+          std::fprintf(dump, "%s[%.5f,%d,%.5f,%.5f]", k ? "," : "", r.bsps[k].t, static_cast<int>(r.bsps[k].leg), r.bsps[k].hip_speed, r.bsps[k].phi);
+        std::fprintf(dump, "]}\n");
+      }
     }
     size_t walking = 0, falling = 0;
     double floor_max = 0;
@@ -170,9 +214,34 @@ int main(int argc, char** argv) {
         first = false;
       }
     }
-    std::printf("\n   ]}%s\n", c + 1 < configs.size() ? "," : "");
+    std::printf("\n   ]");
+    if (check) {
+      // the config's own rule, cell by cell
+      size_t false_rec = 0, unconfirmed = 0, fell_no_section = 0;
+      double ratio = INFINITY;
+      for (const Cell& x : cells) {
+        const int at = decided_at(x.d, x.k, x.tol);
+        if (!x.fell) {
+          unconfirmed += at < 0;
+          continue;
+        }
+        false_rec += at >= 0;
+        if (static_cast<int>(x.d.size()) < x.k) ++fell_no_section;  // fell before k sections
+        else ratio = std::min(ratio, closest_window(x.d, x.k) / x.tol);
+      }
+      const bool pass = false_rec == 0 && !(ratio < margin);
+      failed = failed || !pass;
+      std::printf(",\n   \"check\": {\"false_any_time\": %zu, \"closest_falling_over_tol\": %.3f, \"margin\": %.2f, "
+                  "\"unconfirmed\": %zu, \"falling_before_k_sections\": %zu, \"pass\": %s}",
+                  false_rec, ratio, margin, unconfirmed, fell_no_section, pass ? "true" : "false");
+      if (!pass)
+        std::fprintf(stderr, "%s: the recovery rule fails the check: %zu false recoveries, closest falling window %.3f x the tolerance (margin %.2f)\n",
+                     configs[c].c_str(), false_rec, ratio, margin);
+    }
+    std::printf("}%s\n", c + 1 < configs.size() ? "," : "");
     std::fflush(stdout);
   }
   std::printf("]\n");
-  return 0;
+  if (dump) std::fclose(dump);
+  return failed ? 1 : 0;
 }

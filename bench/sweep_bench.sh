@@ -4,7 +4,8 @@
 #  2. the same sweep the naive way (each cell from the start state over a fixed horizon, no
 #     early exit, no shared prefix) against snapshot start + early exit + shared run prefixes,
 #     and each lever alone;
-#  3. the fast sweep with looser recovery tolerances (0.3, 0.5) than the default 0.15;
+#  3. the fast sweep with the default recovery tolerance 0.15 and with 0.3 instead of the demo's
+#     0.5 (checked on the demo's grid: CTest demo_early_exit_check);
 #  4. peak memory of a 200 x 200 sweep against a 20 x 20 one (short cells).
 #   bench/sweep_bench.sh [build-dir]      (default build/release; REPEAT=3 runs per timing)
 set -euo pipefail
@@ -39,9 +40,9 @@ def naive_like(start_initial, early):
 save("naive", naive_like(True, False))
 save("snapshot_only", naive_like(False, False))
 save("early_exit_only", naive_like(True, True))
-# looser recovery tolerances than the default 0.15: faster, and not safe in every sweep
-# (docs/performance.md, bench/bench_recovery.cpp)
-for tol in (0.3, 0.5):
+# other recovery tolerances than the demo's 0.5: the default 0.15 (safe in every sweep studied,
+# slower) and 0.3 (docs/performance.md, bench/bench_recovery.cpp)
+for tol in (0.15, 0.3):
     c = copy.deepcopy(demo)
     c["base"]["stop"]["recovery_tolerance"] = tol
     save(f"fast_tol{tol}", c)
@@ -91,16 +92,19 @@ run early_exit_only 2 --no-prefix
 run naive 2
 run fast 1
 run fast 2
+run fast_tol0.15 2
 run fast_tol0.3 2
-run fast_tol0.5 2
 run mem20 2
 run mem200 2
 # the naive and the fast sweep must agree on the outcome of every cell they share a meaning for
-$py - "$work/fast.2.map.json.0" "$work/naive.2.map.json.0" <<'PY'
+$py - "$work" <<'PY'
 import json, sys
-a = json.load(open(sys.argv[1]))["results"]["outcome"]; b = json.load(open(sys.argv[2]))["results"]["outcome"]
-same = sum(x == y for x, y in zip(a, b))
-print(json.dumps({"outcome_agreement_fast_vs_naive": round(same / len(a), 4), "cells": len(a)}))
+load = lambda tag: json.load(open(f"{sys.argv[1]}/{tag}.2.map.json.0"))["results"]["outcome"]
+b = load("naive_--no-prefix")
+for tag in ("fast", "fast_tol0.15"):
+    a = load(tag)
+    differ = [i for i, (x, y) in enumerate(zip(a, b)) if x != y]
+    print(json.dumps({"outcome_agreement_vs_naive": tag, "cells": len(a), "same": len(a) - len(differ), "differ": differ}))
 PY
 # the speed-up two ways: wall time (fastest runs, 2 threads) and work (RK4 steps integrated,
 # deterministic: the same on any machine and thread count)
@@ -112,7 +116,7 @@ def best(tag):
     return min(r["wall_time_s"] for r in runs), runs[0]["rk4_steps"]
 nw, ns = best("naive_--no-prefix")
 out = {}
-for tag in ("snapshot_only_--no-prefix", "early_exit_only_--no-prefix", "naive", "fast", "fast_tol0.3", "fast_tol0.5"):
+for tag in ("snapshot_only_--no-prefix", "early_exit_only_--no-prefix", "naive", "fast", "fast_tol0.15", "fast_tol0.3"):
     fw, fs = best(tag)
     out[tag] = {"speedup_wall": round(nw / fw, 2), "speedup_work": round(ns / fs, 2)}
 print(json.dumps({"speedup_vs_naive_--no-prefix": out}))
