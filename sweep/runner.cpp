@@ -1,6 +1,8 @@
 #include "sweep/runner.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -49,6 +51,7 @@ SnapshotSet make_snapshots(const SweepConfig& cfg, int threads, const Shard& sha
   for (size_t k = 0; k < n; ++k)
     if (used[k]) todo.push_back(k);
   std::string error;
+  size_t error_k = n;  // the first failing combination's message, whatever the timing
   // each combination: the base with those axes set (other axes do not touch the snapshot)
   #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : omp_get_max_threads())
   for (long i = 0; i < static_cast<long>(todo.size()); ++i) {
@@ -67,7 +70,7 @@ SnapshotSet make_snapshots(const SweepConfig& cfg, int threads, const Shard& sha
       set.computed[k] = 1;
     } catch (const std::exception& e) {
       #pragma omp critical(reinit_snapshot_error)
-      if (error.empty()) error = e.what();
+      if (k < error_k) error_k = k, error = e.what();
     }
   }
   if (!error.empty()) throw ConfigError("snapshot", error);
@@ -91,9 +94,59 @@ void validate_cells(const SweepConfig& cfg, const Shard& shard, int threads) {
   if (first < cfg.cells()) throw ConfigError("", msg);
 }
 
-std::shared_ptr<const RunPrefix> PrefixCache::get(const Json& cell_doc, const Model& m, const Scenario& sc,
-                                                  const Snapshot* start) {
-  // the key: the scenario without what acts only from the first onset on
+namespace {
+
+// an axis whose field acts only from the first push's onset on
+bool acts_from_onset(const std::string& path, bool push_schedule) {
+  const auto ends_with = [&](const char* tail) {
+    const size_t n = std::strlen(tail);
+    return path.size() >= n && path.compare(path.size() - n, n, tail) == 0;
+  };
+  if (path.rfind("pushes[", 0) == 0 && path.find('.') == path.find("].") + 1 &&
+      (ends_with("].force") || ends_with("].duration")))
+    return true;
+  return push_schedule && path.rfind("phi_c_schedule.values[", 0) == 0 && path.back() == ']';
+}
+
+}  // namespace
+
+struct PrefixCache::Group {
+  size_t first = 0;  // the group's lowest cell: its key decides who shares
+  size_t size = 0;
+  std::string key;
+  std::once_flag walked;
+  std::shared_ptr<const RunPrefix> prefix;
+  std::atomic<size_t> left{0};  // cells not done yet
+};
+
+PrefixCache::PrefixCache(const SweepConfig& cfg, const std::vector<size_t>& cells) : cfg_(&cfg) {
+  const bool push_schedule = scenario_from_json(cfg.base).phi_c_schedule.reference == ScheduleRef::push;
+  for (size_t a = 0; a < cfg.axes.size(); ++a)
+    if (!acts_from_onset(cfg.axes[a].path, push_schedule)) axes_.push_back(static_cast<int>(a));
+  for (size_t cell : cells) {
+    std::unique_ptr<Group>& g = groups_[group_of(cell)];
+    if (!g) {
+      g = std::make_unique<Group>();
+      g->first = cell;
+    }
+    g->first = std::min(g->first, cell);
+    ++g->size;
+    ++g->left;
+  }
+  for (auto& [id, g] : groups_)
+    if (g->size >= 2) g->key = key(cfg.cell_json(g->first), cfg.cell_scenario(g->first));
+}
+
+PrefixCache::~PrefixCache() = default;
+
+size_t PrefixCache::group_of(size_t cell) const {
+  const std::vector<size_t> c = cfg_->coords(cell);
+  size_t k = 0;
+  for (int a : axes_) k = k * cfg_->axes[static_cast<size_t>(a)].values.size() + c[static_cast<size_t>(a)];
+  return k;
+}
+
+std::string PrefixCache::key(const Json& cell_doc, const Scenario& sc) {
   Json key = cell_doc;
   for (Json& p : key["pushes"]) {
     p.erase("force");
@@ -101,19 +154,26 @@ std::shared_ptr<const RunPrefix> PrefixCache::get(const Json& cell_doc, const Mo
     p.erase("shape");
   }
   if (sc.phi_c_schedule.reference == ScheduleRef::push) key["phi_c_schedule"].erase("values");
-  const std::string k = key.dump();
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    auto it = prefixes_.find(k);
-    if (it != prefixes_.end()) return it->second;
-    if (prefixes_.size() >= capacity_) return nullptr;
-  }
-  // walked outside the lock; a race walks it twice, with the same result
-  std::shared_ptr<const RunPrefix> p = run_prefix(m, sc, start);
-  std::lock_guard<std::mutex> lock(mu_);
-  const auto [it, inserted] = prefixes_.emplace(k, p);
-  if (inserted && p) steps_ += prefix_steps(*p);
-  return it->second;
+  return key.dump();
+}
+
+std::shared_ptr<const RunPrefix> PrefixCache::get(size_t cell, const Json& cell_doc, const Model& m,
+                                                  const Scenario& sc, const Snapshot* start) {
+  const auto it = groups_.find(group_of(cell));
+  if (it == groups_.end() || it->second->size < 2) return nullptr;
+  Group& g = *it->second;
+  if (key(cell_doc, sc) != g.key) return nullptr;  // not the same run up to the onset
+  // the first cell to ask walks it; the others wait for it (the steps are counted once)
+  std::call_once(g.walked, [&] {
+    g.prefix = run_prefix(m, sc, start);
+    if (g.prefix) steps_ += prefix_steps(*g.prefix);
+  });
+  return g.prefix;
+}
+
+void PrefixCache::done(size_t cell) {
+  const auto it = groups_.find(group_of(cell));
+  if (it != groups_.end() && --it->second->left == 0) it->second->prefix.reset();
 }
 
 CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell, PrefixCache* cache,
@@ -132,7 +192,7 @@ CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cel
     }
   }
   if (cache) {
-    const std::shared_ptr<const RunPrefix> p = cache->get(doc, m, sc, start);
+    const std::shared_ptr<const RunPrefix> p = cache->get(cell, doc, m, sc, start);
     if (p) {
       const RunResult r = simulate_from(*p, m, sc);
       if (steps) *steps = r.rk4_steps - prefix_steps(*p);
@@ -171,27 +231,35 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
   for (size_t k = 0; k < snaps.snaps.size(); ++k)
     map.snapshots.push_back(snaps.computed[k] ? snapshot_summary(snaps.snaps[k]) : Json(nullptr));
 
-  PrefixCache prefixes;
+  std::unique_ptr<PrefixCache> prefixes;
+  if (opt.share_prefixes) {
+    prefixes = std::make_unique<PrefixCache>(cfg, todo);
+    // a group's cells one after another, so that few prefixes are kept at a time
+    std::stable_sort(todo.begin(), todo.end(),
+                     [&](size_t a, size_t b) { return prefixes->group_of(a) < prefixes->group_of(b); });
+  }
   std::mutex mu;
   long cell_steps = 0;  // under mu
   size_t done = mine - todo.size();
-  std::string first_error;
+  std::string first_error, io_error;
   size_t first_error_cell = n;
+  std::atomic<bool> failed{false};  // the journal cannot be written: stop taking cells
   if (opt.progress) opt.progress(done, mine);
   // dynamic schedule: cells end early when the walker falls or recovers, so their costs
   // differ by 10x; each cell builds its own walker (the per-thread Data) from the const Model
   #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (long k = 0; k < static_cast<long>(todo.size()); ++k) {
-    if (opt.stop && opt.stop->load()) continue;
+    if ((opt.stop && opt.stop->load()) || failed.load()) continue;
     const size_t cell = todo[static_cast<size_t>(k)];
     CellResult c;
     std::string err;
     long steps = 0;
     try {
-      c = run_cell(cfg, snaps, cell, opt.share_prefixes ? &prefixes : nullptr, &steps);
+      c = run_cell(cfg, snaps, cell, prefixes.get(), &steps);
     } catch (const std::exception& e) {
       err = e.what();
     }
+    if (prefixes) prefixes->done(cell);
     std::lock_guard<std::mutex> lock(mu);
     if (!err.empty()) {
       if (cell < first_error_cell) first_error_cell = cell, first_error = err;
@@ -199,10 +267,17 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
     }
     map.cells[cell] = c;
     cell_steps += steps;
-    if (journal) journal->append(cell, c);
-    ++done;
-    if (opt.progress) opt.progress(done, mine);
+    try {  // nothing may leave the parallel region
+      if (journal) journal->append(cell, c);
+      ++done;
+      if (opt.progress) opt.progress(done, mine);
+    } catch (const std::exception& e) {
+      if (io_error.empty()) io_error = e.what();
+      failed = true;
+    }
   }
+  if (!io_error.empty())
+    throw std::runtime_error(io_error + " (the journal keeps the cells written before; free the space and rerun to resume)");
   if (journal) journal->sync();
   if (!first_error.empty()) throw ConfigError("cell " + std::to_string(first_error_cell), first_error);
   out.interrupted = done < mine;
@@ -211,7 +286,7 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
   map.run.cells_run = done - (mine - todo.size());
   map.run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   map.run.peak_rss_mb = peak_rss_mb();
-  map.run.rk4_steps = cell_steps + prefixes.steps();
+  map.run.rk4_steps = cell_steps + (prefixes ? prefixes->steps() : 0);
   for (size_t k = 0; k < snaps.snaps.size(); ++k)  // a snapshot's time is its walk from the start
     if (snaps.computed[k] && std::isfinite(snaps.snaps[k].time) && snaps.snaps[k].dt > 0)
       map.run.rk4_steps += std::lround(snaps.snaps[k].time / snaps.snaps[k].dt);

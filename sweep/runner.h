@@ -46,20 +46,32 @@ Json snapshot_summary(const Snapshot& s);
 
 // shared run prefixes: cells that agree on everything up to the first push's onset (they differ
 // only in push force, duration, shape or a push-relative phi_c schedule) resume one paused run
-// instead of each walking the same steps; bit for bit the same results (tested)
+// instead of each walking the same steps; bit for bit the same results (tested). Which cells
+// share is planned from the axes before any cell runs, so the work (run.rk4_steps) does not
+// depend on thread timing; a group's prefix is freed when its last cell is done.
 class PrefixCache {
  public:
-  explicit PrefixCache(size_t capacity = 64) : capacity_(capacity) {}
-  // the prefix for this cell (walked on first use); nullptr when it has none or the cache is full
-  std::shared_ptr<const RunPrefix> get(const Json& cell_doc, const Model& m, const Scenario& sc,
+  // groups for these cells (the ones this run will integrate): cells with equal values on
+  // every axis but those acting from the onset on; only groups of two or more share a prefix
+  PrefixCache(const SweepConfig& cfg, const std::vector<size_t>& cells);
+  ~PrefixCache();
+  size_t group_of(size_t cell) const;  // run a group's cells together: few prefixes live at once
+  // the prefix for this cell (walked once per group, on first use); nullptr when the cell
+  // runs alone (no group, a run that ends before the push, or a scenario that differs from its
+  // group's first cell before the onset after all)
+  std::shared_ptr<const RunPrefix> get(size_t cell, const Json& cell_doc, const Model& m, const Scenario& sc,
                                        const Snapshot* start);
-  // RK4 steps of the prefixes kept (a prefix walked twice by a race is counted once)
-  long steps() const { return steps_.load(); }
+  void done(size_t cell);  // the cell no longer needs its group's prefix
+  long steps() const { return steps_.load(); }  // RK4 steps of the prefixes walked
+
+  // the scenario without what acts only from the first onset on
+  static std::string key(const Json& cell_doc, const Scenario& sc);
 
  private:
-  size_t capacity_;
-  std::mutex mu_;
-  std::map<std::string, std::shared_ptr<const RunPrefix>> prefixes_;
+  struct Group;
+  std::vector<int> axes_;  // the axes that act before the onset
+  const SweepConfig* cfg_;
+  std::map<size_t, std::unique_ptr<Group>> groups_;  // filled by the constructor, then only looked up
   std::atomic<long> steps_{0};
 };
 

@@ -220,6 +220,37 @@ TEST_CASE("the map's rk4_steps is the sweep's work: threads do not change it, sh
   CHECK(map_to_json(cfg, a.map)["run"]["rk4_steps"] == a.map.run.rk4_steps);
 }
 
+TEST_CASE("which cells share a prefix is planned, not raced: many groups, exact work", "[sweep][work]") {
+  // 70 onset delays (70 prefix groups) x 2 forces: each group walks its prefix once
+  const SweepConfig cfg = sweep_from_json(Json::parse(R"({
+    "base": {"pushes": [{"force": 20, "onset": {"after": "left_bsp", "index": 0, "delay": 0.0}}],
+             "stop": {"duration": 2.0}},
+    "axes": [{"path": "pushes[0].onset.delay", "linspace": {"start": 0.0, "stop": 0.69, "count": 70}},
+             {"path": "pushes[0].force", "values": [20, 40]}],
+    "horizon": 4})"));
+  SweepOptions one, two, plain;
+  one.threads = 1;
+  two.threads = 2;
+  plain.threads = 2;
+  plain.share_prefixes = false;
+  const SweepOutcome a = run_sweep(cfg, one), b = run_sweep(cfg, two), c = run_sweep(cfg, plain);
+  CHECK(same_cells(a.map, b.map));
+  CHECK(same_cells(a.map, c.map));
+  CHECK(a.map.run.rk4_steps == b.map.run.rk4_steps);
+  // shared: each group's prefix once instead of once per cell
+  const Scenario base = scenario_from_json(cfg.base);
+  const Model m = make_model(base.model);
+  const Snapshot snap = make_snapshot(m, base);
+  long saved = 0;
+  for (size_t i = 0; i < cfg.cells(); i += 2) {
+    const Scenario sc = cfg.cell_scenario(i);
+    const auto p = run_prefix(make_model(sc.model), sc, &snap);
+    REQUIRE(p);
+    saved += prefix_steps(*p);  // the second cell of the group does not walk it again
+  }
+  CHECK(a.map.run.rk4_steps == c.map.run.rk4_steps - saved);
+}
+
 TEST_CASE("shards merged equal the unsplit map; missing and mismatched shards are refused",
           "[sweep][shard]") {
   const std::string cfg = put("shard.json", small_sweep(4, 3));
