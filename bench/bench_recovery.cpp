@@ -22,7 +22,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cerrno>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -42,6 +44,7 @@ struct Cell {
   bool fell = false;
   bool fell_in_horizon = false;  // before the sweep's horizon: the outcome early exit must keep
   std::vector<double> d;  // left-BSP section distances after the pushes
+  bool usable = false;    // its snapshot converged (else the sweep calls it no_gait)
   int k = 2;              // the cell's own rule: recovery_strides and recovery_tolerance
   double tol = 0.15;
   RunResult r;            // kept for --dump
@@ -73,49 +76,109 @@ std::string state_name(int i) {
   return n < 12 ? std::string(1, uv) + std::to_string(n + 1) : std::string(1, uv) + "_p" + std::to_string(n - 11);
 }
 
+// a JSON number, or null when not finite
+std::string num(double v, const char* fmt = "%.4f") {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+long to_long(const char* s, const char* opt, long lo, long hi) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(s, &end, 10);
+  if (errno || end == s || *end || v < lo || v > hi)
+    throw UsageError(std::string(opt) + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                     "], got '" + s + "'");
+  return v;
+}
+
+double to_double(const char* s, const char* opt) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s, &end);
+  if (errno || end == s || *end || !std::isfinite(v) || !(v > 0))
+    throw UsageError(std::string(opt) + ": expected a finite number > 0, got '" + s + "'");
+  return v;
+}
+
+int run(int argc, char** argv);
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "bench_recovery: %s\nusage: %s [--strides N] [-j THREADS] [--check [--margin M] [--rule K,TOL]] "
+                         "[--dump FILE] CONFIG.json...\n", e.what(), argv[0]);
+    return 2;
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "bench_recovery: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_recovery: failed: %s\n", e.what());
+    return 1;
+  }
+}
+
+namespace {
+
+int run(int argc, char** argv) {
   int strides = 30, threads = omp_get_max_threads();
   bool check = false, failed = false;
   double margin = 2.0, rule_tol = 0;
   int rule_k = 0;  // --rule K,TOL: check this rule instead of each cell's own
   FILE* dump = nullptr;  // --dump FILE: one JSON line per cell (outcome, sections, BSPs)
+  bool margin_given = false;
+  std::string dump_path;
   std::vector<std::string> configs;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--strides") && i + 1 < argc) strides = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "-j") && i + 1 < argc) threads = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--check")) check = true;
-    else if (!std::strcmp(argv[i], "--margin") && i + 1 < argc) margin = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--rule") && i + 1 < argc) {
-      if (std::sscanf(argv[++i], "%d,%lf", &rule_k, &rule_tol) != 2 || rule_k < 1 || !(rule_tol > 0)) {
-        std::fprintf(stderr, "--rule: expected K,TOL (K >= 1, TOL > 0), got '%s'\n", argv[i]);
-        return 2;
-      }
-    }
-    else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc) {
-      dump = std::fopen(argv[++i], "w");
-      if (!dump) {
-        std::fprintf(stderr, "--dump: cannot write %s\n", argv[i]);
-        return 2;
-      }
-    }
-    else configs.push_back(argv[i]);
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    const auto value = [&]() -> const char* {
+      if (!has_value) throw UsageError(a + ": expected a value");
+      return argv[++i];
+    };
+    if (a == "--strides") strides = static_cast<int>(to_long(value(), "--strides", 1, 10000));
+    else if (a == "-j") threads = static_cast<int>(to_long(value(), "-j", 1, 1024));
+    else if (a == "--check") check = true;
+    else if (a == "--margin") margin = to_double(value(), "--margin"), margin_given = true;
+    else if (a == "--rule") {
+      const std::string r = value();
+      const size_t comma = r.find(',');
+      if (comma == std::string::npos) throw UsageError("--rule: expected K,TOL (e.g. 2,0.5), got '" + r + "'");
+      rule_k = static_cast<int>(to_long(r.substr(0, comma).c_str(), "--rule K", 1, 1000));
+      rule_tol = to_double(r.substr(comma + 1).c_str(), "--rule TOL");
+    } else if (a == "--dump") dump_path = value();
+    else if (a.size() > 1 && a[0] == '-') throw UsageError("unknown option '" + a + "'");
+    else configs.push_back(a);
   }
-  if (configs.empty() || strides < 1 || threads < 1 || !(margin > 0)) {
-    std::fprintf(stderr, "usage: %s [--strides N] [-j THREADS] [--check [--margin M] [--rule K,TOL]] [--dump FILE] CONFIG.json...\n", argv[0]);
-    return 2;
+  if (configs.empty()) throw UsageError("no sweep config given");
+  if (!check && (rule_k || margin_given)) throw UsageError("--rule and --margin go with --check");
+  // every config and every cell is parsed before anything runs or is written
+  std::vector<SweepConfig> parsed;
+  for (const std::string& path : configs) {
+    parsed.push_back(sweep_from_json(read_json_file(path)));
+    validate_cells(parsed.back(), Shard{}, threads);
+    if (parsed.back().cell_scenario(0).start != StartKind::snapshot)
+      throw ConfigError(path, "base.start must be \"snapshot\" (distances are to the snapshot)");
   }
+  if (!dump_path.empty() && !(dump = std::fopen(dump_path.c_str(), "w")))
+    throw ConfigError("--dump", "cannot write '" + dump_path + "': " + std::strerror(errno));
   const double tols[] = {0.15, 0.3, 0.5, 1.0, 2.0};
   std::printf("[\n");
   for (size_t c = 0; c < configs.size(); ++c) {
-    const SweepConfig cfg = sweep_from_json(read_json_file(configs[c]));
-    if (cfg.cells() == 0 || cfg.cell_scenario(0).start != StartKind::snapshot) {
-      std::fprintf(stderr, "%s: base.start must be \"snapshot\" (distances are to the snapshot)\n", configs[c].c_str());
-      return 2;
-    }
+    const SweepConfig& cfg = parsed[c];
     const SnapshotSet snaps = make_snapshots(cfg, threads);
     std::vector<Cell> cells(cfg.cells());
+    std::string error;
+    size_t error_cell = cfg.cells();
     #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (long i = 0; i < static_cast<long>(cfg.cells()); ++i) {
       const size_t cell = static_cast<size_t>(i);
@@ -123,23 +186,32 @@ int main(int argc, char** argv) {
       cells[cell].k = rule_k ? rule_k : sc.stop.recovery_strides;
       cells[cell].tol = rule_k ? rule_tol : sc.stop.recovery_tolerance;
       const Snapshot& start = snaps.snaps[snaps.index_of(cfg, cell)];
-      if (!start.converged) continue;
+      if (!start.converged) continue;  // no steady gait: no_gait, neither walking nor falling
+      cells[cell].usable = true;
       sc.stop.stop_on_recovery = false;
       sc.stop.stop_on_fall = true;
       sc.stop.horizon = 2 * strides;  // BSPs of both legs
       sc.stop.duration = 1e4;         // the horizon ends the run
-      const Model m = make_model(sc.model);
-      const RunResult r = simulate(m, sc, &start);
+      RunResult r;
+      try {
+        r = simulate(make_model(sc.model), sc, &start);
+      } catch (const std::exception& e) {  // nothing may leave the parallel region
+        #pragma omp critical(bench_recovery_error)
+        if (cell < error_cell) error_cell = cell, error = e.what();
+        continue;
+      }
       cells[cell].fell = r.outcome != Outcome::walking;
       cells[cell].fell_in_horizon = cells[cell].fell && (cfg.horizon < 0 || r.bsps_after_push < cfg.horizon);
       cells[cell].d = r.section_distances;
       if (dump) cells[cell].r = r;
     }
+    if (!error.empty()) throw std::runtime_error(configs[c] + ": cell " + std::to_string(error_cell) + ": " + error);
     if (dump) {
       for (size_t i = 0; i < cells.size(); ++i) {
         const RunResult& r = cells[i].r;
-        std::fprintf(dump, "{\"config\": %zu, \"cell\": %zu, \"outcome\": \"%s\", \"fall_time\": %.6f, \"push_end\": %.6f, \"d\": [",
-                     c, i, outcome_name(r.outcome), std::isfinite(r.fall_time) ? r.fall_time : -1.0, r.last_push_end);
+        std::fprintf(dump, "{\"config\": %zu, \"cell\": %zu, \"outcome\": \"%s\", \"fall_time\": %s, \"push_end\": %s, \"d\": [",
+                     c, i, cells[i].usable ? outcome_name(r.outcome) : "no_gait", num(r.fall_time, "%.6f").c_str(),
+                     num(r.last_push_end, "%.6f").c_str());
         for (size_t k = 0; k < r.section_distances.size(); ++k) std::fprintf(dump, "%s%.5f", k ? "," : "", r.section_distances[k]);
         std::fprintf(dump, "], \"bsps\": [");
         for (size_t k = 0; k < r.bsps.size(); ++k)
@@ -147,10 +219,14 @@ int main(int argc, char** argv) {
         std::fprintf(dump, "]}\n");
       }
     }
-    size_t walking = 0, falling = 0;
+    size_t walking = 0, falling = 0, no_gait = 0;
     double floor_max = 0;
     std::vector<double> late;
     for (const Cell& x : cells) {
+      if (!x.usable) {
+        ++no_gait;
+        continue;
+      }
       if (x.fell) {
         ++falling;
         continue;
@@ -163,13 +239,14 @@ int main(int argc, char** argv) {
     }
     std::sort(late.begin(), late.end());
     const double floor_p99 = late.empty() ? NAN : late[static_cast<size_t>(0.99 * static_cast<double>(late.size() - 1))];
-    std::printf("  {\"config\": \"%s\", \"cells\": %zu, \"walking\": %zu, \"falling\": %zu, \"strides_after_push\": %d,\n",
-                configs[c].c_str(), cells.size(), walking, falling, strides);
-    std::printf("   \"walking_floor\": {\"max\": %.4f, \"p99\": %.4f},\n", floor_max, floor_p99);
-    if (!snaps.snaps.empty() && snaps.snaps.front().converged) {
-      // the fastest-moving components at the base snapshot's section: a timing offset of
+    std::printf("  {\"config\": \"%s\", \"cells\": %zu, \"walking\": %zu, \"falling\": %zu, \"no_gait\": %zu, "
+                "\"strides_after_push\": %d,\n", configs[c].c_str(), cells.size(), walking, falling, no_gait, strides);
+    std::printf("   \"walking_floor\": {\"max\": %s, \"p99\": %s},\n", walking ? num(floor_max).c_str() : "null",
+                num(floor_p99).c_str());
+    const Snapshot& s0 = snaps.snaps[snaps.index_of(cfg, 0)];  // cell 0's
+    if (s0.converged) {
+      // the fastest-moving components at cell 0's snapshot section: a timing offset of
       // dt seconds shows in them as |dx/dt| dt
-      const Snapshot& s0 = snaps.snaps[snaps.index_of(cfg, 0)];  // cell 0's
       const Model m0 = make_model(cfg.cell_scenario(0).model);
       State dx;
       Discrete d = s0.disc;
@@ -186,8 +263,8 @@ int main(int argc, char** argv) {
     for (int k = 1; k <= 3; ++k) {
       double best = INFINITY;
       for (const Cell& x : cells)
-        if (x.fell) best = std::min(best, closest_window(x.d, k));
-      std::printf("%s\"k%d\": %.4f", k > 1 ? ", " : "", k, best);
+        if (x.usable && x.fell) best = std::min(best, closest_window(x.d, k));
+      std::printf("%s\"k%d\": %s", k > 1 ? ", " : "", k, num(best).c_str());
     }
     std::printf("},\n   \"rules\": [\n");
     bool first = true;
@@ -196,6 +273,7 @@ int main(int argc, char** argv) {
         size_t false_rec = 0, false_in_horizon = 0, unconfirmed = 0;
         double sum = 0;
         for (const Cell& x : cells) {
+          if (!x.usable) continue;
           const int at = decided_at(x.d, k, tol);
           if (x.fell) {
             false_rec += at >= 0;
@@ -208,9 +286,9 @@ int main(int argc, char** argv) {
         }
         const size_t confirmed = walking - unconfirmed;
         std::printf("%s    {\"k\": %d, \"tol\": %.2f, \"false_in_horizon\": %zu, \"false_any_time\": %zu, \"unconfirmed\": %zu, "
-                    "\"strides_to_decide\": %.2f}",
+                    "\"strides_to_decide\": %s}",
                     first ? "" : ",\n", k, tol, false_in_horizon, false_rec, unconfirmed,
-                    confirmed ? sum / static_cast<double>(confirmed) : NAN);
+                    num(confirmed ? sum / static_cast<double>(confirmed) : NAN, "%.2f").c_str());
         first = false;
       }
     }
@@ -220,6 +298,7 @@ int main(int argc, char** argv) {
       size_t false_rec = 0, unconfirmed = 0, fell_no_section = 0;
       double ratio = INFINITY;
       for (const Cell& x : cells) {
+        if (!x.usable) continue;
         const int at = decided_at(x.d, x.k, x.tol);
         if (!x.fell) {
           unconfirmed += at < 0;
@@ -229,12 +308,15 @@ int main(int argc, char** argv) {
         if (static_cast<int>(x.d.size()) < x.k) ++fell_no_section;  // fell before k sections
         else ratio = std::min(ratio, closest_window(x.d, x.k) / x.tol);
       }
-      const bool pass = false_rec == 0 && !(ratio < margin);
+      // a grid without a single gait has no evidence at all
+      const bool pass = walking + falling > 0 && false_rec == 0 && !(ratio < margin);
       failed = failed || !pass;
-      std::printf(",\n   \"check\": {\"false_any_time\": %zu, \"closest_falling_over_tol\": %.3f, \"margin\": %.2f, "
+      std::printf(",\n   \"check\": {\"false_any_time\": %zu, \"closest_falling_over_tol\": %s, \"margin\": %.2f, "
                   "\"unconfirmed\": %zu, \"falling_before_k_sections\": %zu, \"pass\": %s}",
-                  false_rec, ratio, margin, unconfirmed, fell_no_section, pass ? "true" : "false");
-      if (!pass)
+                  false_rec, num(ratio, "%.3f").c_str(), margin, unconfirmed, fell_no_section, pass ? "true" : "false");
+      if (walking + falling == 0)
+        std::fprintf(stderr, "%s: the check fails: no cell reached a steady gait\n", configs[c].c_str());
+      else if (!pass)
         std::fprintf(stderr, "%s: the recovery rule fails the check: %zu false recoveries, closest falling window %.3f x the tolerance (margin %.2f)\n",
                      configs[c].c_str(), false_rec, ratio, margin);
     }
@@ -245,3 +327,5 @@ int main(int argc, char** argv) {
   if (dump) std::fclose(dump);
   return failed ? 1 : 0;
 }
+
+}  // namespace

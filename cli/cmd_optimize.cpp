@@ -24,6 +24,7 @@ void add_optimize(CLI::App& app) {
   sub->add_flag("-q,--quiet", quiet, "no progress on stderr");
   register_command(sub, [] {
     const OptimizeConfig c = optimize_config_from_json(read_json_file(config));
+    check_writable(out, "--output");
     OptimizeOutput o;
     {
       const StopSignals signals;

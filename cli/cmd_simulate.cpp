@@ -22,6 +22,8 @@ void add_simulate(CLI::App& app) {
       const bool json = traj.size() > 5 && traj.substr(traj.size() - 5) == ".json";
       sc.output.format = json ? TrajFormat::json : TrajFormat::csv;
     }
+    check_writable(out, "--output");
+    check_writable(sc.output.trajectory, traj.empty() ? "output.trajectory" : "--trajectory");
     const Model m = make_model(sc.model);
     const auto t0 = std::chrono::steady_clock::now();
     Snapshot snap;

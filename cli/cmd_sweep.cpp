@@ -100,15 +100,15 @@ void add_sweep(CLI::App& app) {
     Shard shard;
     const bool sharded = !shard_s.empty();
     if (sharded) shard = parse_shard(shard_s);
-    if (threads < 0) throw ConfigError("--threads", "expected >= 0, got " + std::to_string(threads));
+    if (threads < 0 || threads > 1024)
+      throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(threads));
     const int nthreads = threads > 0 ? threads : omp_get_max_threads();
     if (!cell_s.empty()) {
       size_t k = 0;
-      try {
-        k = std::stoul(cell_s);
-      } catch (const std::exception&) {
-        throw ConfigError("--cell", "expected a cell index, got '" + cell_s + "'");
-      }
+      const bool digits = !cell_s.empty() && cell_s.size() <= 18 &&
+                          cell_s.find_first_not_of("0123456789") == std::string::npos;
+      if (!digits) throw ConfigError("--cell", "expected a cell index (0, 1, ...), got '" + cell_s + "'");
+      k = std::stoul(cell_s);
       if (k >= cfg.cells())
         throw ConfigError("--cell", "cell " + cell_s + " out of range (sweep has " + std::to_string(cfg.cells()) + " cells)");
       write_output("-", cfg.cell_json(k).dump(2) + "\n");
@@ -133,6 +133,8 @@ void add_sweep(CLI::App& app) {
       return 0;
     }
     if (out.empty()) throw ConfigError("--output", "a map path is required (or use --dry-run / --cell)");
+    check_writable(out, "--output");
+    check_writable(csv, "--csv");
     const StopSignals signals;
     SweepOptions opt;
     opt.journal_path = out + ".journal";
@@ -168,13 +170,17 @@ void add_merge(CLI::App& app) {
   auto* sub = app.add_subcommand("merge", "Merge the shard maps of one sweep into its full map");
   static std::vector<std::string> inputs;
   static std::string out, csv;
+  static bool mixed = false;
   sub->add_option("shards", inputs, "shard maps written by 'reinit sweep --shard I/N'")->required();
   sub->add_option("-o,--output", out, "merged map path")->required();
   sub->add_option("--csv", csv, "also write one CSV row per cell here");
+  sub->add_flag("--allow-mixed-builds", mixed, "merge shards made by different reinit builds (git commits)");
   register_command(sub, [] {
+    check_writable(out, "--output");
+    check_writable(csv, "--csv");
     std::vector<Json> docs;
     for (const std::string& p : inputs) docs.push_back(read_json_file(p));
-    const Json map = merge_shards(docs, inputs);
+    const Json map = merge_shards(docs, inputs, mixed);
     write_file_atomic(out, map.dump() + "\n");
     if (!csv.empty()) write_file_atomic(csv, map_json_to_csv(map));
     std::fprintf(stderr, "reinit: merged %zu shards into %s\n", inputs.size(), out.c_str());

@@ -1,10 +1,15 @@
 #include "cli/commands.h"
 
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <iostream>
 #include <utility>
 #include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace reinit::cli {
 
@@ -59,6 +64,15 @@ void write_output(const std::string& path, const std::string& text) {
   } else {
     write_file_atomic(path, text);
   }
+}
+
+void check_writable(const std::string& path, const std::string& option) {
+  if (path.empty() || path == "-") return;
+  const std::string probe = path + ".probe." + std::to_string(::getpid());
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+  if (fd < 0) throw ConfigError(option, "cannot write '" + path + "': " + std::strerror(errno));
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 Json metadata() {

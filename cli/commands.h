@@ -40,6 +40,9 @@ class StopSignals {
 // shared helpers
 Scenario load_scenario_file(const std::string& path);
 void write_output(const std::string& path, const std::string& text);  // "-" = stdout
+// before a long run: a file can be created beside `path` (ConfigError naming the option if
+// not), so that a bad output path fails at once instead of after the work; "" and "-" pass
+void check_writable(const std::string& path, const std::string& option);
 Json metadata();
 
 }  // namespace reinit::cli

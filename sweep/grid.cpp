@@ -31,6 +31,9 @@ std::vector<Token> parse_path(const std::string& path, const std::string& where)
       const std::string num = path.substr(i + 1, close - i - 1);
       for (char c : num)
         if (c < '0' || c > '9') throw ConfigError(where, "malformed index in path '" + path + "'");
+      // a schedule or push list longer than this is no scenario anyone runs
+      if (num.size() > 5 || std::stoul(num) > 10000)
+        throw ConfigError(where, "index " + num + " in path '" + path + "' is above 10000");
       out.push_back(Token{"", std::stoul(num)});
       i = close + 1;
       continue;
@@ -194,8 +197,34 @@ SweepConfig sweep_from_json(const Json& j) {
     if (!j["early_exit"].is_boolean()) throw ConfigError("early_exit", "expected true or false, got " + j["early_exit"].dump());
     s.early_exit = j["early_exit"].get<bool>();
   }
+  // the sweep sets these in every cell: a different value in the base would be silently lost
+  if (base_in.is_object() && base_in.contains("stop") && base_in["stop"].is_object()) {
+    const Json& st = base_in["stop"];
+    if (st.contains("horizon") && st["horizon"] != Json(s.horizon))
+      throw ConfigError("base.stop.horizon", "value " + st["horizon"].dump() + " differs from the sweep's horizon (" +
+                                                 std::to_string(s.horizon) + "), which every cell uses: set the top-level horizon instead");
+    if (st.contains("stop_on_recovery") && st["stop_on_recovery"] != Json(s.early_exit))
+      throw ConfigError("base.stop.stop_on_recovery", "value " + st["stop_on_recovery"].dump() +
+                                                          " differs from the sweep's early_exit (" + (s.early_exit ? "true" : "false") +
+                                                          "), which every cell uses: set early_exit instead");
+  }
   if (!j.contains("axes") || !j["axes"].is_array() || j["axes"].empty())
     throw ConfigError("axes", "expected a non-empty array of axes");
+  // the grid must fit a map in memory (about 0.5 kB per cell) and the cell counters: checked
+  // from the axes' sizes before any value is made or validated
+  constexpr size_t kMaxCells = 100000000;
+  size_t cells = 1;
+  for (const Json& a : j["axes"]) {
+    size_t len = 1;
+    if (a.is_object() && a.contains("values") && a["values"].is_array()) len = a["values"].size();
+    else if (a.is_object() && a.contains("linspace") && a["linspace"].is_object() && a["linspace"].contains("count") &&
+             a["linspace"]["count"].is_number_unsigned())
+      len = a["linspace"]["count"].get<size_t>();
+    if (len > 0 && cells > kMaxCells / len)
+      throw ConfigError("axes", "the grid has more than " + std::to_string(kMaxCells) +
+                                    " cells (the product of the axes' sizes); split it into several sweeps");
+    if (len > 0) cells *= len;
+  }
   std::set<std::string> seen;
   for (size_t k = 0; k < j["axes"].size(); ++k) {
     const Json& a = j["axes"][k];
@@ -210,6 +239,8 @@ SweepConfig sweep_from_json(const Json& j) {
     const std::vector<Token> toks = parse_path(a["path"].get<std::string>(), where + ".path");
     ax.path = canonical(toks);
     ax.name = a.contains("name") && a["name"].is_string() ? a["name"].get<std::string>() : ax.path;
+    if (ax.path == "stop.horizon")
+      throw ConfigError(where + ".path", "'stop.horizon' is the sweep's top-level horizon, not an axis");
     if (!seen.insert(ax.path).second)
       throw ConfigError(where + ".path", "conflicting axes: '" + ax.path + "' is swept by an earlier axis too");
     if (!path_is_number(s.base, ax.path))

@@ -1,6 +1,7 @@
 // Checkpoint journal of a sweep: finished cells appended as JSON lines beside the output, so a
 // killed run (kill -9 included) loses no finished cell and a rerun redoes only the rest.
-// The first line names the config hash and shard; a journal of another sweep is refused.
+// The first line names the config hash, shard and build; a journal of another sweep, shard or
+// build of reinit is refused.
 #pragma once
 
 #include <string>
@@ -14,7 +15,7 @@ class Journal {
  public:
   // open or create path for this config and shard; loads finished cells into `cells`
   // (sized to the grid) and returns how many were loaded. A torn last line (a kill during a
-  // write) is dropped. ConfigError if the journal belongs to another sweep or shard.
+  // write) is dropped. ConfigError if the journal belongs to another sweep, shard or build.
   Journal(const std::string& path, const SweepConfig& cfg, const Shard& shard, bool sharded,
           std::vector<CellResult>& cells, size_t& loaded);
   ~Journal();
@@ -28,6 +29,8 @@ class Journal {
   const std::string& path() const { return path_; }
 
  private:
+  void open_locked(const Json& want, const SweepConfig& cfg, const Shard& shard, std::vector<CellResult>& cells,
+                   size_t& loaded);
   std::string path_;
   int fd_ = -1;
   double last_sync_ = 0;

@@ -16,6 +16,7 @@ std::string csv_number(const Json& v) {
 }
 }  // namespace
 
+static_assert(sizeof(kClasses) / sizeof(kClasses[0]) == kCellOutcomes, "one name per outcome class");
 const char* cell_outcome_name(CellOutcome o) { return kClasses[static_cast<int>(o)]; }
 
 CellOutcome cell_outcome_from(Outcome o) {
@@ -171,21 +172,35 @@ void check_shard_map(const Json& j, const std::string& nm) {
   const Json& run = j["run"];
   need(run.contains("shard") && run["shard"].is_object(), "run.shard",
        "not a shard map (made without --shard I/N)");
-  for (const char* k : {"index", "count"})
-    need(run["shard"].contains(k) && run["shard"][k].is_number_integer(), std::string("run.shard.") + k,
-         "missing or not an integer");
-  for (const char* k : {"wall_time_s", "peak_rss_mb", "cells_run", "cells_resumed"})
-    need(run.contains(k) && run[k].is_number(), std::string("run.") + k, "missing or not a number");
+  for (const char* k : {"index", "count"}) {
+    const Json& v = run["shard"].contains(k) ? run["shard"][k] : Json();
+    need(v.is_number_integer() && v.get<long long>() >= 0 && v.get<long long>() <= 1000000,
+         std::string("run.shard.") + k, "missing or not an integer in [0, 1000000], got " + v.dump());
+  }
+  for (const char* k : {"wall_time_s", "peak_rss_mb"})
+    need(run.contains(k) && run[k].is_number() && run[k].get<double>() >= 0, std::string("run.") + k,
+         "missing or not a number >= 0");
+  for (const char* k : {"cells_run", "cells_resumed"})
+    need(run.contains(k) && run[k].is_number_unsigned(), std::string("run.") + k, "missing or not a count >= 0");
   need(j.contains("results") && j["results"].is_object(), "results", "missing");
   const size_t n = j["cells"].get<size_t>();
   for (const char* k : {"outcome", "bsps_survived", "time_to_fall", "distance", "min_hip_height", "steps_to_recover"})
     need(j["results"].contains(k) && j["results"][k].is_array() && j["results"][k].size() == n,
          std::string("results.") + k, "missing or not an array of " + std::to_string(n) + " cells");
+  const Json& outcomes = j["results"]["outcome"];
+  for (size_t i = 0; i < n; ++i) {
+    const Json& o = outcomes[i];
+    bool known = o.is_null();
+    for (int c = 0; !known && c < kCellOutcomes; ++c) known = o.is_string() && o == cell_outcome_name(static_cast<CellOutcome>(c));
+    need(known, "results.outcome[" + std::to_string(i) + "]", "not an outcome class: " + o.dump());
+  }
+  for (const char* k : {"reinit_version", "git_commit"})
+    need(j.contains(k) && j[k].is_string(), k, "missing or not a string");
 }
 
 }  // namespace
 
-Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string>& names) {
+Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string>& names, bool mixed_builds) {
   if (shards.empty()) throw ConfigError("merge", "no shard maps given");
   int count = -1;
   std::string hash;
@@ -208,6 +223,11 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
     }
     if (cnt != count)
       throw ConfigError(nm, "shard of " + std::to_string(cnt) + " where " + names[0] + " is one of " + std::to_string(count));
+    if (!mixed_builds && (j["git_commit"] != out["git_commit"] || j["reinit_version"] != out["reinit_version"]))
+      throw ConfigError(nm, "made by reinit " + j["reinit_version"].get<std::string>() + " (commit " +
+                                j["git_commit"].get<std::string>() + ") where " + names[0] + " was made by " +
+                                out["reinit_version"].get<std::string>() + " (commit " + out["git_commit"].get<std::string>() +
+                                "): rerun the shard with the same build (or merge with --allow-mixed-builds)");
     if (j["config_hash"].get<std::string>() != hash)
       throw ConfigError(nm, "config hash " + j["config_hash"].get<std::string>() + " differs from " + names[0] + "'s " + hash + ": shards of different sweeps");
     if (j["cells"] != out["cells"])

@@ -14,6 +14,7 @@ namespace reinit {
 // outcome classes of a cell; no_gait: its model reached no steady gait to start from;
 // undecided: stop.duration ran out before the horizon, with the gait not back at the snapshot
 enum class CellOutcome : std::uint8_t { walking, fell_forward, fell_backward, diverged, no_gait, undecided };
+constexpr int kCellOutcomes = 6;  // the classes above
 const char* cell_outcome_name(CellOutcome o);
 CellOutcome cell_outcome_from(Outcome o);
 
@@ -63,7 +64,8 @@ std::string map_to_csv(const SweepConfig& cfg, const SurvivalMap& m);
 
 // merge shard documents into the map an unsplit run gives; ConfigError for missing,
 // duplicate or mismatched shards
-Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string>& names);
+Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string>& names,
+                  bool mixed_builds = false);
 std::string map_json_to_csv(const Json& map);
 
 }  // namespace reinit

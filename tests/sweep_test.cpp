@@ -281,6 +281,23 @@ TEST_CASE("shards merged equal the unsplit map; missing and mismatched shards ar
   REQUIRE(sh("sweep " + other + " -o " + d + "/o1.json --shard 1/3") == 0);
   CHECK(sh("merge -o " + d + "/m2.json " + d + "/s0.json " + d + "/o1.json " + d + "/s2.json", &err) == 2);
   CHECK_THAT(err, Catch::Matchers::Contains("config hash"));
+  // a shard of another build is refused unless asked for; so is an unknown outcome class
+  Json s1 = read_json_file(d + "/s1.json");
+  s1["git_commit"] = "0123456789ab";
+  const std::string b1 = put("s1_other_build.json", s1);
+  CHECK(sh("merge -o " + d + "/m2.json " + d + "/s0.json " + b1 + " " + d + "/s2.json", &err) == 2);
+  CHECK_THAT(err, Catch::Matchers::Contains("0123456789ab") && Catch::Matchers::Contains("--allow-mixed-builds"));
+  CHECK(sh("merge --allow-mixed-builds -o " + d + "/m2.json " + d + "/s0.json " + b1 + " " + d + "/s2.json") == 0);
+  CHECK(read_json_file(d + "/m2.json")["results"] == full["results"]);
+  s1 = read_json_file(d + "/s1.json");
+  s1["results"]["outcome"][1] = 7;
+  CHECK(sh("merge -o " + d + "/m3.json " + d + "/s0.json " + put("s1_bad_outcome.json", s1) + " " + d + "/s2.json", &err) == 2);
+  CHECK_THAT(err, Catch::Matchers::Contains("results.outcome[1]"));
+  s1 = read_json_file(d + "/s1.json");
+  s1["run"]["shard"]["count"] = 4294967299LL;  // 2^32 + 3 must not wrap to 3
+  CHECK(sh("merge -o " + d + "/m3.json " + d + "/s0.json " + put("s1_bad_count.json", s1) + " " + d + "/s2.json", &err) == 2);
+  CHECK_THAT(err, Catch::Matchers::Contains("run.shard.count"));
+  CHECK(!fs::exists(d + "/m3.json"));
 }
 
 TEST_CASE("a sweep killed with SIGKILL resumes to the uninterrupted map", "[sweep][resume]") {
@@ -332,6 +349,31 @@ TEST_CASE("a journal from another sweep config is refused", "[sweep][resume]") {
   CHECK_THAT(err, Catch::Matchers::Contains("different sweep config"));
   CHECK(fs::exists(d + "/shared.json.journal"));  // left untouched
   CHECK(!fs::exists(d + "/shared.json"));
+  // nor is a journal of another build, or one whose header is damaged, mixed in
+  const auto header_line = [&](const std::string& path) {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    return line;
+  };
+  const std::string path = d + "/other_build.json";
+  {
+    std::vector<CellResult> cells(ca.cells());
+    size_t loaded = 0;
+    Journal j(path + ".journal", ca, Shard{}, false, cells, loaded);
+  }
+  Json h = Json::parse(header_line(path + ".journal"));
+  CHECK(h["git_commit"] == git_commit());
+  h["git_commit"] = "0123456789ab";
+  const std::string other = h.dump() + "\n";
+  for (const std::string& text : {other, std::string("5\n"), std::string("{\"journal\": \"reinit-sweep\"}\n")}) {
+    INFO(text);
+    { std::ofstream(path + ".journal", std::ios::trunc) << text; }
+    CHECK(sh("sweep " + a + " -o " + path, &err) == 2);
+    CHECK_THAT(err, Catch::Matchers::Contains(path + ".journal"));
+    CHECK(header_line(path + ".journal") + "\n" == text);  // left untouched
+  }
+  CHECK_THAT(err, Catch::Matchers::Contains("not a journal header"));
 }
 
 TEST_CASE("bad sweep configs exit 2 naming the field", "[sweep][config]") {
@@ -347,6 +389,13 @@ TEST_CASE("bad sweep configs exit 2 naming the field", "[sweep][config]") {
       {"no_axes", R"({"base": {}})", "axes"},
       {"bad_base", R"({"base": {"dt": "x"}, "axes": [{"path": "dt", "values": [1e-4]}]})", "base.dt"},
       {"not_a_number", R"({"axes": [{"path": "model.readings.inertia", "values": [1]}]})", "axes[0].path"},
+      {"horizon_axis", R"({"axes": [{"path": "stop.horizon", "values": [2, 40]}]})", "axes[0].path"},
+      {"base_horizon", R"({"base": {"stop": {"horizon": 12}}, "axes": [{"path": "dt", "values": [5e-4]}], "horizon": 20})", "base.stop.horizon"},
+      {"base_recovery", R"({"base": {"stop": {"stop_on_recovery": false}}, "axes": [{"path": "dt", "values": [5e-4]}]})", "base.stop.stop_on_recovery"},
+      {"huge_index", R"({"axes": [{"path": "phi_c_schedule.values[99999999999999999999]", "values": [0]}]})", "axes[0].path"},
+      {"long_schedule", R"({"axes": [{"path": "phi_c_schedule.values[1000000]", "values": [0]}]})", "axes[0].path"},
+      {"huge_grid", R"({"axes": [{"path": "dt", "linspace": {"start": 1e-4, "stop": 5e-4, "count": 10000000}},
+                                 {"path": "model.neural.gamma", "linspace": {"start": 0.2, "stop": 0.3, "count": 10000000}}]})", "axes"},
   };
   for (const Case& c : cases) {
     INFO(c.name);
@@ -355,8 +404,22 @@ TEST_CASE("bad sweep configs exit 2 naming the field", "[sweep][config]") {
     CHECK_THAT(err, Contains(c.field));
   }
   std::string err;
-  CHECK(sh("sweep " + put("ok.json", small_sweep(2, 1)) + " -o " + tmpdir() + "/x.json --shard 3/3", &err) == 2);
+  const std::string ok = put("ok.json", small_sweep(2, 1));
+  CHECK(sh("sweep " + ok + " -o " + tmpdir() + "/x.json --shard 3/3", &err) == 2);
   CHECK_THAT(err, Contains("--shard"));
+  for (const char* cell : {"17abc", "1e3", "x"}) {
+    INFO("--cell '" << cell << "'");
+    CHECK(sh("sweep " + ok + " --cell '" + cell + "'", &err) == 2);
+    CHECK_THAT(err, Contains("--cell"));
+  }
+  CHECK(sh("sweep " + ok + " -o " + tmpdir() + "/x.json -j 100000", &err) == 2);
+  CHECK_THAT(err, Contains("--threads"));
+  // an output that cannot be written is refused before any cell runs, leaving nothing behind
+  const std::string out = tmpdir() + "/early.json";
+  CHECK(sh("sweep " + ok + " -o " + out + " --csv " + tmpdir() + "/no_such_dir/early.csv", &err) == 2);
+  CHECK_THAT(err, Contains("--csv") && Contains("no_such_dir"));
+  CHECK(!fs::exists(out));
+  CHECK(!fs::exists(out + ".journal"));
 }
 
 TEST_CASE("a model axis gets one snapshot per value, and the demo config loads", "[sweep]") {
