@@ -48,6 +48,16 @@ TEST_CASE("each bad config class exits 2 naming the field", "[cli]") {
   CHECK_THAT(malformed.err, Contains("malformed.json") && Contains("malformed JSON"));
   const Ran no_arg = run("simulate");
   CHECK(no_arg.code == 2);
+  // an output that cannot be written fails before the run, and nothing is written
+  const std::string ok = write_temp("short_ok.json", R"({"stop": {"duration": 1.0}})");
+  const std::string summary = temp_dir() + "/unwritten_summary.json";
+  const Ran bad_traj = run("simulate " + ok + " -o " + summary + " -t " + temp_dir() + "/no_such_dir/t.csv");
+  CHECK(bad_traj.code == 2);
+  CHECK_THAT(bad_traj.err, Contains("--trajectory") && Contains("no_such_dir"));
+  CHECK(!std::filesystem::exists(summary));
+  const Ran bad_out = run("simulate " + ok + " -o " + temp_dir() + "/no_such_dir/s.json");
+  CHECK(bad_out.code == 2);
+  CHECK_THAT(bad_out.err, Contains("--output"));
 }
 
 TEST_CASE("simulate writes a summary that walks for the example config", "[cli]") {
