@@ -1,5 +1,6 @@
 // reinit simulate / snapshot / defaults
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 
 #include "cli/commands.h"
@@ -24,6 +25,13 @@ void add_simulate(CLI::App& app) {
     }
     check_writable(out, "--output");
     check_writable(sc.output.trajectory, traj.empty() ? "output.trajectory" : "--trajectory");
+    if (!sc.output.trajectory.empty() && out != "-" && !out.empty()) {
+      std::error_code ec1, ec2;
+      const auto a = std::filesystem::weakly_canonical(out, ec1), b = std::filesystem::weakly_canonical(sc.output.trajectory, ec2);
+      if (!ec1 && !ec2 && a == b)
+        throw ConfigError(traj.empty() ? "output.trajectory" : "--trajectory",
+                          "'" + sc.output.trajectory + "' is also the summary's path (--output): give two files");
+    }
     const Model m = make_model(sc.model);
     const auto t0 = std::chrono::steady_clock::now();
     Snapshot snap;
@@ -50,10 +58,11 @@ void add_simulate(CLI::App& app) {
                        {"period", snap.period}, {"time", snap.time}};
     j["wall_time_s"] = wall;
     j["config"] = to_json(sc);
-    write_output(out, j.dump(2) + "\n");
+    // the trajectory first: a failure then leaves no summary that claims a finished run
     if (want_traj)
       write_file_atomic(sc.output.trajectory,
                         sc.output.format == TrajFormat::json ? tr.to_json() : tr.to_csv());
+    write_output(out, j.dump(2) + "\n");
     std::fprintf(stderr,
                  "reinit: %s after %.2f s: %d BSPs, %.3f m, mean speed %.3f m/s, step period "
                  "%.4f s, step length %.4f m, knee at BSP %.4f rad, peak knee torque in stance %.3f Nm/N\n",

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace reinit::cli {
@@ -68,6 +69,9 @@ void write_output(const std::string& path, const std::string& text) {
 
 void check_writable(const std::string& path, const std::string& option) {
   if (path.empty() || path == "-") return;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw ConfigError(option, "'" + path + "' is a directory; give a file path");
   const std::string probe = path + ".probe." + std::to_string(::getpid());
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
   if (fd < 0) throw ConfigError(option, "cannot write '" + path + "': " + std::strerror(errno));

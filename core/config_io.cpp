@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace reinit {
@@ -40,6 +41,9 @@ std::string format_number(double v) {
 }
 
 Json read_json_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw ConfigError(path, "is a directory, not a JSON file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, std::string("cannot open file: ") + std::strerror(errno));
   std::stringstream ss;

@@ -29,6 +29,14 @@ struct Range {
 inline constexpr Range kPositive{0.0, kInf, true, false};
 inline constexpr Range kNonNegative{0.0, kInf, false, false};
 inline constexpr Range kAny{};
+// plausibility bounds: wide enough for any study of this body, narrow enough that a typo
+// (1e300 for 1e3) is refused by name instead of surfacing as NaN steps later
+inline constexpr Range kMass{0.0, 1e4, true, false};     // [kg]
+inline constexpr Range kLength{1e-3, 10.0};              // [m]
+inline constexpr Range kGain{0.0, 1e9};                  // stiffness, damping, torque gains
+inline constexpr Range kTime{1e-6, 100.0};               // neural time constants [s]
+inline constexpr Range kRate{0.0, 1e6, true, false};     // [1/s]
+inline constexpr Range kCoefficient{-1e6, 1e6};          // dimensionless model coefficients
 
 // ---- readings: each choice between the printed equations and the reading that walks ----
 
@@ -161,71 +169,71 @@ struct ModelParams {
 // object(), list() and numbers() ----
 
 template <class V> void visit_fields(BodyParams& p, V& v) {
-  v.num("m1", p.m1, "kg", kPositive);
-  v.num("m2", p.m2, "kg", kPositive);
-  v.num("m3", p.m3, "kg", kPositive);
-  v.num("m4", p.m4, "kg", kPositive);
-  v.num("m5", p.m5, "kg", kPositive);
-  v.num("l1", p.l1, "m", kPositive);
-  v.num("l2", p.l2, "m", kPositive);
-  v.num("l3", p.l3, "m", kPositive);
-  v.num("l4", p.l4, "m", kPositive);
-  v.num("g", p.g, "m/s^2", kNonNegative);
+  v.num("m1", p.m1, "kg", kMass);
+  v.num("m2", p.m2, "kg", kMass);
+  v.num("m3", p.m3, "kg", kMass);
+  v.num("m4", p.m4, "kg", kMass);
+  v.num("m5", p.m5, "kg", kMass);
+  v.num("l1", p.l1, "m", kLength);
+  v.num("l2", p.l2, "m", kLength);
+  v.num("l3", p.l3, "m", kLength);
+  v.num("l4", p.l4, "m", kLength);
+  v.num("g", p.g, "m/s^2", Range{0.0, 100.0});
 }
 
 template <class V> void visit_fields(GroundParams& p, V& v) {
-  v.num("k_g", p.k_g, "N/m", kNonNegative);
-  v.num("b_g", p.b_g, "N s/m", kNonNegative);
+  v.num("k_g", p.k_g, "N/m", kGain);
+  v.num("b_g", p.b_g, "N s/m", kGain);
   v.choice("terrain", p.terrain,
            {{"flat", TerrainKind::flat}, {"slope", TerrainKind::slope}});
   v.num("slope", p.slope, "m/m", Range{-0.5, 0.5});
 }
 
 template <class V> void visit_fields(JointParams& p, V& v) {
-  v.num("k_r", p.k_r, "N m/rad", kNonNegative);
-  v.num("b_r", p.b_r, "N m s/rad", kNonNegative);
-  v.num("b", p.b, "N m s/rad", kNonNegative);
-  v.num("p1", p.p1, "N m", kNonNegative);
-  v.num("p2", p.p2, "N m", kNonNegative);
-  v.num("p3", p.p3, "N m", kNonNegative);
-  v.num("p4", p.p4, "N m", kNonNegative);
-  v.num("p5", p.p5, "N m", kNonNegative);
-  v.num("p6", p.p6, "N m", kNonNegative);
-  v.num("p_e1", p.p_e1, "N m/rad", kNonNegative);
-  v.num("p_v1", p.p_v1, "N m s/rad", kNonNegative);
-  v.num("p_e2", p.p_e2, "N m/rad", kNonNegative);
-  v.num("p_v2", p.p_v2, "N m s/rad", kNonNegative);
+  v.num("k_r", p.k_r, "N m/rad", kGain);
+  v.num("b_r", p.b_r, "N m s/rad", kGain);
+  v.num("b", p.b, "N m s/rad", kGain);
+  v.num("p1", p.p1, "N m", kGain);
+  v.num("p2", p.p2, "N m", kGain);
+  v.num("p3", p.p3, "N m", kGain);
+  v.num("p4", p.p4, "N m", kGain);
+  v.num("p5", p.p5, "N m", kGain);
+  v.num("p6", p.p6, "N m", kGain);
+  v.num("p_e1", p.p_e1, "N m/rad", kGain);
+  v.num("p_v1", p.p_v1, "N m s/rad", kGain);
+  v.num("p_e2", p.p_e2, "N m/rad", kGain);
+  v.num("p_v2", p.p_v2, "N m s/rad", kGain);
   v.num("x_h", p.x_h, "rad", Range{0.0, kPi});
   v.num("x_k", p.x_k, "rad", Range{0.0, kPi});
 }
 
 template <class V> void visit_fields(PostureParams& p, V& v) {
-  v.num("p_b1", p.p_b1, "N m/rad", kNonNegative);
-  v.num("p_b2", p.p_b2, "N m s/rad", kNonNegative);
-  v.num("alpha", p.alpha, "N m", kNonNegative);
-  v.num("delta", p.delta, "N m", kNonNegative);
+  v.num("p_b1", p.p_b1, "N m/rad", kGain);
+  v.num("p_b2", p.p_b2, "N m s/rad", kGain);
+  v.num("alpha", p.alpha, "N m", kGain);
+  v.num("delta", p.delta, "N m", kGain);
   v.num("phi_c_normal", p.phi_c_normal, "rad", Range{-kPi / 2, kPi / 2});
   v.flag("enabled", p.enabled);
 }
 
 template <class V> void visit_fields(NeuralParams& p, V& v) {
-  v.num("tau", p.tau, "s", kPositive);
-  v.num("tau_kp", p.tau_kp, "s", kPositive);
-  v.num("r", p.r, "1/s", kPositive);
-  v.num("r_kp", p.r_kp, "1/s", kPositive);
+  v.num("tau", p.tau, "s", kTime);
+  v.num("tau_kp", p.tau_kp, "s", kTime);
+  v.num("r", p.r, "1/s", kRate);
+  v.num("r_kp", p.r_kp, "1/s", kRate);
   v.num("time_scale", p.time_scale, "1", Range{0.0, 100.0, true, false});
-  v.num("gamma", p.gamma, "1", kAny);
-  v.num("Gamma", p.Gamma, "m", kAny);
-  v.num("a", p.a, "1", kAny);
-  v.num("b", p.b, "1", kAny);
+  v.num("gamma", p.gamma, "1", kCoefficient);
+  v.num("Gamma", p.Gamma, "m", kCoefficient);
+  v.num("a", p.a, "1", kCoefficient);
+  v.num("b", p.b, "1", kCoefficient);
   v.flag("feedback", p.feedback);
   v.list("weights", p.weights);
 }
 
 template <class V> void visit_fields(FallParams& p, V& v) {
-  v.num("hip_height", p.hip_height, "m", kAny);
-  v.num("max_speed", p.max_speed, "m/s", kPositive);
-  v.num("max_rate", p.max_rate, "rad/s", kPositive);
+  v.num("hip_height", p.hip_height, "m", Range{-10.0, 10.0});
+  v.num("max_speed", p.max_speed, "m/s", Range{0.0, 1e6, true, false});
+  v.num("max_rate", p.max_rate, "rad/s", Range{0.0, 1e8, true, false});
 }
 
 template <class V> void visit_fields(Readings& r, V& v) {

@@ -110,6 +110,10 @@ std::string run_stage(const std::string& alg, int maxeval, bool local, Tracker& 
       step[i] = s.local_step > 0 ? s.local_step : 0.1 * ((*t.upper)[i] - (*t.lower)[i]);
     o.set_initial_step(step);
     if (s.xtol_abs > 0) o.set_xtol_abs(s.xtol_abs);
+  } else if (alg.find("MLSL") != std::string::npos) {
+    // NLopt 2.7.1 builds MLSL's default local optimizer by copying the outer xtol_abs, which
+    // is NULL unless set (a segfault: nlopt issue #461): set it, to 0 (no test)
+    o.set_xtol_abs(0.0);
   }
   o.set_min_objective(callback, &t);
   t.current = &o;

@@ -58,6 +58,24 @@ TEST_CASE("each bad config class exits 2 naming the field", "[cli]") {
   const Ran bad_out = run("simulate " + ok + " -o " + temp_dir() + "/no_such_dir/s.json");
   CHECK(bad_out.code == 2);
   CHECK_THAT(bad_out.err, Contains("--output"));
+  // a directory as output or trajectory, the same file for both, a directory as the config
+  const Ran dir_out = run("simulate " + ok + " -o " + temp_dir());
+  CHECK(dir_out.code == 2);
+  CHECK_THAT(dir_out.err, Contains("--output") && Contains("directory"));
+  const Ran dir_traj = run("simulate " + ok + " -o " + summary + " -t " + temp_dir());
+  CHECK(dir_traj.code == 2);
+  CHECK_THAT(dir_traj.err, Contains("--trajectory") && Contains("directory"));
+  CHECK(!std::filesystem::exists(summary));
+  const Ran same = run("simulate " + ok + " -o " + summary + " -t " + temp_dir() + "/./unwritten_summary.json");
+  CHECK(same.code == 2);
+  CHECK_THAT(same.err, Contains("--trajectory") && Contains("summary"));
+  const Ran dir_cfg = run("simulate " + temp_dir());
+  CHECK(dir_cfg.code == 2);
+  CHECK_THAT(dir_cfg.err, Contains("is a directory"));
+  // absurd magnitudes are refused by name, not integrated into NaN
+  const Ran heavy = run("simulate " + write_temp("heavy.json", R"({"model": {"body": {"m1": 1e300}}})"));
+  CHECK(heavy.code == 2);
+  CHECK_THAT(heavy.err, Contains("model.body.m1") && Contains("1e+300"));
 }
 
 TEST_CASE("simulate writes a summary that walks for the example config", "[cli]") {

@@ -91,6 +91,25 @@ TEST_CASE("the driver finds the Rosenbrock minimum with each algorithm it offers
   }
 }
 
+TEST_CASE("every algorithm the driver accepts runs a few evaluations without failing", "[optimizer][driver]") {
+  for (const bool local : {false, true}) {
+    for (const std::string& alg : opt::usable_algorithms(local)) {
+      INFO((local ? "local " : "global ") << alg);
+      REQUIRE(opt::algorithm_unusable(alg, local).empty());
+      opt::DriverSettings s;
+      s.algorithm = local ? "" : alg;
+      s.local_algorithm = local ? alg : "";
+      s.maxeval = 60;
+      s.local_maxeval = 60;
+      s.starts = 1;
+      const opt::DriverResult r = opt::minimize(rosenbrock, {-2.0, -2.0}, {2.0, 2.0}, s);
+      CHECK(r.error.empty());
+      CHECK(r.evaluations > 0);
+      CHECK(std::isfinite(r.f));
+    }
+  }
+}
+
 TEST_CASE("a throwing objective stops every start cleanly with the best point so far",
           "[optimizer][driver]") {
   std::atomic<int> calls{0};
