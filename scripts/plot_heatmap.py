@@ -278,8 +278,15 @@ def main(argv=None):
     fixed = ["%s = %s %s" % (m.axes[k]["name"], fmt_num(m.axes[k]["values"][i]), m.axes[k]["unit"])
              for k, i in enumerate(idx) if i is not None]
     horizon = m.markers.get("horizon")
-    title = args.title or ("Survival map" + (" (walking = %s BSPs after the last push)" % horizon
-                                             if horizon is not None else ""))
+    cfg = m.doc.get("config") if isinstance(m.doc.get("config"), dict) else {}
+    early = cfg.get("early_exit") is True  # walking cells may also stop once back at the gait
+    if horizon is None:
+        what = ""
+    elif early:
+        what = "\nwalking = %s BSPs survived after the last push, or back at the steady gait before" % horizon
+    else:
+        what = " (walking = %s BSPs survived after the last push)" % horizon
+    title = args.title or ("Survival map" + what)
     ax.set_title(title + ("\n" + ", ".join(fixed) if fixed else ""), loc="left")
     prov = "reinit %s, commit %s, config %s" % (m.doc.get("reinit_version", "?"),
                                                str(m.doc.get("git_commit", "?"))[:10],

@@ -93,6 +93,8 @@ def load_json(path):
         raise InputError(path, "cannot read: %s" % e.strerror)
     except json.JSONDecodeError as e:
         raise InputError(path, "not valid JSON (line %d, column %d: %s)" % (e.lineno, e.colno, e.msg))
+    except UnicodeDecodeError as e:
+        raise InputError(path, "not a UTF-8 text file (byte %d)" % e.start)
 
 
 def need(obj, dotted, path, kind=None):
@@ -194,6 +196,8 @@ def load_trajectory(path, required=("t",)):
                         raise InputError(path, "line %d: a value is not a number" % lineno)
         except OSError as e:
             raise InputError(path, "cannot read: %s" % e.strerror)
+        except UnicodeDecodeError as e:
+            raise InputError(path, "not a UTF-8 text file (byte %d)" % e.start)
         data = np.array(rows, float).reshape(len(rows), len(columns))
     if data.shape[0] < 2:
         raise InputError(path, "fewer than two rows")
@@ -231,12 +235,18 @@ class Summary:
         """The result's BSPs as a list of dicts (index, leg, t2, ...); may be empty."""
         bsps = self.get("result.bsps", list)
         for i, b in enumerate(bsps):
-            for k in ("leg", "t2"):
-                need(b, k, self.path)  # a BSP without its time or leg is no BSP
+            if not isinstance(b, dict):
+                raise InputError(self.path, "field 'result.bsps[%d]' is not an object" % i)
+            need(b, "leg", self.path)  # a BSP without its time or leg is no BSP
+            try:
+                need(b, "t2", self.path, "number")
+            except InputError:
+                raise InputError(self.path, "field 'result.bsps[%d].t2' is not a finite number (got %r)"
+                                 % (i, b.get("t2")))
         return bsps
 
     def outcome(self):
-        return str(self.get("result.outcome"))
+        return self.get("result.outcome", str)
 
 
 def push_intervals(traj, tol=1e-12):
@@ -358,13 +368,20 @@ class SurvivalMap:
             vals = need(doc, "results." + f, path, list) if f == "outcome" else doc["results"].get(f)
             if vals is None:
                 continue  # optional per-cell fields; asked for by name when needed
+            if not isinstance(vals, list):
+                raise InputError(path, "field 'results.%s' is not a list" % f)
             if len(vals) != cells:
                 raise InputError(path, "field 'results.%s' has %d entries, the grid %d cells"
                                  % (f, len(vals), cells))
+            if not isinstance(vals, list):
+                raise InputError(path, "field 'results.%s' is not a list" % f)
             if f == "outcome":
                 arr = np.array([str(v) for v in vals], dtype=object)
             else:
-                arr = np.array([np.nan if v is None else float(v) for v in vals], float)
+                try:
+                    arr = np.array([np.nan if v is None else float(v) for v in vals], float)
+                except (TypeError, ValueError):
+                    raise InputError(path, "field 'results.%s' holds a non-numeric value" % f)
             self.results[f] = arr.reshape(self.shape)
         unknown = sorted(set(self.results["outcome"].ravel()) - set(self.classes))
         if unknown:
@@ -494,9 +511,15 @@ def save_figure(fig, args):
     for p in paths:
         d = os.path.dirname(p)
         if d:
-            os.makedirs(d, exist_ok=True)
+            try:
+                os.makedirs(d, exist_ok=True)
+            except OSError as e:
+                raise InputError(p, "cannot create its directory: %s" % (e.strerror or e))
         meta = {"Software": "reinit scripts (matplotlib)"} if p.lower().endswith(".png") else None
-        fig.savefig(p, dpi=args.dpi, metadata=meta)
+        try:
+            fig.savefig(p, dpi=args.dpi, metadata=meta)
+        except OSError as e:
+            raise InputError(p, "cannot write: %s" % (e.strerror or e))
         print(p)
     return paths
 

@@ -279,6 +279,19 @@ class TrajectoryFigures(PlotTestBase):
             self.assertIn("summary_no_m3.json", r.stderr)
             self.assertIn("config.model.body.m3", r.stderr)
 
+    def test_bad_bsp_times_are_exit_2(self):
+        with open(self.path("summary.json")) as f:
+            s = json.load(f)
+        for name, value in (("null", None), ("text", "soon")):
+            t = copy.deepcopy(s)
+            t["result"]["bsps"][1]["t2"] = value
+            bad = self.path("summary_t2_%s.json" % name)
+            with open(bad, "w") as f:
+                json.dump(t, f)
+            r = self.script("plot_knee_posture.py", bad, self.path("traj.csv"), "-o", self.path("z.png"), expect=2)
+            self.assertIn("result.bsps[1].t2", r.stderr, name)
+            self.assertNotIn("Traceback", r.stderr, name)
+
     def test_help(self):
         for script in ("plot_heatmap.py", "plot_stick_figure.py", "plot_knee_posture.py", "plot_knee_torque.py",
                        "plot_gait_overview.py", "animate_stick_figure.py"):
@@ -458,6 +471,10 @@ class Heatmap(PlotTestBase):
             "bad_shape": ("shape", lambda m: m.__setitem__("shape", [9, 1])),
             "no_marker": ("markers.phi_c_normal", lambda m: m["markers"].pop("phi_c_normal")),
             "wrong_format": ("format", lambda m: m.__setitem__("format", "something-else")),
+            "bsps_not_a_list": ("results.bsps_survived", lambda m: m["results"].__setitem__("bsps_survived", 5)),
+            "bsps_not_numbers": ("results.bsps_survived",
+                                 lambda m: m["results"].__setitem__("bsps_survived",
+                                                                    ["x"] * len(m["results"]["outcome"]))),
         }
         for name, (field, spoil) in cases.items():
             m = copy.deepcopy(good)
@@ -471,6 +488,16 @@ class Heatmap(PlotTestBase):
         r = self.script("plot_heatmap.py", self.path("does_not_exist.json"), expect=2)
         self.assertIn("does_not_exist.json", r.stderr)
         self.assertFalse(os.path.exists(self.path("bad.png")))
+        binary = self.path("binary.json")
+        with open(binary, "wb") as f:
+            f.write(b"\xff\xfe\x00garbage")
+        r = self.script("plot_heatmap.py", binary, "-o", self.path("bad.png"), expect=2)
+        self.assertIn("binary.json", r.stderr)
+        self.assertIn("UTF-8", r.stderr)
+        # an output that cannot be written names the output, no traceback
+        r = self.script("plot_heatmap.py", self.path("map_mixed.json"), "-o", "/proc/reinit_heatmap.png", expect=2)
+        self.assertIn("/proc/reinit_heatmap.png", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
 
 
 if __name__ == "__main__":
