@@ -67,8 +67,7 @@ def main(argv=None):
     if peak_key and rp.has(summary.doc, "result.peak_torque_stance_per_weight." + peak_key):
         pk = float(summary.get("result.peak_torque_stance_per_weight." + peak_key, "number"))
         ax.axhline(pk, color=rp.GREY, ls="--", lw=0.9,
-                   label="peak |torque| of either leg's %s in its stance, whole run (summary): %.3g N m/N"
-                   % (peak_key, pk))
+                   label="peak in stance, either %s (summary): %.3g" % (peak_key, pk))
     ax.set_xlim(t[0], t[-1])
     ax.set_xlabel("time [s]")
     ax.set_ylabel("%s torque / body weight [N m / N]" % leg.split()[-1])
