@@ -111,9 +111,9 @@ bool acts_from_onset(const std::string& path, bool push_schedule) {
 }  // namespace
 
 struct PrefixCache::Group {
-  size_t first = 0;  // the group's lowest cell: its key decides who shares
+  size_t first = 0;  // the group's lowest cell: its prefix is walked, its key decides who shares
   size_t size = 0;
-  std::string key;
+  std::string key_hash;  // of the first cell's key (a few bytes per group, however many groups)
   std::once_flag walked;
   std::shared_ptr<const RunPrefix> prefix;
   std::atomic<size_t> left{0};  // cells not done yet
@@ -133,8 +133,6 @@ PrefixCache::PrefixCache(const SweepConfig& cfg, const std::vector<size_t>& cell
     ++g->size;
     ++g->left;
   }
-  for (auto& [id, g] : groups_)
-    if (g->size >= 2) g->key = key(cfg.cell_json(g->first), cfg.cell_scenario(g->first));
 }
 
 PrefixCache::~PrefixCache() = default;
@@ -157,17 +155,20 @@ std::string PrefixCache::key(const Json& cell_doc, const Scenario& sc) {
   return key.dump();
 }
 
-std::shared_ptr<const RunPrefix> PrefixCache::get(size_t cell, const Json& cell_doc, const Model& m,
-                                                  const Scenario& sc, const Snapshot* start) {
+std::shared_ptr<const RunPrefix> PrefixCache::get(size_t cell, const Json& cell_doc, const Scenario& sc,
+                                                  const Snapshot* start) {
   const auto it = groups_.find(group_of(cell));
   if (it == groups_.end() || it->second->size < 2) return nullptr;
   Group& g = *it->second;
-  if (key(cell_doc, sc) != g.key) return nullptr;  // not the same run up to the onset
-  // the first cell to ask walks it; the others wait for it (the steps are counted once)
+  // walked once, from the group's first cell whichever cell asks first (the others wait);
+  // the steps are counted once
   std::call_once(g.walked, [&] {
-    g.prefix = run_prefix(m, sc, start);
+    const Scenario sc0 = cfg_->cell_scenario(g.first);
+    g.key_hash = fnv1a_hex(key(cfg_->cell_json(g.first), sc0));
+    g.prefix = run_prefix(make_model(sc0.model), sc0, start);
     if (g.prefix) steps_ += prefix_steps(*g.prefix);
   });
+  if (fnv1a_hex(key(cell_doc, sc)) != g.key_hash) return nullptr;  // not the same run up to the onset
   return g.prefix;
 }
 
@@ -192,7 +193,7 @@ CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cel
     }
   }
   if (cache) {
-    const std::shared_ptr<const RunPrefix> p = cache->get(cell, doc, m, sc, start);
+    const std::shared_ptr<const RunPrefix> p = cache->get(cell, doc, sc, start);
     if (p) {
       const RunResult r = simulate_from(*p, m, sc);
       if (steps) *steps = r.rk4_steps - prefix_steps(*p);

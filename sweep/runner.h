@@ -56,11 +56,11 @@ class PrefixCache {
   PrefixCache(const SweepConfig& cfg, const std::vector<size_t>& cells);
   ~PrefixCache();
   size_t group_of(size_t cell) const;  // run a group's cells together: few prefixes live at once
-  // the prefix for this cell (walked once per group, on first use); nullptr when the cell
+  // the prefix for this cell (walked once per group, on first use, from the group's first
+  // cell; start is the cells' shared snapshot); nullptr when the cell
   // runs alone (no group, a run that ends before the push, or a scenario that differs from its
   // group's first cell before the onset after all)
-  std::shared_ptr<const RunPrefix> get(size_t cell, const Json& cell_doc, const Model& m, const Scenario& sc,
-                                       const Snapshot* start);
+  std::shared_ptr<const RunPrefix> get(size_t cell, const Json& cell_doc, const Scenario& sc, const Snapshot* start);
   void done(size_t cell);  // the cell no longer needs its group's prefix
   long steps() const { return steps_.load(); }  // RK4 steps of the prefixes walked
 
