@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
       const double t = w.bsps().back().t;
       ++stride;
       if (stride > 60) {
-        residual.push_back(section_distance(s, prev));
+        residual.push_back(section_distance(m.params.ground, s, prev));
         period.push_back(t - prev_t);
       }
       prev = s;
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
       const StepEvents ev = v.advance();
       if (ev.fell || ev.diverged) break;
       if (!ev.left_bsp) continue;
-      to_snap = std::max(to_snap, section_distance(v.left_bsp_section(), snap.section));
+      to_snap = std::max(to_snap, section_distance(m.params.ground, v.left_bsp_section(), snap.section));
       ++n;
     }
     std::printf("  {\"dt\": %g, \"strides\": %zu, \"residual_median\": %.3g, \"residual_max\": %.3g, "

@@ -221,7 +221,7 @@ Snapshot converge(Walker& w, const SnapshotParams& sp, double t_offset) {
     const State sec = w.left_bsp_section();
     ++strides;
     if (strides > 1) {
-      const double res = section_distance(sec, prev_section);
+      const double res = section_distance(w.model().params.ground, sec, prev_section);
       Snapshot s = w.snapshot();
       s.section = sec;
       s.strides = strides;
@@ -327,7 +327,7 @@ Snapshot make_snapshot(const Model& m, const Scenario& sc) {
   }
   w.set_model(m);
   w.disc().phi_c = sc.model.posture.phi_c_normal;
-  return converge(w, sc.snapshot, s0.time + w.t());
+  return converge(w, sc.snapshot, s0.time);  // converge adds this walker's clock (ramp included)
 }
 
 namespace {
@@ -384,6 +384,7 @@ class Run {
       if (res.outcome == Outcome::walking) {  // a fall before stays the outcome
         res.outcome = Outcome::diverged;
         res.fall_time = w_.t();
+        fall_bsps_ = static_cast<int>(w_.bsps().size());
       }
       return end();
     }
@@ -399,6 +400,7 @@ class Run {
     if (ev.fell && res.outcome == Outcome::walking) {
       res.outcome = w_.fell_forward() ? Outcome::fell_forward : Outcome::fell_backward;
       res.fall_time = w_.t();
+      fall_bsps_ = static_cast<int>(w_.bsps().size());  // what follows is the body on the ground
       if (stop.stop_on_fall) return end();
     }
     if (res.outcome != Outcome::walking) return true;  // on the ground: only the clock runs on
@@ -419,7 +421,7 @@ class Run {
     if (ev.left_bsp && before_left >= 0 && start_ && !drv_.schedule_pending()) {
       // recovered: recovery_strides successive left-BSP sections within the tolerance of the
       // snapshot (one close section can still be on its way out of the basin)
-      const double dist = section_distance(w_.left_bsp_section(), start_->section);
+      const double dist = section_distance(m.params.ground, w_.left_bsp_section(), start_->section);
       res.last_section_distance = dist;
       res.section_distances.push_back(dist);
       if (dist < stop.recovery_tolerance) {
@@ -450,8 +452,11 @@ class Run {
     res.rk4_steps = w_.steps();
     res.steps = static_cast<int>(w_.bsps().size());
     res.bsps_after_push = bsp_after_;
+    // the gait's BSPs: after a fall (stop_on_fall false) the feet chatter on the ground
+    size_t gait_bsps = w_.bsps().size();
     if (res.outcome != Outcome::walking) {
-      res.fall_step = res.steps;
+      if (fall_bsps_ >= 0) gait_bsps = std::min(gait_bsps, static_cast<size_t>(fall_bsps_));
+      res.fall_step = static_cast<int>(gait_bsps);
       res.steps_to_recover = -1;  // whatever it looked like on the way, it did not recover
     }
     res.distance = std::isfinite(x[ix::x1]) ? x[ix::x1] - w_.x1_start() : NAN;
@@ -459,7 +464,7 @@ class Run {
     res.min_hip_height = min_h_;
     res.bsps = w_.bsps();
     std::vector<double> periods, lengths, knees;
-    for (size_t i = 0; i < res.bsps.size(); ++i) {
+    for (size_t i = 0; i < gait_bsps; ++i) {
       if (i > 0) periods.push_back(res.bsps[i].t - res.bsps[i - 1].t);
       if (std::isfinite(res.bsps[i].step_length)) lengths.push_back(res.bsps[i].step_length);
       knees.push_back(res.bsps[i].phi);
@@ -501,6 +506,7 @@ class Run {
   double min_h_ = 0, bw_ = 1;
   long max_steps_ = 0;
   int every_ = 1, bsp_after_ = 0;
+  int fall_bsps_ = -1;  // BSPs before the fall or divergence
   int streak_ = 0, streak_start_ = -1;  // successive left-BSP sections near the snapshot
   bool done_ = false;
 };

@@ -5,8 +5,12 @@
 
 namespace reinit {
 
-double section_distance(const State& a, const State& b) {
-  return (a.tail<kStateSize - 1>() - b.tail<kStateSize - 1>()).cwiseAbs().maxCoeff();
+double section_distance(const GroundParams& g, const State& a, const State& b) {
+  State d = a - b;
+  // the hip's height above the terrain under it: on a slope x2 itself climbs every stride
+  // (on flat ground this is exactly a.x2 - b.x2)
+  d[ix::x2] = (a[ix::x2] - terrain_height(g, a[ix::x1])) - (b[ix::x2] - terrain_height(g, b[ix::x1]));
+  return d.tail<kStateSize - 1>().cwiseAbs().maxCoeff();
 }
 
 Walker::Walker(const Model& m, double dt) : m_(&m), dt_(dt) {
@@ -26,9 +30,10 @@ void Walker::start_initial(const StartParams& s) {
   // hip height so that the lower ankle is exactly on the terrain
   const double drop_l = b.l1 * std::cos(s.x3) + b.l2 * std::cos(s.x4);
   const double drop_r = b.l3 * std::cos(s.x5) + b.l4 * std::cos(s.x6);
-  x_[ix::x2] = std::max(drop_l, drop_r);
-  x_[ix::x2] += std::max(terrain_height(m_->params.ground, ankle(*m_, x_, kLeft).x),
-                         terrain_height(m_->params.ground, ankle(*m_, x_, kRight).x));
+  // (the ankles' x does not depend on x2; on a slope each foot has its own terrain height)
+  const double ground_l = terrain_height(m_->params.ground, ankle(*m_, x_, kLeft).x);
+  const double ground_r = terrain_height(m_->params.ground, ankle(*m_, x_, kRight).x);
+  x_[ix::x2] = std::max(drop_l + ground_l, drop_r + ground_r);
   // (x2 - a) - b need not be exactly 0 when x2 = a + b: raise x2 by ulps until neither foot
   // penetrates, so no ground force (and no foot damping) is on at t = 0 whatever cos() rounds to
   for (int k = 0; k < 64 && std::min(clearance(*m_, x_, kLeft), clearance(*m_, x_, kRight)) < 0.0; ++k)

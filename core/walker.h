@@ -44,8 +44,9 @@ struct Snapshot {
   bool converged = false;
 };
 
-// distance between two section states: max-norm over all components but x1
-double section_distance(const State& a, const State& b);
+// distance between two section states: max-norm over all components but x1, with the hip
+// height x2 taken above the terrain at x1
+double section_distance(const GroundParams& g, const State& a, const State& b);
 
 struct StepEvents {
   int n_bsp = 0;

@@ -292,3 +292,74 @@ TEST_CASE("a run resumed from a shared prefix equals the run from the start, bit
   CHECK(walked > 0);  // the cases span survival and falls
   CHECK(fell > 0);
 }
+
+TEST_CASE("on a slope: the section distance ignores the climb, the start puts the lower foot on "
+          "the ground", "[walker][slope]") {
+  ModelParams p;
+  p.ground.terrain = TerrainKind::slope;
+  p.ground.slope = 0.05;
+  const Model m = make_model(p);
+  // the same state one stride further up the slope is the same section
+  State a = State::Zero();
+  a[ix::x1] = 0.3;
+  a[ix::x2] = 0.9;
+  a[ix::u(3)] = 0.4;
+  State b = a;
+  b[ix::x1] += 0.845;
+  b[ix::x2] += 0.05 * 0.845;
+  CHECK(section_distance(m.params.ground, a, b) < 1e-12);
+  b[ix::u(3)] += 0.25;
+  CHECK(section_distance(m.params.ground, a, b) == Approx(0.25));
+  // an asymmetric start: the lower ankle touches the terrain under it, the other is above
+  StartParams s;
+  s.x3 = s.x4 = 0.3;
+  s.x5 = s.x6 = -0.2;
+  Walker w(m, 5e-4);
+  w.start_initial(s);
+  const double cl = clearance(m, w.state(), kLeft), cr = clearance(m, w.state(), kRight);
+  CHECK(std::min(cl, cr) >= 0.0);
+  CHECK(std::min(cl, cr) < 1e-12);
+  CHECK(std::max(cl, cr) > 0.0);
+  CHECK((w.disc().contact[kLeft] || w.disc().contact[kRight]));
+}
+
+TEST_CASE("a run that goes on after its fall reports the gait's BSPs, not the ground's",
+          "[walker][fall]") {
+  Scenario sc;
+  sc.stop.duration = 8.0;
+  Push push;
+  push.force = 1500;
+  push.onset.after = OnsetRef::left_bsp;
+  push.onset.index = 2;
+  push.onset.delay = 0.2;
+  sc.pushes = {push};
+  const Model m = make_model(sc.model);
+  const Snapshot snap = make_snapshot(m, sc);
+  REQUIRE(snap.converged);
+  const RunResult stopped = simulate(m, sc, &snap);
+  sc.stop.stop_on_fall = false;
+  const RunResult on = simulate(m, sc, &snap);
+  REQUIRE(stopped.outcome != Outcome::walking);
+  CHECK(on.outcome == stopped.outcome);
+  CHECK(on.fall_time == stopped.fall_time);
+  CHECK(on.t_end > stopped.t_end);
+  CHECK(on.fall_step == stopped.fall_step);
+  CHECK(on.step_period == stopped.step_period);
+  CHECK(on.step_length == stopped.step_length);
+}
+
+TEST_CASE("a continuation snapshot's time is the default gait's, the ramp and its own walk",
+          "[walker][snapshot]") {
+  Scenario sc;
+  sc.model.joints.k_r = 2500;
+  sc.snapshot.continuation = true;
+  sc.snapshot.ramp_time = 4.0;
+  const Snapshot s = make_snapshot(make_model(sc.model), sc);
+  REQUIRE(s.converged);
+  Scenario base;
+  const Snapshot s0 = make_snapshot(make_model(base.model), base);
+  // its own walk: `strides` left BSPs of about one period each, from wherever the ramp ended
+  const double own = s.time - s0.time - sc.snapshot.ramp_time;
+  CHECK(own > (s.strides - 1) * s.period);
+  CHECK(own < (s.strides + 1) * s.period);
+}
