@@ -61,9 +61,10 @@ TEST_CASE("the snapshot agrees with the reference implementation's", "[walker][r
   INFO("snapshot at " << s.time << " s, reference left BSP at " << ref["left_bsp_time"].get<double>());
   // both take their 20th left BSP (phase-matched); a different transient shows only as the
   // touchdown's position within a step
-  CHECK(std::fabs(s.time - ref["left_bsp_time"].get<double>()) < 0.01);
-  for (int i = ix::x3; i <= ix::x6; ++i) CHECK(std::fabs(s.x[i] - r["state"][i].get<double>()) < 3e-3);
-  CHECK(std::fabs(s.x[ix::x1] - r["state"][0].get<double>()) < 5e-3);
+  // (docs/model.md quotes 1.3 ms, 6e-4 rad and 1.2 mm: the bounds leave room for rounding only)
+  CHECK(std::fabs(s.time - ref["left_bsp_time"].get<double>()) < 2e-3);
+  for (int i = ix::x3; i <= ix::x6; ++i) CHECK(std::fabs(s.x[i] - r["state"][i].get<double>()) < 1e-3);
+  CHECK(std::fabs(s.x[ix::x1] - r["state"][0].get<double>()) < 2e-3);
   CHECK(std::fabs(s.x[ix::x2] - r["state"][1].get<double>()) < 1e-3);
 }
 
@@ -105,6 +106,8 @@ TEST_CASE("a run from a snapshot continues the run it was taken from, bit for bi
   int left = 0;
   while (left < 5) left += w.advance().left_bsp ? 1 : 0;
   const Snapshot s = w.snapshot();
+  const size_t before = w.bsps().size();
+  const double t_snap = w.t();
   Walker v(m, 5e-4);
   v.start_from(s);
   for (int i = 0; i < 4000; ++i) {
@@ -112,6 +115,28 @@ TEST_CASE("a run from a snapshot continues the run it was taken from, bit for bi
     v.advance();
   }
   CHECK((w.state() - v.state()).cwiseAbs().maxCoeff() == 0.0);
+  // the discrete state and the BSP records continue too (times relative to the snapshot)
+  for (Leg leg : {kLeft, kRight}) {
+    CHECK(w.disc().contact[leg] == v.disc().contact[leg]);
+    CHECK(w.disc().anchor[leg] == v.disc().anchor[leg]);
+  }
+  REQUIRE(v.bsps().size() >= 3);
+  REQUIRE(w.bsps().size() == before + v.bsps().size());
+  for (size_t k = 0; k < v.bsps().size(); ++k) {
+    const BspRecord &a = w.bsps()[before + k], &b = v.bsps()[k];
+    INFO("BSP " << k << " after the snapshot");
+    CHECK(a.leg == b.leg);
+    CHECK(a.phi == b.phi);
+    CHECK(a.hip_speed == b.hip_speed);
+    CHECK(a.phi_c == b.phi_c);
+    CHECK(a.step_length == Approx(b.step_length).margin(1e-12));
+    CHECK(a.t - t_snap == Approx(b.t).margin(1e-9));
+    CHECK(std::isfinite(b.t1) == std::isfinite(a.t1));
+    if (std::isfinite(a.t1)) {
+      CHECK(a.t1 - t_snap == Approx(b.t1).margin(1e-9));
+      CHECK(a.phi1 == b.phi1);
+    }
+  }
 }
 
 TEST_CASE("pushes: a small one is survived, a hard backward one falls backward, a hard forward "
