@@ -101,6 +101,57 @@ TEST_CASE("mass matrix is symmetric positive definite and the Hessian of the kin
   }
 }
 
+// the kinetic energy summed segment by segment (MODEL.md: a point mass m1 at the hip, four
+// uniform rods with their centre of mass at mid-length and I = m l^2 / 12 about it), written
+// independently of mass_matrix()
+double kinetic_energy_of_segments(const BodyParams& b, const State& x) {
+  const double xd1 = x[ix::xd1], xd2 = x[ix::xd2];
+  double T = 0.5 * b.m1 * (xd1 * xd1 + xd2 * xd2);
+  // one leg: thigh (mass mt, length lt, angle a) from the hip, shank (ms, ls, angle c) from the knee
+  auto leg = [&](double mt, double lt, double a, double ad, double ms, double ls, double c, double cd) {
+    // velocity of the point at distance s along a rod of angle q from its top, moving at (vx, vy)
+    auto v2 = [](double vx, double vy, double s, double q, double qd) {
+      const double ux = vx + s * std::cos(q) * qd, uy = vy + s * std::sin(q) * qd;
+      return ux * ux + uy * uy;
+    };
+    double e = 0.5 * mt * v2(xd1, xd2, lt / 2, a, ad) + 0.5 * (mt * lt * lt / 12) * ad * ad;
+    const double kx = xd1 + lt * std::cos(a) * ad, ky = xd2 + lt * std::sin(a) * ad;  // knee velocity
+    e += 0.5 * ms * v2(kx, ky, ls / 2, c, cd) + 0.5 * (ms * ls * ls / 12) * cd * cd;
+    return e;
+  };
+  T += leg(b.m2, b.l1, x[ix::x3], x[ix::xd3], b.m3, b.l2, x[ix::x4], x[ix::xd4]);
+  T += leg(b.m4, b.l3, x[ix::x5], x[ix::xd5], b.m5, b.l4, x[ix::x6], x[ix::xd6]);
+  return T;
+}
+
+TEST_CASE("the mass matrix is the kinetic energy of the segments, computed independently", "[dynamics]") {
+  const Model m = make_model(ModelParams{});
+  const Json ref = read_json_file(test::reference_path("rhs-vectors.json"));
+  double worst = 0;
+  for (const Json& s : ref["samples"]) {
+    State x = sample_state(s);
+    const Mat6 P = mass_matrix(m, x);
+    // T is quadratic in the rates: P(a,a) = 2 T(e_a), P(a,b) = T(e_a + e_b) - T(e_a) - T(e_b)
+    auto T = [&](int a, int b) {
+      State y = x;
+      y.segment<6>(6).setZero();
+      y[6 + a] += 1.0;
+      if (b >= 0) y[6 + b] += 1.0;
+      return kinetic_energy_of_segments(m.params.body, y);
+    };
+    for (int a = 0; a < 6; ++a)
+      for (int b = 0; b < 6; ++b) {
+        const double want = a == b ? 2 * T(a, -1) : T(a, b) - T(a, -1) - T(b, -1);
+        INFO("P(" << a << "," << b << ") at sample " << s.value("name", std::string("?")));
+        CHECK(std::fabs(P(a, b) - want) < 1e-12 * std::max(1.0, std::fabs(want)));
+        worst = std::max(worst, std::fabs(P(a, b) - want));
+      }
+    // and the energy itself, at the sample's own rates
+    CHECK(kinetic_energy(m, x) == Approx(kinetic_energy_of_segments(m.params.body, x)).epsilon(1e-12));
+  }
+  WARN("largest difference of P to the segments' kinetic energy: " << worst);
+}
+
 TEST_CASE("structured solve equals a dense LLT solve", "[dynamics]") {
   const Model m = make_model(ModelParams{});
   const Json ref = read_json_file(test::reference_path("rhs-vectors.json"));
