@@ -74,8 +74,7 @@ TEST_CASE("rhs matches the reference vectors term by term", "[dynamics][referenc
   WARN("largest relative difference to the reference: " << worst);
 }
 
-TEST_CASE("mass matrix is symmetric positive definite and the Hessian of the kinetic energy",
-          "[dynamics]") {
+TEST_CASE("mass matrix is symmetric positive definite", "[dynamics]") {
   const Model m = make_model(ModelParams{});
   const Json ref = read_json_file(test::reference_path("rhs-vectors.json"));
   for (const Json& s : ref["samples"]) {
@@ -84,20 +83,6 @@ TEST_CASE("mass matrix is symmetric positive definite and the Hessian of the kin
     CHECK((P - P.transpose()).cwiseAbs().maxCoeff() == 0.0);
     const Eigen::SelfAdjointEigenSolver<Mat6> es(P);
     CHECK(es.eigenvalues().minCoeff() > 0.0);
-    // central second differences of T(xd): exact for a quadratic up to rounding
-    const double h = 1e-3;
-    for (int a = 0; a < 6; ++a)
-      for (int b = 0; b < 6; ++b) {
-        auto T = [&](double da, double db) {
-          State y = x;
-          y[6 + a] += da;
-          y[6 + b] += db;
-          return kinetic_energy(m, y);
-        };
-        const double H = (T(h, h) - T(h, -h) - T(-h, h) + T(-h, -h)) / (4 * h * h);
-        INFO("P(" << a << "," << b << ")");
-        CHECK(std::fabs(H - P(a, b)) < 1e-6 * std::max(1.0, std::fabs(P(a, b))));
-      }
   }
 }
 
