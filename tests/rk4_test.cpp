@@ -81,7 +81,7 @@ TEST_CASE("energy of the free body is conserved to 1e-10 over 1 s at dt = 1e-4",
   WARN("largest relative energy drift over 1 s: " << worst);
 }
 
-TEST_CASE("damping and the ground only remove energy", "[rk4][energy]") {
+TEST_CASE("joint damping only removes energy", "[rk4][energy]") {
   // joint damping on, torques off: total energy must not increase
   ModelParams p = test::conservative_params();
   p.joints.b = 5.0;
@@ -97,4 +97,71 @@ TEST_CASE("damping and the ground only remove energy", "[rk4][energy]") {
     REQUIRE(En <= E + 1e-9);
     E = En;
   }
+}
+
+TEST_CASE("the ground only removes energy: a chain dropped on it comes to rest", "[rk4][energy][ground]") {
+  // torques and joint damping off, ground spring and damper on, through the walker's contact
+  // events; energy counts the ground springs' potential, 0.5 k_g ((x - x0)^2 + (y - y_g)^2)
+  // per anchored, penetrating ankle, and the knee stop's (its damper b_r on)
+  ModelParams p = test::conservative_params();
+  p.ground = ModelParams{}.ground;
+  p.joints.k_r = ModelParams{}.joints.k_r;  // the knee stop keeps the chain from folding through
+  const Model m = make_model(p);
+  Snapshot s;
+  s.x = chain_start();
+  s.x[ix::x2] = 1.0;  // feet about 0.1 m above the ground
+  s.x[ix::xd2] = -0.5;
+  s.disc.phi_c = p.posture.phi_c_normal;
+  const double dt = 5e-4;
+  Walker w(m, dt);
+  w.start_from(s);
+  auto energy = [&]() {
+    const State& x = w.state();
+    double E = mechanical_energy(m, x);
+    // the knee stop's spring on hyperextension h = shank - thigh: 0.5 k_r max(0, h)^2
+    for (const double h : {x[ix::x4] - x[ix::x3], x[ix::x6] - x[ix::x5]})
+      if (h > 0) E += 0.5 * p.joints.k_r * h * h;
+    for (Leg leg : {kLeft, kRight}) {
+      const Ankle a = ankle(m, x, leg);
+      const double y = a.y - terrain_height(p.ground, a.x);
+      if (w.disc().contact[leg] && y < 0)
+        E += 0.5 * p.ground.k_g * ((a.x - w.disc().anchor[leg]) * (a.x - w.disc().anchor[leg]) + y * y);
+    }
+    return E;
+  };
+  const double E0 = energy();
+  double E = E0, rise = 0, touchdown_rise = 0;
+  int contacts = 0, touchdowns = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const bool before[2] = {w.disc().contact[kLeft], w.disc().contact[kRight]};
+    const State x_before = w.state();
+    const bool fell = w.advance().fell;
+    const double En = energy();
+    bool touched = false;
+    double allowed = 0;
+    for (Leg leg : {kLeft, kRight}) {
+      if (before[leg] || !w.disc().contact[leg]) continue;
+      // a touchdown anchors the ankle where it crossed y = 0 within the step, so its spring
+      // starts stretched by up to the ankle's travel in one step: 0.5 k_g |v dt|^2
+      touched = true;
+      const Ankle a0 = ankle(m, x_before, leg), a1 = ankle(m, w.state(), leg);
+      allowed += 0.5 * p.ground.k_g * ((a1.x - a0.x) * (a1.x - a0.x) + (a1.y - a0.y) * (a1.y - a0.y));
+    }
+    if (touched) {
+      ++touchdowns;
+      touchdown_rise = std::max(touchdown_rise, En - E - allowed);
+    } else {
+      rise = std::max(rise, En - E);
+    }
+    E = En;
+    contacts += w.disc().contact[kLeft] || w.disc().contact[kRight];
+    if (fell) break;
+  }
+  INFO("E0 " << E0 << " J, E " << E << " J; largest rise in a step without touchdown " << rise
+             << " J, at a touchdown beyond its spring's stretch " << touchdown_rise << " J");
+  CHECK(touchdowns >= 1);
+  CHECK(contacts > 100);  // it did land
+  CHECK(rise < 1e-6 * E0);
+  CHECK(touchdown_rise < 1e-6 * E0);
+  CHECK(E < E0 - 1.0);  // and the ground's damper took energy out
 }
