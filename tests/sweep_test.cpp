@@ -52,6 +52,19 @@ bool same_cells(const SurvivalMap& a, const SurvivalMap& b) {
   return true;
 }
 
+// one sweep three ways: 1 thread, 2 threads, and 2 threads without shared prefixes
+struct ThreeWays {
+  SweepOutcome one, two, plain;
+};
+ThreeWays run_three_ways(const SweepConfig& cfg) {
+  SweepOptions one, two, plain;
+  one.threads = 1;
+  two.threads = 2;
+  plain.threads = 2;
+  plain.share_prefixes = false;
+  return {run_sweep(cfg, one), run_sweep(cfg, two), run_sweep(cfg, plain)};
+}
+
 }  // namespace
 
 TEST_CASE("1-D and 2-D sweep cells equal single simulations of the same scenario", "[sweep]") {
@@ -91,14 +104,8 @@ TEST_CASE("a 1-D force sweep equals scenarios built directly, not through the sw
     "axes": [{"path": "pushes[0].force", "values": [30, 90, 150]}], "horizon": 8})"));
   SweepOptions opt;
   const SweepOutcome r = run_sweep(cfg, opt);
-  Scenario sc;
-  sc.stop.duration = 12;
-  sc.stop.horizon = 8;
-  sc.stop.stop_on_recovery = true;
-  Push p;
-  p.onset.after = OnsetRef::left_bsp;
-  p.onset.index = 1;
-  p.onset.delay = 0.25;
+  Scenario sc = test::scenario_until(12, 8);
+  Push p = test::push_after(OnsetRef::left_bsp, 1, 0.25);
   const Model m = make_model(sc.model);
   const Snapshot snap = make_snapshot(m, sc);
   const double forces[] = {30, 90, 150};
@@ -197,12 +204,8 @@ TEST_CASE("1 thread and 2 threads give the same map, bit for bit", "[sweep][dete
 TEST_CASE("the map's rk4_steps is the sweep's work: threads do not change it, shared prefixes cut it",
           "[sweep][work]") {
   const SweepConfig cfg = sweep_from_json(small_sweep(3, 3));
-  SweepOptions one, two, plain;
-  one.threads = 1;
-  two.threads = 2;
-  plain.threads = 2;
-  plain.share_prefixes = false;
-  const SweepOutcome a = run_sweep(cfg, one), b = run_sweep(cfg, two), c = run_sweep(cfg, plain);
+  const ThreeWays r = run_three_ways(cfg);
+  const SweepOutcome &a = r.one, &b = r.two, &c = r.plain;
   CHECK(a.map.run.rk4_steps == b.map.run.rk4_steps);
   CHECK(same_cells(a.map, c.map));
   // without shared prefixes the work is the snapshot's walk plus each cell's whole run
@@ -228,12 +231,8 @@ TEST_CASE("which cells share a prefix is planned, not raced: many groups, exact 
     "axes": [{"path": "pushes[0].onset.delay", "linspace": {"start": 0.0, "stop": 0.69, "count": 70}},
              {"path": "pushes[0].force", "values": [20, 40]}],
     "horizon": 4})"));
-  SweepOptions one, two, plain;
-  one.threads = 1;
-  two.threads = 2;
-  plain.threads = 2;
-  plain.share_prefixes = false;
-  const SweepOutcome a = run_sweep(cfg, one), b = run_sweep(cfg, two), c = run_sweep(cfg, plain);
+  const ThreeWays r = run_three_ways(cfg);
+  const SweepOutcome &a = r.one, &b = r.two, &c = r.plain;
   CHECK(same_cells(a.map, b.map));
   CHECK(same_cells(a.map, c.map));
   CHECK(a.map.run.rk4_steps == b.map.run.rk4_steps);

@@ -11,6 +11,7 @@
 
 #include "core/config_io.h"
 #include "core/report.h"
+#include "core/scenario.h"
 
 namespace reinit::test {
 
@@ -20,6 +21,25 @@ struct BadConfig {
   const char* text;
   const char* field;
 };
+
+// a push `delay` after the index-th BSP of that kind
+inline Push push_after(OnsetRef after, int index, double delay, double force = 0.0) {
+  Push p;
+  p.force = force;
+  p.onset.after = after;
+  p.onset.index = index;
+  p.onset.delay = delay;
+  return p;
+}
+
+// a scenario that stops `horizon` BSPs after its last push, and once back at the steady gait
+inline Scenario scenario_until(double duration, int horizon) {
+  Scenario sc;
+  sc.stop.duration = duration;
+  sc.stop.horizon = horizon;
+  sc.stop.stop_on_recovery = true;
+  return sc;
+}
 
 inline std::string source_path(const std::string& rel) { return std::string(REINIT_SOURCE_DIR) + "/" + rel; }
 

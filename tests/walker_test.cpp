@@ -146,10 +146,7 @@ TEST_CASE("pushes: a small one is survived, a hard backward one falls backward, 
   const Model m = make_model(sc.model);
   const Snapshot snap = make_snapshot(m, sc);
   REQUIRE(snap.converged);
-  Push p;
-  p.onset.after = OnsetRef::left_bsp;
-  p.onset.index = 2;
-  p.onset.delay = 0.2;
+  Push p = test::push_after(OnsetRef::left_bsp, 2, 0.2);
   auto run = [&](double F) {
     Scenario s = sc;
     p.force = F;
@@ -240,11 +237,7 @@ TEST_CASE("scenario forms that must agree do, bit for bit", "[walker][scenario]"
   };
   // a push of 0 N changes nothing
   Scenario zero = sc;
-  Push p;
-  p.force = 0.0;
-  p.onset.after = OnsetRef::left_bsp;
-  p.onset.index = 1;
-  zero.pushes = {p};
+  zero.pushes = {test::push_after(OnsetRef::left_bsp, 1, 0.0)};
   CHECK(same(plain, simulate(m, zero, &snap)));
   // a schedule of phi_c_normal values changes nothing
   Scenario normal = zero;
@@ -252,8 +245,7 @@ TEST_CASE("scenario forms that must agree do, bit for bit", "[walker][scenario]"
   CHECK(same(plain, simulate(m, normal, &snap)));
   // the same push by absolute time or as a delay after the BSP at that time
   Scenario by_bsp = sc;
-  p.force = 40.0;
-  p.onset.delay = 0.2;
+  const Push p = test::push_after(OnsetRef::left_bsp, 1, 0.2, 40.0);
   by_bsp.pushes = {p};
   const RunResult rb = simulate(m, by_bsp, &snap);
   REQUIRE(std::isfinite(rb.first_push_time));
@@ -277,13 +269,8 @@ TEST_CASE("scenario forms that must agree do, bit for bit", "[walker][scenario]"
 
 TEST_CASE("a run resumed from a shared prefix equals the run from the start, bit for bit",
           "[walker][prefix]") {
-  Scenario sc;
-  sc.stop.duration = 10.0;
-  sc.stop.horizon = 12;
-  sc.stop.stop_on_recovery = true;
-  Push p;
-  p.onset.after = OnsetRef::any_bsp;
-  p.onset.delay = 0.15;
+  Scenario sc = test::scenario_until(10.0, 12);
+  Push p = test::push_after(OnsetRef::any_bsp, 0, 0.15);
   for (int k = 0; k < 3; ++k) {
     p.onset.index = 2 + k;
     sc.pushes.push_back(p);
@@ -352,12 +339,7 @@ TEST_CASE("a run that goes on after its fall reports the gait's BSPs, not the gr
           "[walker][fall]") {
   Scenario sc;
   sc.stop.duration = 8.0;
-  Push push;
-  push.force = 1500;
-  push.onset.after = OnsetRef::left_bsp;
-  push.onset.index = 2;
-  push.onset.delay = 0.2;
-  sc.pushes = {push};
+  sc.pushes = {test::push_after(OnsetRef::left_bsp, 2, 0.2, 1500)};
   const Model m = make_model(sc.model);
   const Snapshot snap = make_snapshot(m, sc);
   REQUIRE(snap.converged);
