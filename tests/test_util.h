@@ -43,9 +43,9 @@ inline Scenario scenario_until(double duration, int horizon) {
 
 inline std::string source_path(const std::string& rel) { return std::string(REINIT_SOURCE_DIR) + "/" + rel; }
 
-// ../shared/reference beside the checkout, as laid out for developers and CI
+// reference data kept in the repository (tests/data): a fresh clone needs nothing beside it
 inline std::string reference_path(const std::string& name) {
-  return std::string(REINIT_SOURCE_DIR) + "/../shared/reference/" + name;
+  return std::string(REINIT_SOURCE_DIR) + "/tests/data/" + name;
 }
 
 // a model with ground, damping and every torque off: a free 5-link chain under gravity
