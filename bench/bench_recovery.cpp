@@ -70,9 +70,9 @@ double closest_window(const std::vector<double>& d, int k) {
 
 std::string state_name(int i) {
   static const char* body[] = {"x1", "x2", "x3", "x4", "x5", "x6", "xd1", "xd2", "xd3", "xd4", "xd5", "xd6"};
-  if (i < ix::neurons) return body[i];
-  const int n = (i - ix::neurons) / 2;
-  const char uv = (i - ix::neurons) % 2 ? 'v' : 'u';
+  if (i < ix::neuron_base) return body[i];
+  const int n = (i - ix::neuron_base) / 2;
+  const char uv = (i - ix::neuron_base) % 2 ? 'v' : 'u';
   return n < 12 ? std::string(1, uv) + std::to_string(n + 1) : std::string(1, uv) + "_p" + std::to_string(n - 11);
 }
 

@@ -66,7 +66,7 @@ void add_simulate(CLI::App& app) {
     std::fprintf(stderr,
                  "reinit: %s after %.2f s: %d BSPs, %.3f m, mean speed %.3f m/s, step period "
                  "%.4f s, step length %.4f m, knee at BSP %.4f rad, peak knee torque in stance %.3f Nm/N\n",
-                 outcome_name(r.outcome), r.t_end, r.steps, r.distance, r.mean_speed, r.step_period,
+                 outcome_name(r.outcome), r.t_end, r.n_bsps, r.distance, r.mean_speed, r.step_period,
                  r.step_length, r.knee_at_bsp, r.peak_torque_stance.knee);
     return 0;
   });

@@ -26,7 +26,7 @@ Json result_to_json(const RunResult& r, bool with_bsps) {
   j["t_end"] = r.t_end;
   j["fall_time"] = num_or_null(r.fall_time);
   j["fall_step"] = r.fall_step >= 0 ? Json(r.fall_step) : Json(nullptr);
-  j["steps"] = r.steps;
+  j["steps"] = r.n_bsps;  // BSPs
   j["bsps_after_push"] = r.bsps_after_push;
   j["distance"] = num_or_null(r.distance);
   j["mean_speed"] = num_or_null(r.mean_speed);

@@ -1,6 +1,5 @@
-// Running a scenario: pushes and the phi_c schedule driven by the walker's BSP events, the
-// stop rules, and what a run reports. Also the steady-gait snapshot (a Poincare section at
-// successive left BSPs).
+// Running a scenario: the walker stepped with the scenario's drive (pushes, phi_c schedule),
+// the stop rules (fall, horizon, recovery), and what a run reports.
 #pragma once
 
 #include <memory>
@@ -9,6 +8,8 @@
 
 #include "core/model.h"
 #include "core/scenario.h"
+#include "core/snapshot.h"
+#include "core/trajectory.h"
 #include "core/walker.h"
 
 namespace reinit {
@@ -25,7 +26,7 @@ struct RunResult {
   double t_end = 0;          // simulated time at the end [s]
   double fall_time = NAN;    // time of the fall or divergence [s]
   int fall_step = -1;        // BSPs completed before the fall [1]
-  int steps = 0;             // BSPs in the run [1]
+  int n_bsps = 0;            // BSPs (steps of the gait) in the run [1]
   int bsps_after_push = 0;   // BSPs after the last push ended [1]
   double distance = 0;       // hip travel [m]
   double mean_speed = 0;     // distance / t_end [m/s]
@@ -43,21 +44,9 @@ struct RunResult {
   double first_push_time = NAN;  // onset of the earliest push [s]
   double last_push_end = NAN;    // end of the latest push [s]
   bool stopped_early = false;  // ended by horizon or recovery, before stop.duration
-  long rk4_steps = 0;
+  long rk4_steps = 0;        // integration steps of the run [1]
   std::vector<BspRecord> bsps;
 };
-
-// decimated trajectory of one run, for plots
-struct Trajectory {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  std::string to_csv() const;
-  std::string to_json() const;
-};
-
-// walk from the start state until successive left-BSP sections repeat within
-// tolerance; not converged is reported in the snapshot, not thrown
-Snapshot make_snapshot(const Model& m, const Scenario& sc);
 
 // run one scenario; start = snapshot (required for start "snapshot" and for recovery checks)
 RunResult simulate(const Model& m, const Scenario& sc, const Snapshot* start,

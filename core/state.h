@@ -13,9 +13,9 @@ using State = Eigen::Matrix<double, kStateSize, 1>;
 namespace ix {
 constexpr int x1 = 0, x2 = 1, x3 = 2, x4 = 3, x5 = 4, x6 = 5;
 constexpr int xd1 = 6, xd2 = 7, xd3 = 8, xd4 = 9, xd5 = 10, xd6 = 11;
-constexpr int neurons = 12;
-constexpr int u(int i) { return neurons + 2 * i; }      // i = 0..13 (12 = p1, 13 = p2)
-constexpr int v(int i) { return neurons + 2 * i + 1; }
+constexpr int neuron_base = 12;  // offset of u1 in the state
+constexpr int u(int i) { return neuron_base + 2 * i; }      // i = 0..13 (12 = p1, 13 = p2)
+constexpr int v(int i) { return neuron_base + 2 * i + 1; }
 constexpr int up1 = u(12), up2 = u(13);
 }  // namespace ix
 

@@ -75,7 +75,7 @@ class Walker {
   // change the model between steps (a continuation start ramps parameters this way)
   void set_model(const Model& m) { m_ = &m; }
   double dt() const { return dt_; }
-  long steps() const { return n_; }
+  long rk4_steps() const { return n_; }  // integration steps since the start [1]
   double t() const { return static_cast<double>(n_) * dt_; }
   const State& state() const { return x_; }
   Discrete& disc() { return disc_; }

@@ -114,7 +114,7 @@ TEST_CASE("every example scenario in configs/ loads and runs", "[cli][configs]")
     }
     const RunResult r = simulate(m, sc, sc.start == StartKind::snapshot ? &snap : nullptr);
     CHECK(r.t_end > 0.0);
-    CHECK(r.steps > 0);
+    CHECK(r.n_bsps > 0);
     CHECK(r.outcome != Outcome::diverged);
     ++n;
   }

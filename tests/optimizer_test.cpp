@@ -263,7 +263,7 @@ TEST_CASE("on a short scenario the found schedule re-simulates to the reported o
   const RunResult r = simulate(m, sc, &snap);
   CHECK(outcome_name(r.outcome) == j["verified"]["outcome"].get<std::string>());
   CHECK(r.t_end == j["verified"]["result"]["t_end"].get<double>());
-  CHECK(r.steps == j["verified"]["result"]["steps"].get<int>());
+  CHECK(r.n_bsps == j["verified"]["result"]["steps"].get<int>());
   CHECK((r.outcome == Outcome::walking) == j["survives"].get<bool>());
   CHECK((r.outcome == Outcome::walking && r.steps_to_recover >= 0) == j["recovered"].get<bool>());
   const WalkerObjective fresh(c);

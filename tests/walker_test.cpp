@@ -38,7 +38,7 @@ TEST_CASE("the default model walks 30 s, and speed and step period converge in d
   REQUIRE(a.run.outcome == Outcome::walking);
   REQUIRE(b.run.outcome == Outcome::walking);
   CHECK(a.run.t_end == Approx(30.0));
-  CHECK(a.run.steps >= 55);
+  CHECK(a.run.n_bsps >= 55);
   CHECK(std::fabs(a.run.mean_speed / b.run.mean_speed - 1) < 0.005);
   CHECK(std::fabs(a.run.step_period / b.run.step_period - 1) < 0.005);
   // the neighbourhood docs/model.md reports for this reading (0.824 m/s, 0.516 s, 0.425 m)

@@ -1,0 +1,21 @@
+// The steady-gait snapshot: walk from the start state until successive left-BSP sections (the
+// Poincare section) repeat, optionally reaching the model's gait by continuation from the
+// default model's.
+#pragma once
+
+#include "core/model.h"
+#include "core/scenario.h"
+#include "core/walker.h"
+
+namespace reinit {
+
+// walk from the start state until successive left-BSP sections repeat within
+// tolerance; not converged is reported in the snapshot, not thrown
+Snapshot make_snapshot(const Model& m, const Scenario& sc);
+
+// the parameters a fraction t of the way from a to b: every number (1 - t) a + t b, connection
+// weights matched by (from, to) (a weight only one side has ramps from or to 0); flags, readings
+// and names are b's
+ModelParams lerp_params(const ModelParams& a, const ModelParams& b, double t);
+
+}  // namespace reinit

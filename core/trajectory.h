@@ -1,0 +1,26 @@
+// A decimated trajectory of one run, for plots: one row per kept step, the columns named by a
+// single table of {name, getter} (trajectory.cpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/dynamics.h"
+#include "core/walker.h"
+
+namespace reinit {
+
+struct Trajectory {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+
+  // empty table with this project's columns
+  void reset();
+  // one row: the walker's state at time t, the forces terms of that state and the discrete state
+  void record(const Walker& w, double t, const Terms& tm, const Discrete& d);
+
+  std::string to_csv() const;
+  std::string to_json() const;
+};
+
+}  // namespace reinit
