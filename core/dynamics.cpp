@@ -47,110 +47,131 @@ inline void ground_force(const GroundParams& g, const Ankle& a, double clear, bo
   }
 }
 
-// all forces and torques of the body; fills q (generalized forces) and terms
-inline void forces(const Model& m, const Discrete& d, const State& x, const Trig& t, double* q,
-                   Terms& out) {
+// the stages of the generalized forces, in the order forces() runs them (MuJoCo style): the
+// ground, the hip and knee limiters, the active (neural) torques, the passive torques, the
+// posture controller, then the assembly into Q. Readings come precompiled in Model (no branch
+// on a reading here).
+
+struct Kinematics {
+  double xd3, xd4, xd5, xd6;
+  double s, sd;      // hip spread x3 - x5 and its rate
+  double kl, kld;    // left knee flexion x3 - x4 and its rate
+  double kr, krd;    // right knee flexion x5 - x6 and its rate
+  double cl, cr;     // ankle clearances above the terrain [m]
+};
+
+// ground forces F_g1..F_g4 and the ankle clearances
+inline void ground_stage(const Model& m, const Discrete& d, const State& x, const Trig& t, Kinematics& k,
+                         Terms& out) {
   const ModelParams& p = m.params;
-  const BodyParams& b = p.body;
-  const JointParams& jp = p.joints;
-  const Readings& rd = p.readings;
+  const Ankle al = ankle_of(p.body, x, t, kLeft), ar = ankle_of(p.body, x, t, kRight);
+  k.cl = al.y - terrain_height(p.ground, al.x);
+  k.cr = ar.y - terrain_height(p.ground, ar.x);
+  ground_force(p.ground, al, k.cl, d.contact[kLeft], d.anchor[kLeft], out.F_g[0], out.F_g[1]);
+  ground_force(p.ground, ar, k.cr, d.contact[kRight], d.anchor[kRight], out.F_g[2], out.F_g[3]);
+}
 
-  const Ankle al = ankle_of(b, x, t, kLeft), ar = ankle_of(b, x, t, kRight);
-  const double cl = al.y - terrain_height(p.ground, al.x);
-  const double cr = ar.y - terrain_height(p.ground, ar.x);
-  double Fg1, Fg2, Fg3, Fg4;
-  ground_force(p.ground, al, cl, d.contact[kLeft], d.anchor[kLeft], Fg1, Fg2);
-  ground_force(p.ground, ar, cr, d.contact[kRight], d.anchor[kRight], Fg3, Fg4);
+inline Kinematics joint_kinematics(const State& x) {
+  Kinematics k{};
+  k.xd3 = x[ix::xd3], k.xd4 = x[ix::xd4], k.xd5 = x[ix::xd5], k.xd6 = x[ix::xd6];
+  k.s = x[ix::x3] - x[ix::x5], k.sd = k.xd3 - k.xd5;
+  k.kl = x[ix::x3] - x[ix::x4], k.kld = k.xd3 - k.xd4;
+  k.kr = x[ix::x5] - x[ix::x6], k.krd = k.xd5 - k.xd6;
+  return k;
+}
 
-  const double xd3 = x[ix::xd3], xd4 = x[ix::xd4], xd5 = x[ix::xd5], xd6 = x[ix::xd6];
+// hip spread and knee flexion limiters, gated by the hip flexor neurons 1 and 7; the signed
+// gains carry the reading (restoring PD or the printed signs)
+inline void limiter_stage(const Model& m, const State& x, const Kinematics& k, double lim[4]) {
+  const JointParams& jp = m.params.joints;
+  const double g_l = step(x[ix::u(0)]), g_r = step(x[ix::u(6)]);
+  const double eh_l = k.s - jp.x_h, eh_r = -k.s - jp.x_h;
+  const double ek_l = k.kl - jp.x_k, ek_r = k.kr - jp.x_k;
+  lim[0] = g_l * step(eh_l) * (m.hip_limit_e * eh_l - jp.p_v1 * k.sd);
+  lim[1] = g_r * step(eh_r) * (m.hip_limit_e * eh_r + jp.p_v1 * k.sd);
+  lim[2] = g_l * step(ek_l) * (jp.p_e2 * ek_l + m.knee_limit_v * k.kld);
+  lim[3] = g_r * step(ek_r) * (jp.p_e2 * ek_r + m.knee_limit_v * k.krd);
+}
+
+// active torques T_r1..T_r6: neuron outputs times gains, limiters included; the ankle's
+// stance gain acts only with the foot below the terrain
+inline void active_stage(const Model& m, const State& x, const Kinematics& k, const double lim[4], Terms& out) {
+  const JointParams& jp = m.params.joints;
   auto fu = [&](int i) { return relu(x[ix::u(i)]); };
-  auto gu = [&](int i) { return step(x[ix::u(i)]); };
+  out.T_r[0] = jp.p1 * fu(0) - jp.p2 * fu(1) + lim[0];
+  out.T_r[1] = jp.p3 * fu(m.tr2_neuron) - jp.p4 * fu(3) + lim[2];
+  out.T_r[2] = jp.p5 * fu(4) - jp.p6 * fu(5) * step(-k.cl);
+  out.T_r[3] = jp.p1 * fu(6) - jp.p2 * fu(7) + lim[1];
+  out.T_r[4] = jp.p3 * fu(8) - jp.p4 * fu(9) + lim[3];
+  out.T_r[5] = jp.p5 * fu(10) - jp.p6 * fu(11) * step(-k.cr);
+}
 
-  // limiters (hip spread s = x3 - x5, knee flexion k)
-  const double s = x[ix::x3] - x[ix::x5], sd = xd3 - xd5;
-  const double kl = x[ix::x3] - x[ix::x4], kld = xd3 - xd4;
-  const double kr = x[ix::x5] - x[ix::x6], krd = xd5 - xd6;
-  const double eh_l = s - jp.x_h, eh_r = -s - jp.x_h;
-  const double ek_l = kl - jp.x_k, ek_r = kr - jp.x_k;
-  double Thl, Thr, Tkl, Tkr;
-  if (rd.limiter_signs == LimiterSigns::restoring) {
-    Thl = -gu(0) * step(eh_l) * (jp.p_e1 * eh_l + jp.p_v1 * sd);
-    Thr = -gu(6) * step(eh_r) * (jp.p_e1 * eh_r - jp.p_v1 * sd);
-    Tkl = gu(0) * step(ek_l) * (jp.p_e2 * ek_l + jp.p_v2 * kld);
-    Tkr = gu(6) * step(ek_r) * (jp.p_e2 * ek_r + jp.p_v2 * krd);
-  } else {
-    Thl = gu(0) * step(eh_l) * (jp.p_e1 * eh_l - jp.p_v1 * sd);
-    Thr = gu(6) * step(eh_r) * (jp.p_e1 * eh_r + jp.p_v1 * sd);
-    Tkl = gu(0) * step(ek_l) * (jp.p_e2 * ek_l - jp.p_v2 * kld);
-    Tkr = gu(6) * step(ek_r) * (jp.p_e2 * ek_r - jp.p_v2 * krd);
-  }
+// passive torques T_rp1..T_rp4: the knee stop on hyperextension h = shank - thigh (stiffness
+// and damping as the reading compiled them) and joint damping b
+inline void passive_stage(const Model& m, const Kinematics& k, Terms& out) {
+  const double b = m.params.joints.b;
+  const double hl = -k.kl, hld = -k.kld, hr = -k.kr, hrd = -k.krd;
+  const double Kl = m.knee_stop_k * relu(hl) + m.knee_stop_b * step(hl) * hld;
+  const double Kr = m.knee_stop_k * relu(hr) + m.knee_stop_b * step(hr) * hrd;
+  out.T_p[0] = Kl - b * (k.xd3 - k.xd5) - b * (k.xd3 - k.xd4);
+  out.T_p[1] = -Kl - b * (k.xd4 - k.xd3) - b * k.xd4;
+  out.T_p[2] = Kr - b * (k.xd5 - k.xd3) - b * (k.xd5 - k.xd6);
+  out.T_p[3] = -Kr - b * (k.xd6 - k.xd5) - b * k.xd6;
+}
 
-  // active torques
-  const double Tr1 = jp.p1 * fu(0) - jp.p2 * fu(1) + Thl;
-  const double Tr2 = jp.p3 * (m.tr2_from_u2 ? fu(1) : fu(2)) - jp.p4 * fu(3) + Tkl;
-  const double Tr3 = jp.p5 * fu(4) - jp.p6 * fu(5) * step(-cl);
-  const double Tr4 = jp.p1 * fu(6) - jp.p2 * fu(7) + Thr;
-  const double Tr5 = jp.p3 * fu(8) - jp.p4 * fu(9) + Tkr;
-  const double Tr6 = jp.p5 * fu(10) - jp.p6 * fu(11) * step(-cr);
+// posture controller (eq 2.4) on the knees; positive T_bsp extends the knee. The antagonist
+// acts in swing while the knee is straighter than phi_c (gated reading) or always
+inline void posture_stage(const Model& m, const Discrete& d, const State& x, const Kinematics& k, Terms& out) {
+  out.T_bsp[0] = out.T_bsp[1] = 0.0;
+  const PostureParams& pp = m.params.posture;
+  if (!pp.enabled) return;
+  const double el = k.kl - d.phi_c, er = k.kr - d.phi_c;
+  const double up1 = x[ix::up1], up2 = x[ix::up2];
+  const double Tl = step(up1) * step(k.cl) * step(el) * (pp.p_b1 * el + m.posture_b2 * k.kld);
+  const double Tr = step(up2) * step(k.cr) * step(er) * (pp.p_b1 * er + m.posture_b2 * k.krd);
+  const double Al = pp.alpha * relu(up1) * std::fmax(step(k.cl) * step(-el), m.antagonist_always);
+  const double Ar = pp.alpha * relu(up2) * std::fmax(step(k.cr) * step(-er), m.antagonist_always);
+  out.T_bsp[0] = std::fmin(std::fmax(Tl - Al, -pp.delta), pp.delta);
+  out.T_bsp[1] = std::fmin(std::fmax(Tr - Ar, -pp.delta), pp.delta);
+}
 
-  // passive torques: knee stop on hyperextension h = shank - thigh, joint damping b
-  const double hl = -kl, hld = -kld, hr = -kr, hrd = -krd;
-  double Kl, Kr;
-  if (rd.passive_knee == PassiveKnee::damped) {
-    Kl = jp.k_r * relu(hl) + jp.b_r * step(hl) * hld;
-    Kr = jp.k_r * relu(hr) + jp.b_r * step(hr) * hrd;
-  } else {
-    Kl = (jp.k_r - jp.b_r) * relu(hl);
-    Kr = (jp.k_r - jp.b_r) * relu(hr);
-  }
-  const double Trp1 = Kl - jp.b * (xd3 - xd5) - jp.b * (xd3 - xd4);
-  const double Trp2 = -Kl - jp.b * (xd4 - xd3) - jp.b * xd4;
-  const double Trp3 = Kr - jp.b * (xd5 - xd3) - jp.b * (xd5 - xd6);
-  const double Trp4 = -Kr - jp.b * (xd6 - xd5) - jp.b * xd6;
-
-  // posture controller (eq 2.4); positive T_bsp extends the knee
-  double Tbl = 0.0, Tbr = 0.0;
-  const PostureParams& pp = p.posture;
-  if (pp.enabled) {
-    const double dsign = rd.posture_damping == PostureDamping::damping ? 1.0 : -1.0;
-    const double el = kl - d.phi_c, er = kr - d.phi_c;
-    const double up1 = x[ix::up1], up2 = x[ix::up2];
-    const double Tl = step(up1) * step(cl) * step(el) * (pp.p_b1 * el + dsign * pp.p_b2 * kld);
-    const double Tr = step(up2) * step(cr) * step(er) * (pp.p_b1 * er + dsign * pp.p_b2 * krd);
-    double Al, Ar;
-    if (rd.antagonist == Antagonist::gated) {
-      Al = pp.alpha * relu(up1) * step(cl) * step(-el);
-      Ar = pp.alpha * relu(up2) * step(cr) * step(-er);
-    } else {
-      Al = pp.alpha * relu(up1);
-      Ar = pp.alpha * relu(up2);
-    }
-    Tbl = std::fmin(std::fmax(Tl - Al, -pp.delta), pp.delta);
-    Tbr = std::fmin(std::fmax(Tr - Ar, -pp.delta), pp.delta);
-  }
-
+// Q of Appendix A: velocity products, gravity, ground forces, the push and the joint torques
+inline void assemble(const Model& m, const Discrete& d, const Trig& t, const Kinematics& k, const Terms& tm,
+                     double* q) {
+  const BodyParams& b = m.params.body;
   const double l1 = b.l1, l2 = b.l2, l3 = b.l3, l4 = b.l4;
-  const double x3d2 = xd3 * xd3, x4d2 = xd4 * xd4, x5d2 = xd5 * xd5, x6d2 = xd6 * xd6;
+  const double Fg1 = tm.F_g[0], Fg2 = tm.F_g[1], Fg3 = tm.F_g[2], Fg4 = tm.F_g[3];
+  const double* T = tm.T_r;
+  const double* P = tm.T_p;
+  const double Tbl = tm.T_bsp[0], Tbr = tm.T_bsp[1];
+  const double x3d2 = k.xd3 * k.xd3, x4d2 = k.xd4 * k.xd4, x5d2 = k.xd5 * k.xd5, x6d2 = k.xd6 * k.xd6;
   // sin(x4 - x3) = s4 c3 - c4 s3, sin(x6 - x5) = s6 c5 - c6 s5
   const double s43 = t.s4 * t.c3 - t.c4 * t.s3, s65 = t.s6 * t.c5 - t.c6 * t.s5;
   q[0] = m.A1 * t.s3 * x3d2 + m.A2 * t.s4 * x4d2 + m.A3 * t.s5 * x5d2 + m.A4 * t.s6 * x6d2 + Fg1 +
          Fg3 + d.push;
   q[1] = -m.A1 * t.c3 * x3d2 - m.A2 * t.c4 * x4d2 - m.A3 * t.c5 * x5d2 - m.A4 * t.c6 * x6d2 + Fg2 +
          Fg4 - m.M * b.g;
-  q[2] = m.B34 * s43 * x4d2 + Fg1 * l1 * t.c3 + Fg2 * l1 * t.s3 - m.G3 * t.s3 + Trp1 + Tr1 - Tr2 -
-         Tr4 - Tbl;
-  q[3] = -m.B34 * s43 * x3d2 - m.G4 * t.s4 + Fg1 * l2 * t.c4 + Fg2 * l2 * t.s4 + Trp2 + Tr2 - Tr3 +
+  q[2] = m.B34 * s43 * x4d2 + Fg1 * l1 * t.c3 + Fg2 * l1 * t.s3 - m.G3 * t.s3 + P[0] + T[0] - T[1] -
+         T[3] - Tbl;
+  q[3] = -m.B34 * s43 * x3d2 - m.G4 * t.s4 + Fg1 * l2 * t.c4 + Fg2 * l2 * t.s4 + P[1] + T[1] - T[2] +
          Tbl;
-  q[4] = m.B56 * s65 * x6d2 - m.G5 * t.s5 + Fg3 * l3 * t.c5 + Fg4 * l3 * t.s5 + Trp3 + Tr4 - Tr5 -
-         Tr1 - Tbr;
-  q[5] = -m.B56 * s65 * x5d2 - m.G6 * t.s6 + Fg3 * l4 * t.c6 + Fg4 * l4 * t.s6 + Trp4 + Tr5 - Tr6 +
+  q[4] = m.B56 * s65 * x6d2 - m.G5 * t.s5 + Fg3 * l3 * t.c5 + Fg4 * l3 * t.s5 + P[2] + T[3] - T[4] -
+         T[0] - Tbr;
+  q[5] = -m.B56 * s65 * x5d2 - m.G6 * t.s6 + Fg3 * l4 * t.c6 + Fg4 * l4 * t.s6 + P[3] + T[4] - T[5] +
          Tbr;
+}
 
-  out.T_r[0] = Tr1, out.T_r[1] = Tr2, out.T_r[2] = Tr3;
-  out.T_r[3] = Tr4, out.T_r[4] = Tr5, out.T_r[5] = Tr6;
-  out.T_p[0] = Trp1, out.T_p[1] = Trp2, out.T_p[2] = Trp3, out.T_p[3] = Trp4;
-  out.T_bsp[0] = Tbl, out.T_bsp[1] = Tbr;
-  out.F_g[0] = Fg1, out.F_g[1] = Fg2, out.F_g[2] = Fg3, out.F_g[3] = Fg4;
+// all forces and torques of the body; fills q (generalized forces) and terms
+inline void forces(const Model& m, const Discrete& d, const State& x, const Trig& t, double* q,
+                   Terms& out) {
+  Kinematics k = joint_kinematics(x);
+  ground_stage(m, d, x, t, k, out);
+  double lim[4];
+  limiter_stage(m, x, k, lim);
+  active_stage(m, x, k, lim, out);
+  passive_stage(m, k, out);
+  posture_stage(m, d, x, k, out);
+  assemble(m, d, t, k, out, q);
 }
 
 // solve P a = q exploiting P = [M I2, B; B^T, blockdiag(D_l, D_r)]: eliminate the two 2x2 leg

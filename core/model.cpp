@@ -27,6 +27,26 @@ int neuron_index(const std::string& name) {
   return (k >= 1 && k <= 12) ? k - 1 : -1;
 }
 
+namespace {
+
+// the torque readings as numbers (the mass-matrix, neuron and weight readings are compiled
+// where those constants are made)
+void compile_readings(const ModelParams& p, Model& m) {
+  const Readings& rd = p.readings;
+  const JointParams& jp = p.joints;
+  m.tr2_neuron = rd.t_r2_neuron == Tr2Neuron::u2 ? 1 : 2;
+  const bool restoring = rd.limiter_signs == LimiterSigns::restoring;
+  m.hip_limit_e = restoring ? -jp.p_e1 : jp.p_e1;
+  m.knee_limit_v = restoring ? jp.p_v2 : -jp.p_v2;
+  const bool damped = rd.passive_knee == PassiveKnee::damped;
+  m.knee_stop_k = damped ? jp.k_r : jp.k_r - jp.b_r;
+  m.knee_stop_b = damped ? jp.b_r : 0.0;
+  m.posture_b2 = rd.posture_damping == PostureDamping::damping ? p.posture.p_b2 : -p.posture.p_b2;
+  m.antagonist_always = rd.antagonist == Antagonist::always ? 1.0 : 0.0;
+}
+
+}  // namespace
+
 Model make_model(const ModelParams& p) {
   Model m;
   m.params = p;
@@ -78,7 +98,7 @@ Model make_model(const ModelParams& p) {
       throw ConfigError("model.neural.weights", "more than " + std::to_string(Model::kMaxConnections) + " connections");
     m.conn[m.n_conn++] = Connection{a, c, wt.w};
   }
-  m.tr2_from_u2 = p.readings.t_r2_neuron == Tr2Neuron::u2;
+  compile_readings(p, m);
   return m;
 }
 

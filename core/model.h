@@ -32,7 +32,15 @@ struct Model {
   static constexpr int kMaxConnections = 64;
   std::array<Connection, kMaxConnections> conn{};
   int n_conn = 0;
-  bool tr2_from_u2 = false;
+
+  // readings compiled to numbers, so that the right-hand side takes no branch on them
+  int tr2_neuron = 2;             // neuron driving the knee flexor T_r2: 2 = u3, 1 = u2 as printed
+  double hip_limit_e = 0;         // hip limiter stiffness, signed: -p_e1 restoring, +p_e1 printed [N m/rad]
+  double knee_limit_v = 0;        // knee limiter damping, signed: +p_v2 restoring, -p_v2 printed [N m s/rad]
+  double knee_stop_k = 0;         // knee stop stiffness: k_r (damped), k_r - b_r (printed) [N m/rad]
+  double knee_stop_b = 0;         // knee stop damping: b_r (damped), 0 (printed) [N m s/rad]
+  double posture_b2 = 0;          // posture damping, signed: +p_b2 damping, -p_b2 printed [N m s/rad]
+  double antagonist_always = 0;   // 1: antagonist always on (printed), 0: gated [1]
 
   double body_weight() const { return M * params.body.g; }
 };

@@ -70,5 +70,6 @@ TEST_CASE("readings are switches with the printed reading selectable", "[config]
   const Model a = make_model(ModelParams{}), b = make_model(s.model);
   CHECK(b.P33 > a.P33);                  // inertia about the end
   CHECK(b.rate[0] != a.rate[0]);          // slow variable as a time constant
-  CHECK(b.tr2_from_u2);
+  CHECK(b.tr2_neuron == 1);                // T_r2 from u2 (u3 is neuron index 2)
+  CHECK(a.tr2_neuron == 2);
 }
