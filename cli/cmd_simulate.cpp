@@ -13,24 +13,19 @@ void add_simulate(CLI::App& app) {
   static bool no_bsps = false;
   sub->add_option("config", config, "scenario JSON (see configs/ and docs/config.md)")->required();
   sub->add_option("-o,--output", out, "summary JSON path ('-' = stdout)");
-  sub->add_option("-t,--trajectory", traj, "write a decimated trajectory here (.csv or .json); "
-                                           "overrides output.trajectory");
+  sub->add_option("-t,--trajectory", traj, "write a decimated trajectory here (.csv or .json; "
+                                           "output.every sets the decimation)");
   sub->add_flag("--no-bsps", no_bsps, "leave the per-BSP list out of the summary");
   register_command(sub, [] {
     Scenario sc = load_scenario_file(config);
-    if (!traj.empty()) {
-      sc.output.trajectory = traj;
-      const bool json = traj.size() > 5 && traj.substr(traj.size() - 5) == ".json";
-      sc.output.format = json ? TrajFormat::json : TrajFormat::csv;
-    }
+    const bool traj_json = traj.size() > 5 && traj.substr(traj.size() - 5) == ".json";
     check_writable(out, "--output");
-    check_writable(sc.output.trajectory, traj.empty() ? "output.trajectory" : "--trajectory");
-    if (!sc.output.trajectory.empty() && out != "-" && !out.empty()) {
+    check_writable(traj, "--trajectory");
+    if (!traj.empty() && out != "-" && !out.empty()) {
       std::error_code ec1, ec2;
-      const auto a = std::filesystem::weakly_canonical(out, ec1), b = std::filesystem::weakly_canonical(sc.output.trajectory, ec2);
+      const auto a = std::filesystem::weakly_canonical(out, ec1), b = std::filesystem::weakly_canonical(traj, ec2);
       if (!ec1 && !ec2 && a == b)
-        throw ConfigError(traj.empty() ? "output.trajectory" : "--trajectory",
-                          "'" + sc.output.trajectory + "' is also the summary's path (--output): give two files");
+        throw ConfigError("--trajectory", "'" + traj + "' is also the summary's path (--output): give two files");
     }
     const Model m = make_model(sc.model);
     const auto t0 = std::chrono::steady_clock::now();
@@ -47,7 +42,7 @@ void add_simulate(CLI::App& app) {
                                           "): try snapshot.continuation, start \"initial\" or other parameters");
     }
     Trajectory tr;
-    const bool want_traj = !sc.output.trajectory.empty();
+    const bool want_traj = !traj.empty();
     const RunResult r = simulate(m, sc, need_snap ? &snap : nullptr, want_traj ? &tr : nullptr);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Json j = metadata();
@@ -60,8 +55,7 @@ void add_simulate(CLI::App& app) {
     j["config"] = to_json(sc);
     // the trajectory first: a failure then leaves no summary that claims a finished run
     if (want_traj)
-      write_file_atomic(sc.output.trajectory,
-                        sc.output.format == TrajFormat::json ? tr.to_json() : tr.to_csv());
+      write_file_atomic(traj, traj_json ? tr.to_json() : tr.to_csv());
     write_output(out, j.dump(2) + "\n");
     std::fprintf(stderr,
                  "reinit: %s after %.2f s: %d BSPs, %.3f m, mean speed %.3f m/s, step period "
@@ -82,7 +76,7 @@ void add_snapshot(CLI::App& app) {
     const Model m = make_model(sc.model);
     const Snapshot s = make_snapshot(m, sc);
     Json j = metadata();
-    j["snapshot"] = snapshot_to_json(s);
+    j["snapshot"] = snapshot_to_json(s, sc.model);
     write_output(out, j.dump(2) + "\n");
     std::fprintf(stderr, "reinit: snapshot %s after %d strides (%.2f s), residual %.3g, period %.5f s\n",
                  s.converged ? "converged" : "NOT converged", s.strides, s.time, s.residual, s.period);

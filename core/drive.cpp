@@ -5,9 +5,12 @@
 
 namespace reinit {
 
-Drive::Drive(const Scenario& sc, Walker& w) : sc_(&sc), w_(&w), ps_(sc.pushes.size()) {
-  for (size_t i = 0; i < sc.pushes.size(); ++i)
-    if (sc.pushes[i].onset.after == OnsetRef::time) ps_[i].on = to_step(sc.pushes[i].onset.time);
+Drive::Drive(const Scenario& sc, Walker& w, double step_period) : sc_(&sc), w_(&w), ps_(sc.pushes.size()) {
+  for (size_t i = 0; i < sc.pushes.size(); ++i) {
+    const Onset& o = sc.pushes[i].onset;
+    if (o.after == OnsetRef::time) ps_[i].on = to_step(o.time);
+    ps_[i].delay = o.phase > 0 ? o.delay + o.phase * step_period : o.delay;
+  }
   set_lengths();
   normal_ = sc.model.posture.phi_c_normal;
   const PhiSchedule& ph = sc.phi_c_schedule;
@@ -72,7 +75,7 @@ void Drive::on_bsp(const BspRecord& r) {
                       (o.after == OnsetRef::right_bsp && r.leg == kRight);
     if (!kind) continue;
     const int count = o.after == OnsetRef::any_bsp ? r.index : w_->bsp_count(r.leg) - 1;
-    if (count == o.index) ps_[i].on = std::max(to_step(r.t + o.delay), w_->rk4_steps());
+    if (count == o.index) ps_[i].on = std::max(to_step(r.t + ps_[i].delay), w_->rk4_steps());
   }
   if (sched_pos_ < 0) return;
   ++sched_pos_;
@@ -94,7 +97,7 @@ bool Drive::pushes_over() const {
 void Drive::push_times(double& first, double& last_end) const {
   first = last_end = NAN;
   for (const PushSteps& p : ps_) {
-    if (p.on < 0) continue;
+    if (p.on < 0 || p.on >= w_->rk4_steps()) continue;  // not begun by the current step
     const double on = static_cast<double>(p.on) * sc_->dt, end = static_cast<double>(p.on + p.len) * sc_->dt;
     if (std::isnan(first) || on < first) first = on;
     if (std::isnan(last_end) || end > last_end) last_end = end;

@@ -13,8 +13,8 @@ namespace reinit {
 class Drive {
  public:
   // sets the walker's phi_c for its first step (a start-relative schedule's first value, or
-  // phi_c_normal)
-  Drive(const Scenario& sc, Walker& w);
+  // phi_c_normal); step_period [s] is the steady gait's, for onsets given as a phase
+  Drive(const Scenario& sc, Walker& w, double step_period);
 
   // continue a paused run with another scenario that agrees with it up to this step (the
   // pushes' durations may differ: they matter from the onset on)
@@ -30,7 +30,7 @@ class Drive {
 
   // every push has started and ended by the end of the current step
   bool pushes_over() const;
-  // onset of the earliest and end of the latest resolved push [s] (NaN if none)
+  // onset of the earliest and end of the latest push that has begun [s] (NaN if none has)
   void push_times(double& first, double& last_end) const;
   // a phi_c schedule is set and not yet finished
   bool schedule_pending() const;
@@ -40,6 +40,7 @@ class Drive {
   struct PushSteps {
     long on = -1;
     long len = 0;
+    double delay = 0;  // after its BSP, the phase included [s]
   };
 
   long to_step(double t) const;

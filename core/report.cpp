@@ -7,7 +7,23 @@ namespace reinit {
 const char* version() { return REINIT_VERSION; }
 const char* git_commit() { return REINIT_GIT_COMMIT; }
 
+namespace {
+
+// fields that once let a config choose where a file is written: refused by name, with the way
+// to do it now
+void refuse_output_paths(const Json& j, const std::string& path) {
+  if (!j.is_object() || !j.contains("output") || !j["output"].is_object()) return;
+  const std::string at = path.empty() ? "output." : path + ".output.";
+  for (const char* key : {"trajectory", "format"})
+    if (j["output"].contains(key))
+      throw ConfigError(at + key, "a config does not choose where files are written: give the trajectory's path "
+                                  "(.csv or .json) on the command line, reinit simulate -t FILE");
+}
+
+}  // namespace
+
 Scenario scenario_from_json(const Json& j, const std::string& path) {
+  refuse_output_paths(j, path);
   Scenario s = from_json<Scenario>(j, path);
   try {
     validate(s);
@@ -60,22 +76,6 @@ Json result_to_json(const RunResult& r, bool with_bsps) {
                    {"phi_c", e.phi_c}});
     j["bsps"] = std::move(b);
   }
-  return j;
-}
-
-Json snapshot_to_json(const Snapshot& s) {
-  Json j;
-  j["converged"] = s.converged;
-  j["strides"] = s.strides;
-  j["residual"] = num_or_null(s.residual);
-  j["period"] = num_or_null(s.period);
-  j["time"] = s.time;
-  j["dt"] = s.dt;
-  j["state"] = std::vector<double>(s.x.data(), s.x.data() + kStateSize);
-  j["section"] = std::vector<double>(s.section.data(), s.section.data() + kStateSize);
-  j["contact"] = {s.disc.contact[0], s.disc.contact[1]};
-  j["anchor"] = {s.disc.anchor[0], s.disc.anchor[1]};
-  j["phi_c"] = s.disc.phi_c;
   return j;
 }
 

@@ -6,6 +6,7 @@
 #include "core/config_io.h"
 #include "core/scenario.h"
 #include "core/simulate.h"
+#include "core/snapshot_io.h"
 
 namespace reinit {
 
@@ -16,7 +17,6 @@ const char* git_commit();  // commit the binary was configured from ("unknown" o
 Scenario scenario_from_json(const Json& j, const std::string& path = "");
 
 Json result_to_json(const RunResult& r, bool with_bsps = true);
-Json snapshot_to_json(const Snapshot& s);
 
 // a number or null for NaN/inf (JSON has no NaN)
 Json num_or_null(double v);

@@ -23,6 +23,15 @@ void validate(const Scenario& s) {
     throw ConfigError("phi_c_schedule.push",
                       "value " + std::to_string(ph.push) + " names no push (scenario has " +
                           std::to_string(s.pushes.size()) + ")");
+  for (size_t i = 0; i < s.pushes.size(); ++i) {
+    const Onset& o = s.pushes[i].onset;
+    const std::string at = "pushes[" + std::to_string(i) + "].onset.phase";
+    if (o.phase > 0 && o.after == OnsetRef::time)
+      throw ConfigError(at, "value " + format_number(o.phase) + ": a phase is counted after a BSP, not with after \"time\"");
+    if (o.phase > 0 && s.start != StartKind::snapshot)
+      throw ConfigError(at, "value " + format_number(o.phase) +
+                                ": a phase needs the steady gait's step period, so start \"snapshot\"");
+  }
   for (size_t i = 0; i < s.pushes.size(); ++i)
     if (s.pushes[i].duration < s.dt)
       throw ConfigError("pushes[" + std::to_string(i) + "].duration",

@@ -9,12 +9,14 @@
 namespace reinit {
 
 // when a push starts: an absolute time, or a delay after the index-th BSP of a leg
-// (BSPs counted from 0 at the start of the run)
+// (BSPs counted from 0 at the start of the run); the delay is `delay` plus `phase` steady-gait
+// step periods (a step is half the snapshot's stride period)
 enum class OnsetRef { time, left_bsp, right_bsp, any_bsp };
 struct Onset {
   OnsetRef after = OnsetRef::left_bsp;
   int index = 0;       // which BSP of that kind (0 = first after the start) [1]
   double delay = 0.0;  // delay after that BSP [s]
+  double phase = 0.0;  // further delay as a fraction of the steady gait's step period [1]
   double time = 0.0;   // absolute onset for after = "time" [s]
 };
 
@@ -38,6 +40,10 @@ struct PhiSchedule {
 
 enum class StartKind { snapshot, initial };
 struct SnapshotParams {
+  // a snapshot written by `reinit snapshot -o FILE` (path relative to the working directory):
+  // the run starts from it instead of walking to the steady gait, once it is checked to be of
+  // this model and dt; the other snapshot fields then do not apply
+  std::string file;
   // the section residual has an O(dt) floor from step-granular events (docs/model.md):
   // about 0.02 median, 0.07 max at dt = 5e-4, so the default accepts any stride near it
   double tolerance = 0.05;  // Poincare residual (max-norm, left-BSP section) to accept [1]
@@ -58,11 +64,10 @@ struct StopParams {
   int recovery_strides = 2;  // successive left BSPs within the tolerance to count as recovered [1]
 };
 
-enum class TrajFormat { csv, json };
+// what a trajectory keeps; where it goes (and its format) only the command line says
+// (`reinit simulate -t FILE.csv|.json`): a config never chooses a path to write
 struct OutputParams {
-  std::string trajectory;  // path of a decimated trajectory ("" = none)
-  TrajFormat format = TrajFormat::csv;
-  int every = 10;          // keep every n-th step [1]
+  int every = 10;  // keep every n-th step [1]
 };
 
 struct Scenario {
@@ -83,6 +88,7 @@ template <class V> void visit_fields(Onset& o, V& v) {
             {"right_bsp", OnsetRef::right_bsp}, {"any_bsp", OnsetRef::any_bsp}});
   v.integer("index", o.index, 0, 100000);
   v.num("delay", o.delay, "s", Range{0.0, 100.0});
+  v.num("phase", o.phase, "1", Range{0.0, 100.0});
   v.num("time", o.time, "s", Range{0.0, 1e6});
 }
 
@@ -100,6 +106,7 @@ template <class V> void visit_fields(PhiSchedule& s, V& v) {
 }
 
 template <class V> void visit_fields(SnapshotParams& s, V& v) {
+  v.text("file", s.file);
   v.num("tolerance", s.tolerance, "1", kPositive);
   v.integer("min_strides", s.min_strides, 1, 100000);
   v.integer("max_strides", s.max_strides, 1, 100000);
@@ -117,8 +124,6 @@ template <class V> void visit_fields(StopParams& s, V& v) {
 }
 
 template <class V> void visit_fields(OutputParams& o, V& v) {
-  v.text("trajectory", o.trajectory);
-  v.choice("format", o.format, {{"csv", TrajFormat::csv}, {"json", TrajFormat::json}});
   v.integer("every", o.every, 1, 100000000);
 }
 

@@ -51,7 +51,8 @@ void accumulate_peaks(const Terms& tm, const Discrete& d_step, double bw, RunRes
 class Run {
  public:
   Run(const Model& m, const Scenario& sc, const Snapshot* start, Trajectory* traj)
-      : m_(&m), sc_(&sc), start_(start), traj_(traj), w_(m, sc.dt), drv_(init_walker(w_, sc, start), w_) {
+      : m_(&m), sc_(&sc), start_(start), traj_(traj), w_(m, sc.dt),
+        drv_(init_walker(w_, sc, start), w_, start ? 0.5 * start->period : NAN) {
     if (traj_) traj_->reset();
     min_h_ = w_.state()[ix::x2];
     limits();

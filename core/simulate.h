@@ -41,8 +41,8 @@ struct RunResult {
                               // snapshot (-1: not recovered) [1]
   double last_section_distance = NAN;  // distance of the last left-BSP section to the snapshot [1]
   std::vector<double> section_distances;  // each left-BSP section after the pushes vs the snapshot [1]
-  double first_push_time = NAN;  // onset of the earliest push [s]
-  double last_push_end = NAN;    // end of the latest push [s]
+  double first_push_time = NAN;  // onset of the earliest push that began [s] (NaN: none began)
+  double last_push_end = NAN;    // end of the latest push that began [s]
   bool stopped_early = false;  // ended by horizon or recovery, before stop.duration
   long rk4_steps = 0;        // integration steps of the run [1]
   std::vector<BspRecord> bsps;

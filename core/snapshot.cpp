@@ -1,5 +1,7 @@
 #include "core/snapshot.h"
 
+#include "core/snapshot_io.h"
+
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
@@ -149,6 +151,7 @@ Snapshot continue_to(const Model& m, const Scenario& sc, const Model& m0, const 
 }  // namespace
 
 Snapshot make_snapshot(const Model& m, const Scenario& sc) {
+  if (!sc.snapshot.file.empty()) return load_snapshot_file(sc.snapshot.file, m, sc.dt);
   if (!sc.snapshot.continuation) {
     Walker w(m, sc.dt);
     w.start_initial(sc.initial);

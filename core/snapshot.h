@@ -10,7 +10,8 @@
 namespace reinit {
 
 // walk from the start state until successive left-BSP sections repeat within
-// tolerance; not converged is reported in the snapshot, not thrown
+// tolerance; not converged is reported in the snapshot, not thrown. With snapshot.file, the
+// snapshot of that file (core/snapshot_io.h)
 Snapshot make_snapshot(const Model& m, const Scenario& sc);
 
 // the parameters a fraction t of the way from a to b: every number (1 - t) a + t b, connection

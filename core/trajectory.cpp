@@ -17,6 +17,7 @@ struct RowInput {
   const Ankle& al;
   const Ankle& ar;
   double t;
+  double x0;  // the run's own start: horizontal positions count from x1 = 0 there [m]
 };
 
 struct Column {
@@ -32,15 +33,15 @@ double state_at(const RowInput& r) {
 // the trajectory's columns, in order: the one list of names and what each holds
 const Column kColumns[] = {
     {"t", [](const RowInput& r) { return r.t; }},
-    {"x1", state_at<0>}, {"x2", state_at<1>}, {"x3", state_at<2>},
+    {"x1", [](const RowInput& r) { return r.x[ix::x1] - r.x0; }}, {"x2", state_at<1>}, {"x3", state_at<2>},
     {"x4", state_at<3>}, {"x5", state_at<4>}, {"x6", state_at<5>},
     {"xd1", state_at<6>}, {"xd2", state_at<7>}, {"xd3", state_at<8>},
     {"xd4", state_at<9>}, {"xd5", state_at<10>}, {"xd6", state_at<11>},
     {"knee_l", [](const RowInput& r) { return knee_angle(r.x, kLeft); }},
     {"knee_r", [](const RowInput& r) { return knee_angle(r.x, kRight); }},
-    {"ankle_lx", [](const RowInput& r) { return r.al.x; }},
+    {"ankle_lx", [](const RowInput& r) { return r.al.x - r.x0; }},
     {"ankle_ly", [](const RowInput& r) { return r.al.y; }},
-    {"ankle_rx", [](const RowInput& r) { return r.ar.x; }},
+    {"ankle_rx", [](const RowInput& r) { return r.ar.x - r.x0; }},
     {"ankle_ry", [](const RowInput& r) { return r.ar.y; }},
     {"u_p1", [](const RowInput& r) { return r.x[ix::up1]; }},
     {"u_p2", [](const RowInput& r) { return r.x[ix::up2]; }},
@@ -75,7 +76,7 @@ void Trajectory::reset() {
 void Trajectory::record(const Walker& w, double t, const Terms& tm, const Discrete& d) {
   const State& x = w.state();
   const Ankle al = ankle(w.model(), x, kLeft), ar = ankle(w.model(), x, kRight);
-  const RowInput in{x, tm, d, al, ar, t};
+  const RowInput in{x, tm, d, al, ar, t, w.x1_start()};
   std::vector<double> r;
   r.reserve(std::size(kColumns));
   for (const Column& c : kColumns) r.push_back(c.get(in));

@@ -16,7 +16,8 @@ struct Trajectory {
 
   // empty table with this project's columns
   void reset();
-  // one row: the walker's state at time t, the forces terms of that state and the discrete state
+  // one row: the walker's state at time t, the force terms of that state and the discrete
+  // state; horizontal positions (x1, ankle x) count from the run's own start, x1 = 0
   void record(const Walker& w, double t, const Terms& tm, const Discrete& d);
 
   std::string to_csv() const;

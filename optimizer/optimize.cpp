@@ -59,7 +59,6 @@ WalkerObjective::WalkerObjective(const OptimizeConfig& c)
   sc_.phi_c_schedule.reference = ScheduleRef::push;
   sc_.phi_c_schedule.push = 0;
   sc_.phi_c_schedule.values.clear();
-  sc_.output.trajectory.clear();
   if (sc_.start == StartKind::snapshot) {
     snap_ = make_snapshot(model_, sc_);
     if (!snap_.converged)

@@ -22,7 +22,8 @@ struct CellResult {
   bool done = false;
   CellOutcome outcome = CellOutcome::walking;
   int bsps_survived = 0;        // BSPs after the last push ended [1]
-  double time_to_fall = NAN;    // fall time after the first push onset (NaN: no push began) [s]
+  double time_to_fall = NAN;    // fall time after the first push onset, > 0 (NaN: walking, or no push
+                                // began before the run fell or diverged) [s]
   double distance = NAN;        // hip travel of the run [m]
   double min_hip_height = NAN;  // [m]
   int steps_to_recover = -1;    // BSPs after the last push until back at the snapshot [1]

@@ -73,3 +73,25 @@ TEST_CASE("readings are switches with the printed reading selectable", "[config]
   CHECK(b.tr2_neuron == 1);                // T_r2 from u2 (u3 is neuron index 2)
   CHECK(a.tr2_neuron == 2);
 }
+
+TEST_CASE("a config never chooses where files are written: output.trajectory and output.format are refused",
+          "[config]") {
+  for (const char* text : {R"({"output": {"trajectory": "/tmp/t.csv"}})", R"({"output": {"format": "json"}})"}) {
+    INFO(text);
+    try {
+      scenario_from_json(Json::parse(text));
+      FAIL("accepted");
+    } catch (const ConfigError& e) {
+      CHECK((e.path() == "output.trajectory" || e.path() == "output.format"));
+      CHECK(e.message().find("reinit simulate -t") != std::string::npos);
+    }
+  }
+  // inside a sweep's base the path names the base
+  try {
+    scenario_from_json(Json::parse(R"({"output": {"trajectory": "../x.csv"}})"), "base");
+    FAIL("accepted");
+  } catch (const ConfigError& e) {
+    CHECK(e.path() == "base.output.trajectory");
+  }
+  CHECK(scenario_from_json(Json::parse(R"({"output": {"every": 3}})")).output.every == 3);
+}

@@ -1,0 +1,21 @@
+// The file form of a steady-gait snapshot: everything a run needs to continue the gait exactly
+// (state, discrete state, touchdowns, pending posture-neuron onsets), with the model and dt it
+// was made with, so that a scenario can start from a file instead of walking to the gait again.
+#pragma once
+
+#include <string>
+
+#include "core/config_io.h"
+#include "core/model.h"
+#include "core/walker.h"
+
+namespace reinit {
+
+// the snapshot with the model it belongs to (the "snapshot" block of `reinit snapshot`)
+Json snapshot_to_json(const Snapshot& s, const ModelParams& model);
+
+// a snapshot file written by `reinit snapshot -o`; ConfigError naming snapshot.file when it is
+// not one, or was made with another model or dt (naming the first field that differs)
+Snapshot load_snapshot_file(const std::string& path, const Model& m, double dt);
+
+}  // namespace reinit
