@@ -7,18 +7,17 @@
 
 #include "core/config_io.h"
 #include "core/error.h"
+#include "core/outcome.h"
 
 namespace reinit {
 
-const char* outcome_name(Outcome o) {
-  switch (o) {
-    case Outcome::walking: return "walking";
-    case Outcome::fell_forward: return "fell_forward";
-    case Outcome::fell_backward: return "fell_backward";
-    case Outcome::diverged: return "diverged";
-  }
-  return "?";
-}
+// a run's outcomes are the first classes of the outcome table, with the same codes
+static_assert(static_cast<int>(Outcome::walking) == static_cast<int>(OutcomeClass::walking) &&
+                  static_cast<int>(Outcome::fell_forward) == static_cast<int>(OutcomeClass::fell_forward) &&
+                  static_cast<int>(Outcome::fell_backward) == static_cast<int>(OutcomeClass::fell_backward) &&
+                  static_cast<int>(Outcome::diverged) == static_cast<int>(OutcomeClass::diverged),
+              "Outcome codes are OutcomeClass codes");
+const char* outcome_name(Outcome o) { return outcome_class_name(static_cast<OutcomeClass>(o)); }
 
 void validate(const Scenario& s) {
   // step counts must fit the integration's counters

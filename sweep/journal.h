@@ -26,7 +26,6 @@ class Journal {
   // at least every sync_interval seconds
   void append(size_t index, const CellResult& c);
   void sync();
-  const std::string& path() const { return path_; }
 
  private:
   void open_locked(const Json& want, const SweepConfig& cfg, const Shard& shard, std::vector<CellResult>& cells,

@@ -2,37 +2,81 @@
 
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/report.h"
 
 namespace reinit {
 
 namespace {
-const char* const kClasses[] = {"walking", "fell_forward", "fell_backward", "diverged", "no_gait", "undecided"};
 
-std::string csv_number(const Json& v) {
-  if (v.is_null()) return "";
-  return v.dump();
-}
-}  // namespace
+// the per-cell result columns, in their order in the map's results, the CSV and a journal line
+struct Column {
+  const char* name;  // results key and CSV column
+  const char* key;   // journal key
+  enum Kind { outcome, count, real, count_or_none } kind;  // count_or_none: -1 is null in the map
+  int CellResult::*count_field;
+  double CellResult::*real_field;
+};
 
-static_assert(sizeof(kClasses) / sizeof(kClasses[0]) == kCellOutcomes, "one name per outcome class");
-const char* cell_outcome_name(CellOutcome o) { return kClasses[static_cast<int>(o)]; }
+const Column kColumns[] = {
+    {"outcome", "o", Column::outcome, nullptr, nullptr},
+    {"bsps_survived", "b", Column::count, &CellResult::bsps_survived, nullptr},
+    {"time_to_fall", "t", Column::real, nullptr, &CellResult::time_to_fall},
+    {"distance", "d", Column::real, nullptr, &CellResult::distance},
+    {"min_hip_height", "h", Column::real, nullptr, &CellResult::min_hip_height},
+    {"steps_to_recover", "r", Column::count_or_none, &CellResult::steps_to_recover, nullptr},
+};
 
-CellOutcome cell_outcome_from(Outcome o) {
-  switch (o) {
-    case Outcome::walking: return CellOutcome::walking;
-    case Outcome::fell_forward: return CellOutcome::fell_forward;
-    case Outcome::fell_backward: return CellOutcome::fell_backward;
-    case Outcome::diverged: return CellOutcome::diverged;
+// the value in the map (outcome by name) or in a journal line (outcome by code, -1 as is)
+Json column_value(const Column& col, const CellResult& c, bool journal) {
+  switch (col.kind) {
+    case Column::outcome:
+      return journal ? Json(static_cast<int>(c.outcome)) : Json(outcome_class_name(c.outcome));
+    case Column::count: return c.*col.count_field;
+    case Column::real: return num_or_null(c.*col.real_field);
+    case Column::count_or_none:
+      return journal || c.*col.count_field >= 0 ? Json(c.*col.count_field) : Json(nullptr);
   }
-  return CellOutcome::diverged;
+  return nullptr;
 }
+
+// a journal line's value; throws on a bad one
+void read_column(const Column& col, const Json& v, CellResult& c) {
+  switch (col.kind) {
+    case Column::outcome:
+      if (!outcome_from_code(v.get<long long>(), c.outcome)) throw std::runtime_error("bad outcome code");
+      return;
+    case Column::count:
+    case Column::count_or_none: c.*col.count_field = v.get<int>(); return;
+    case Column::real: c.*col.real_field = v.is_null() ? NAN : v.get<double>(); return;
+  }
+}
+
+bool same_column(const Column& col, const CellResult& a, const CellResult& b) {
+  switch (col.kind) {
+    case Column::outcome: return a.outcome == b.outcome;
+    case Column::count:
+    case Column::count_or_none: return a.*col.count_field == b.*col.count_field;
+    case Column::real: {
+      const double x = a.*col.real_field, y = b.*col.real_field;
+      return std::memcmp(&x, &y, sizeof x) == 0 || (std::isnan(x) && std::isnan(y));
+    }
+  }
+  return false;
+}
+
+std::string csv_value(const Json& v) {
+  if (v.is_null()) return "";
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+}  // namespace
 
 CellResult cell_result_from(const RunResult& r, int horizon) {
   CellResult c;
   c.done = true;
-  c.outcome = cell_outcome_from(r.outcome);
+  c.outcome = static_cast<CellOutcome>(r.outcome);  // the same codes (core/outcome.h)
   if (horizon >= 0 && r.outcome == Outcome::walking && !r.stopped_early) c.outcome = CellOutcome::undecided;
   c.bsps_survived = r.bsps_after_push;
   if (r.outcome != Outcome::walking && std::isfinite(r.first_push_time))
@@ -44,36 +88,24 @@ CellResult cell_result_from(const RunResult& r, int horizon) {
 }
 
 Json cell_to_json(size_t index, const CellResult& c) {
-  return Json{{"i", index},
-              {"o", static_cast<int>(c.outcome)},
-              {"b", c.bsps_survived},
-              {"t", num_or_null(c.time_to_fall)},
-              {"d", num_or_null(c.distance)},
-              {"h", num_or_null(c.min_hip_height)},
-              {"r", c.steps_to_recover}};
+  Json j = {{"i", index}};
+  for (const Column& col : kColumns) j[col.key] = column_value(col, c, true);
+  return j;
 }
 
 CellResult cell_from_json(const Json& j, size_t& index) {
-  auto num = [&](const char* k) { return j.at(k).is_null() ? NAN : j.at(k).get<double>(); };
   CellResult c;
   index = j.at("i").get<size_t>();
-  const int o = j.at("o").get<int>();
-  if (o < 0 || o > 5) throw std::runtime_error("bad outcome code");
-  c.outcome = static_cast<CellOutcome>(o);
-  c.bsps_survived = j.at("b").get<int>();
-  c.time_to_fall = num("t");
-  c.distance = num("d");
-  c.min_hip_height = num("h");
-  c.steps_to_recover = j.at("r").get<int>();
+  for (const Column& col : kColumns) read_column(col, j.at(col.key), c);
   c.done = true;
   return c;
 }
 
 bool same_bits(const CellResult& a, const CellResult& b) {
-  auto eq = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0 || (std::isnan(x) && std::isnan(y)); };
-  return a.done == b.done && a.outcome == b.outcome && a.bsps_survived == b.bsps_survived &&
-         eq(a.time_to_fall, b.time_to_fall) && eq(a.distance, b.distance) &&
-         eq(a.min_hip_height, b.min_hip_height) && a.steps_to_recover == b.steps_to_recover;
+  if (a.done != b.done) return false;
+  for (const Column& col : kColumns)
+    if (!same_column(col, a, b)) return false;
+  return true;
 }
 
 Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
@@ -87,27 +119,16 @@ Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
   j["shape"] = cfg.shape();
   j["cells"] = cfg.cells();
   j["outcome_classes"] = Json::array();
-  for (const char* c : kClasses) j["outcome_classes"].push_back(c);
-  Json o = Json::array(), b = Json::array(), t = Json::array(), d = Json::array(), h = Json::array(),
-       r = Json::array();
-  for (const CellResult& c : m.cells) {
-    if (!c.done) {
-      for (Json* a : {&o, &b, &t, &d, &h, &r}) a->push_back(nullptr);
-      continue;
-    }
-    o.push_back(cell_outcome_name(c.outcome));
-    b.push_back(c.bsps_survived);
-    t.push_back(num_or_null(c.time_to_fall));
-    d.push_back(num_or_null(c.distance));
-    h.push_back(num_or_null(c.min_hip_height));
-    r.push_back(c.steps_to_recover >= 0 ? Json(c.steps_to_recover) : Json(nullptr));
+  for (const OutcomeInfo& o : kOutcomes) j["outcome_classes"].push_back(o.name);
+  Json results = Json::object();
+  for (const Column& col : kColumns) {
+    Json& a = results[col.name] = Json::array();
+    for (const CellResult& c : m.cells) a.push_back(c.done ? column_value(col, c, false) : Json(nullptr));
   }
-  j["results"] = {{"outcome", o}, {"bsps_survived", b}, {"time_to_fall", t}, {"distance", d},
-                  {"min_hip_height", h}, {"steps_to_recover", r}};
-  j["markers"] = {{"phi_c_normal", cfg.base["model"]["posture"]["phi_c_normal"]},
-                  {"horizon", cfg.horizon}};
+  j["results"] = std::move(results);
+  j["markers"] = {{"phi_c_normal", cfg.base.model.posture.phi_c_normal}, {"horizon", cfg.horizon}};
   j["snapshots"] = m.snapshots;
-  Json run = {{"dt", cfg.base["dt"]},
+  Json run = {{"dt", cfg.base.dt},
               {"threads", m.run.threads},
               {"wall_time_s", m.run.wall_time_s},
               {"cells_run", m.run.cells_run},
@@ -125,35 +146,21 @@ std::string map_json_to_csv(const Json& map) {
   std::ostringstream o;
   const Json& axes = map["axes"];
   const Json& res = map["results"];
-  const char* const cols[] = {"outcome", "bsps_survived", "time_to_fall", "distance", "min_hip_height",
-                              "steps_to_recover"};
   o << "cell";
   for (const Json& a : axes) o << "," << a["path"].get<std::string>();
-  for (const char* c : cols) o << "," << c;
+  for (const Column& col : kColumns) o << "," << col.name;
   o << "\n";
   const size_t n = map["cells"].get<size_t>();
-  std::vector<size_t> shape;
-  for (const Json& a : axes) shape.push_back(a["values"].size());
+  Grid grid;
+  for (const Json& a : axes) grid.shape.push_back(a["values"].size());
   for (size_t i = 0; i < n; ++i) {
     o << i;
-    std::vector<size_t> c(shape.size());
-    size_t rest = i;
-    for (size_t k = shape.size(); k-- > 0;) {
-      c[k] = rest % shape[k];
-      rest /= shape[k];
-    }
-    for (size_t k = 0; k < shape.size(); ++k) o << "," << axes[k]["values"][c[k]].dump();
-    for (const char* col : cols) {
-      const Json& v = res[col][i];
-      o << "," << (v.is_string() ? v.get<std::string>() : csv_number(v));
-    }
+    const std::vector<size_t> c = grid.coords(i);
+    for (size_t k = 0; k < c.size(); ++k) o << "," << axes[k]["values"][c[k]].dump();
+    for (const Column& col : kColumns) o << "," << csv_value(res[col.name][i]);
     o << "\n";
   }
   return o.str();
-}
-
-std::string map_to_csv(const SweepConfig& cfg, const SurvivalMap& m) {
-  return map_json_to_csv(map_to_json(cfg, m));
 }
 
 namespace {
@@ -184,14 +191,14 @@ void check_shard_map(const Json& j, const std::string& nm) {
     need(run.contains(k) && run[k].is_number_unsigned(), std::string("run.") + k, "missing or not a count >= 0");
   need(j.contains("results") && j["results"].is_object(), "results", "missing");
   const size_t n = j["cells"].get<size_t>();
-  for (const char* k : {"outcome", "bsps_survived", "time_to_fall", "distance", "min_hip_height", "steps_to_recover"})
-    need(j["results"].contains(k) && j["results"][k].is_array() && j["results"][k].size() == n,
-         std::string("results.") + k, "missing or not an array of " + std::to_string(n) + " cells");
+  for (const Column& col : kColumns)
+    need(j["results"].contains(col.name) && j["results"][col.name].is_array() && j["results"][col.name].size() == n,
+         std::string("results.") + col.name, "missing or not an array of " + std::to_string(n) + " cells");
   const Json& outcomes = j["results"]["outcome"];
   for (size_t i = 0; i < n; ++i) {
     const Json& o = outcomes[i];
-    bool known = o.is_null();
-    for (int c = 0; !known && c < kCellOutcomes; ++c) known = o.is_string() && o == cell_outcome_name(static_cast<CellOutcome>(c));
+    OutcomeClass c;
+    const bool known = o.is_null() || (o.is_string() && outcome_from_name(o.get<std::string>(), c));
     need(known, "results.outcome[" + std::to_string(i) + "]", "not an outcome class: " + o.dump());
   }
   for (const char* k : {"reinit_version", "git_commit"})

@@ -1,22 +1,18 @@
 // Per-cell results of a sweep and the survival map they form (docs/sweep.md has the format).
 #pragma once
 
-#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "core/config_io.h"
+#include "core/outcome.h"
 #include "core/simulate.h"
 #include "sweep/grid.h"
 
 namespace reinit {
 
-// outcome classes of a cell; no_gait: its model reached no steady gait to start from;
-// undecided: stop.duration ran out before the horizon, with the gait not back at the snapshot
-enum class CellOutcome : std::uint8_t { walking, fell_forward, fell_backward, diverged, no_gait, undecided };
-constexpr int kCellOutcomes = 6;  // the classes above
-const char* cell_outcome_name(CellOutcome o);
-CellOutcome cell_outcome_from(Outcome o);
+// a run's outcome, or no_gait or undecided (core/outcome.h)
+using CellOutcome = OutcomeClass;
 
 struct CellResult {
   bool done = false;
@@ -60,7 +56,6 @@ struct SurvivalMap {
 
 // the map document; `run` holds what differs between runs (timing, threads, shard)
 Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m);
-std::string map_to_csv(const SweepConfig& cfg, const SurvivalMap& m);
 
 // merge shard documents into the map an unsplit run gives; ConfigError for missing,
 // duplicate or mismatched shards

@@ -79,7 +79,7 @@ TEST_CASE("1-D and 2-D sweep cells equal single simulations of the same scenario
     opt.threads = 2;
     const SweepOutcome r = run_sweep(cfg, opt);
     REQUIRE(!r.interrupted);
-    const Scenario base = scenario_from_json(cfg.base);
+    const Scenario& base = cfg.base;
     const Model m = make_model(base.model);
     const Snapshot snap = make_snapshot(m, base);
     bool saw_walk = false, saw_fall = false;
@@ -117,6 +117,36 @@ TEST_CASE("a 1-D force sweep equals scenarios built directly, not through the sw
   }
   CHECK(r.map.cells[0].outcome == CellOutcome::walking);
   CHECK(r.map.cells[2].outcome == CellOutcome::fell_backward);
+}
+
+TEST_CASE("an axis sets its field on the cell's scenario: list entries, integers, the field's unit",
+          "[sweep]") {
+  const SweepConfig cfg = sweep_from_json(Json::parse(R"({
+    "base": {"pushes": [{"force": 30}]},
+    "axes": [{"path": "model.neural.weights[3].w", "values": [0.25, 2.5]},
+             {"path": "pushes[0].onset.index", "values": [3]},
+             {"path": "model.body.m1", "values": [40]}]})"));
+  CHECK(cfg.axes[0].unit == "1");
+  CHECK(cfg.axes[1].unit == "1");
+  CHECK(cfg.axes[2].unit == "kg");
+  for (size_t i = 0; i < cfg.cells(); ++i) {
+    const Scenario sc = cfg.cell_scenario(i);
+    INFO("cell " << i);
+    CHECK(sc.model.neural.weights[3].w == (i == 0 ? 0.25 : 2.5));
+    CHECK(sc.model.neural.weights[2].w == Scenario{}.model.neural.weights[2].w);
+    CHECK(sc.pushes[0].onset.index == 3);
+    CHECK(sc.model.body.m1 == 40.0);
+    CHECK(sc.stop.horizon == cfg.horizon);  // the sweep's horizon and early exit in every cell
+    CHECK(sc.stop.stop_on_recovery == cfg.early_exit);
+    // the JSON form replays the same scenario
+    CHECK(to_json(scenario_from_json(cfg.cell_json(i))) == to_json(sc));
+  }
+  const size_t weights = Scenario{}.model.neural.weights.size();
+  std::string err;
+  CHECK(sh("sweep " + put("weight_oob.json", Json::parse(R"({"axes": [{"path": "model.neural.weights[)" +
+                                                          std::to_string(weights) + R"(].w", "values": [1]}]})")) +
+               " -o " + tmpdir() + "/weight_oob_map.json", &err) == 2);
+  CHECK_THAT(err, Catch::Matchers::Contains("axes[0].path") && Catch::Matchers::Contains("no numeric field"));
 }
 
 TEST_CASE("integer fields are axes; schedule entries grow with the cell's phi_c_normal; a short "
@@ -209,7 +239,7 @@ TEST_CASE("the map's rk4_steps is the sweep's work: threads do not change it, sh
   CHECK(a.map.run.rk4_steps == b.map.run.rk4_steps);
   CHECK(same_cells(a.map, c.map));
   // without shared prefixes the work is the snapshot's walk plus each cell's whole run
-  const Scenario base = scenario_from_json(cfg.base);
+  const Scenario& base = cfg.base;
   const Model m = make_model(base.model);
   const Snapshot snap = make_snapshot(m, base);
   long sum = std::lround(snap.time / snap.dt);
@@ -237,7 +267,7 @@ TEST_CASE("which cells share a prefix is planned, not raced: many groups, exact 
   CHECK(same_cells(a.map, c.map));
   CHECK(a.map.run.rk4_steps == b.map.run.rk4_steps);
   // shared: each group's prefix once instead of once per cell
-  const Scenario base = scenario_from_json(cfg.base);
+  const Scenario& base = cfg.base;
   const Model m = make_model(base.model);
   const Snapshot snap = make_snapshot(m, base);
   long saved = 0;

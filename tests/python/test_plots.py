@@ -322,6 +322,12 @@ class Heatmap(PlotTestBase):
         self.assertEqual(out[1, 0], "walking", "no push at phi_c_normal walks\n%s" % out)
         self.assertTrue(np.isin(out[:, 2], FELL).all(), "160 N: falls at every phi_c\n%s" % out)
 
+    def test_every_outcome_class_of_a_map_has_a_colour_and_a_label(self):
+        # the class list is core/outcome.h's table, written into every map by reinit
+        classes = rp.load_json(self.path("map_mixed.json"))["outcome_classes"]
+        self.assertEqual(list(rp.OUTCOME_COLORS), classes)
+        self.assertEqual(list(rp.OUTCOME_LABELS), classes)
+
     def test_mixed_map_shows_walking_and_falling(self):
         out = self.path("heat_mixed.png")
         self.script("plot_heatmap.py", self.path("map_mixed.json"), "-o", out, "--overlay", "bsps",
