@@ -1,101 +1,128 @@
 // reinit simulate / snapshot / defaults
 #include <chrono>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 
 #include "cli/commands.h"
 
 namespace reinit::cli {
 
-void add_simulate(CLI::App& app) {
+namespace {
+
+struct SimulateArgs {
+  std::string config;
+  std::string out = "-";
+  std::string traj;
+  bool no_bsps = false;
+};
+
+// the scenario with -t applied; ConfigError for outputs that cannot be written, before the run
+Scenario simulate_scenario(const SimulateArgs& a) {
+  Scenario sc = load_scenario_file(a.config);
+  if (!a.traj.empty()) {
+    sc.output.trajectory = a.traj;
+    const bool json = a.traj.size() > 5 && a.traj.substr(a.traj.size() - 5) == ".json";
+    sc.output.format = json ? TrajFormat::json : TrajFormat::csv;
+  }
+  const std::string traj_option = a.traj.empty() ? "output.trajectory" : "--trajectory";
+  check_writable(a.out, "--output");
+  check_writable(sc.output.trajectory, traj_option);
+  if (!sc.output.trajectory.empty() && a.out != "-" && !a.out.empty()) {
+    std::error_code ec1, ec2;
+    const auto p = std::filesystem::weakly_canonical(a.out, ec1);
+    const auto q = std::filesystem::weakly_canonical(sc.output.trajectory, ec2);
+    if (!ec1 && !ec2 && p == q)
+      throw ConfigError(traj_option, "'" + sc.output.trajectory + "' is also the summary's path (--output): give two files");
+  }
+  return sc;
+}
+
+// the steady gait the run starts from; runtime_error if it was not reached
+Snapshot start_snapshot(const Model& m, const Scenario& sc) {
+  Snapshot snap = make_snapshot(m, sc);
+  if (!snap.converged)
+    throw std::runtime_error(std::string("snapshot: the steady gait was not reached ") +
+                             (sc.snapshot.continuation ? "by continuation from the default gait ("
+                                                       : "from the start state (") +
+                             std::to_string(snap.strides) + " strides, residual " + format_number(snap.residual) +
+                             "): try snapshot.continuation, start \"initial\" or other parameters");
+  return snap;
+}
+
+int simulate_command(const SimulateArgs& a) {
+  const Scenario sc = simulate_scenario(a);
+  const Model m = make_model(sc.model);
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool need_snap = sc.start == StartKind::snapshot;
+  const Snapshot snap = need_snap ? start_snapshot(m, sc) : Snapshot{};
+  Trajectory tr;
+  const bool want_traj = !sc.output.trajectory.empty();
+  const RunResult r = simulate(m, sc, need_snap ? &snap : nullptr, want_traj ? &tr : nullptr);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Json j = metadata();
+  j["config_file"] = a.config;
+  j["result"] = result_to_json(r, !a.no_bsps);
+  if (need_snap)
+    j["snapshot"] = {{"strides", snap.strides}, {"residual", snap.residual}, {"period", snap.period}, {"time", snap.time}};
+  j["wall_time_s"] = wall;
+  j["config"] = to_json(sc);
+  // the trajectory first: a failure then leaves no summary that claims a finished run
+  if (want_traj)
+    write_file_atomic(sc.output.trajectory, sc.output.format == TrajFormat::json ? tr.to_json() : tr.to_csv());
+  write_output(a.out, j.dump(2) + "\n");
+  std::fprintf(stderr,
+               "reinit: %s after %.2f s: %d BSPs, %.3f m, mean speed %.3f m/s, step period "
+               "%.4f s, step length %.4f m, knee at BSP %.4f rad, peak knee torque in stance %.3f Nm/N\n",
+               outcome_name(r.outcome), r.t_end, r.steps, r.distance, r.mean_speed, r.step_period,
+               r.step_length, r.knee_at_bsp, r.peak_torque_stance.knee);
+  return 0;
+}
+
+struct SnapshotArgs {
+  std::string config;
+  std::string out = "-";
+};
+
+int snapshot_command(const SnapshotArgs& a) {
+  const Scenario sc = load_scenario_file(a.config);
+  const Model m = make_model(sc.model);
+  const Snapshot s = make_snapshot(m, sc);
+  Json j = metadata();
+  j["snapshot"] = snapshot_to_json(s);
+  write_output(a.out, j.dump(2) + "\n");
+  std::fprintf(stderr, "reinit: snapshot %s after %d strides (%.2f s), residual %.3g, period %.5f s\n",
+               s.converged ? "converged" : "NOT converged", s.strides, s.time, s.residual, s.period);
+  return s.converged ? 0 : 1;
+}
+
+}  // namespace
+
+Subcommand add_simulate(CLI::App& app) {
+  auto a = std::make_shared<SimulateArgs>();
   auto* sub = app.add_subcommand("simulate", "Run one scenario and write a JSON summary");
-  static std::string config, out = "-", traj;
-  static bool no_bsps = false;
-  sub->add_option("config", config, "scenario JSON (see configs/ and docs/config.md)")->required();
-  sub->add_option("-o,--output", out, "summary JSON path ('-' = stdout)");
-  sub->add_option("-t,--trajectory", traj, "write a decimated trajectory here (.csv or .json); "
-                                           "overrides output.trajectory");
-  sub->add_flag("--no-bsps", no_bsps, "leave the per-BSP list out of the summary");
-  register_command(sub, [] {
-    Scenario sc = load_scenario_file(config);
-    if (!traj.empty()) {
-      sc.output.trajectory = traj;
-      const bool json = traj.size() > 5 && traj.substr(traj.size() - 5) == ".json";
-      sc.output.format = json ? TrajFormat::json : TrajFormat::csv;
-    }
-    check_writable(out, "--output");
-    check_writable(sc.output.trajectory, traj.empty() ? "output.trajectory" : "--trajectory");
-    if (!sc.output.trajectory.empty() && out != "-" && !out.empty()) {
-      std::error_code ec1, ec2;
-      const auto a = std::filesystem::weakly_canonical(out, ec1), b = std::filesystem::weakly_canonical(sc.output.trajectory, ec2);
-      if (!ec1 && !ec2 && a == b)
-        throw ConfigError(traj.empty() ? "output.trajectory" : "--trajectory",
-                          "'" + sc.output.trajectory + "' is also the summary's path (--output): give two files");
-    }
-    const Model m = make_model(sc.model);
-    const auto t0 = std::chrono::steady_clock::now();
-    Snapshot snap;
-    const bool need_snap = sc.start == StartKind::snapshot;
-    if (need_snap) {
-      snap = make_snapshot(m, sc);
-      if (!snap.converged)
-        throw std::runtime_error(std::string("snapshot: the steady gait was not reached ") +
-                                          (sc.snapshot.continuation ? "by continuation from the default gait ("
-                                                                    : "from the start state (") +
-                                          std::to_string(snap.strides) + " strides, residual " +
-                                          format_number(snap.residual) +
-                                          "): try snapshot.continuation, start \"initial\" or other parameters");
-    }
-    Trajectory tr;
-    const bool want_traj = !sc.output.trajectory.empty();
-    const RunResult r = simulate(m, sc, need_snap ? &snap : nullptr, want_traj ? &tr : nullptr);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    Json j = metadata();
-    j["config_file"] = config;
-    j["result"] = result_to_json(r, !no_bsps);
-    if (need_snap)
-      j["snapshot"] = {{"strides", snap.strides}, {"residual", snap.residual},
-                       {"period", snap.period}, {"time", snap.time}};
-    j["wall_time_s"] = wall;
-    j["config"] = to_json(sc);
-    // the trajectory first: a failure then leaves no summary that claims a finished run
-    if (want_traj)
-      write_file_atomic(sc.output.trajectory,
-                        sc.output.format == TrajFormat::json ? tr.to_json() : tr.to_csv());
-    write_output(out, j.dump(2) + "\n");
-    std::fprintf(stderr,
-                 "reinit: %s after %.2f s: %d BSPs, %.3f m, mean speed %.3f m/s, step period "
-                 "%.4f s, step length %.4f m, knee at BSP %.4f rad, peak knee torque in stance %.3f Nm/N\n",
-                 outcome_name(r.outcome), r.t_end, r.steps, r.distance, r.mean_speed, r.step_period,
-                 r.step_length, r.knee_at_bsp, r.peak_torque_stance.knee);
-    return 0;
-  });
+  sub->add_option("config", a->config, "scenario JSON (see configs/ and docs/config.md)")->required();
+  sub->add_option("-o,--output", a->out, "summary JSON path ('-' = stdout)");
+  sub->add_option("-t,--trajectory", a->traj, "write a decimated trajectory here (.csv or .json); "
+                                              "overrides output.trajectory");
+  sub->add_flag("--no-bsps", a->no_bsps, "leave the per-BSP list out of the summary");
+  return {sub, [a] { return simulate_command(*a); }};
 }
 
-void add_snapshot(CLI::App& app) {
+Subcommand add_snapshot(CLI::App& app) {
+  auto a = std::make_shared<SnapshotArgs>();
   auto* sub = app.add_subcommand("snapshot", "Walk to the steady gait and write its snapshot");
-  static std::string config, out = "-";
-  sub->add_option("config", config, "scenario JSON (model, dt, initial, snapshot are used)")->required();
-  sub->add_option("-o,--output", out, "snapshot JSON path ('-' = stdout)");
-  register_command(sub, [] {
-    const Scenario sc = load_scenario_file(config);
-    const Model m = make_model(sc.model);
-    const Snapshot s = make_snapshot(m, sc);
-    Json j = metadata();
-    j["snapshot"] = snapshot_to_json(s);
-    write_output(out, j.dump(2) + "\n");
-    std::fprintf(stderr, "reinit: snapshot %s after %d strides (%.2f s), residual %.3g, period %.5f s\n",
-                 s.converged ? "converged" : "NOT converged", s.strides, s.time, s.residual, s.period);
-    return s.converged ? 0 : 1;
-  });
+  sub->add_option("config", a->config, "scenario JSON (model, dt, initial, snapshot are used)")->required();
+  sub->add_option("-o,--output", a->out, "snapshot JSON path ('-' = stdout)");
+  return {sub, [a] { return snapshot_command(*a); }};
 }
 
-void add_defaults(CLI::App& app) {
+Subcommand add_defaults(CLI::App& app) {
   auto* sub = app.add_subcommand("defaults", "Print the default scenario with every field");
-  register_command(sub, [] {
-    write_output("-", to_json(Scenario{}).dump(2) + "\n");
-    return 0;
-  });
+  return {sub, [] {
+            write_output("-", to_json(Scenario{}).dump(2) + "\n");
+            return 0;
+          }};
 }
 
 }  // namespace reinit::cli

@@ -1,9 +1,11 @@
 // reinit sweep / merge
-#include <atomic>
+#include <algorithm>
 #include <chrono>
-#include <csignal>
+#include <cmath>
 #include <cstdio>
-#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include <omp.h>
 #include <unistd.h>
@@ -79,113 +81,140 @@ class Progress {
   size_t start_done_ = 0;
 };
 
-}  // namespace
+struct SweepArgs {
+  std::string config, out, csv, shard, cell;
+  int threads = 0;
+  bool dry_run = false, no_prefix = false;
+};
 
-void add_sweep(CLI::App& app) {
-  auto* sub = app.add_subcommand("sweep", "Run a sweep config and write a survival map (JSON)");
-  static std::string config, out, csv, shard_s, cell_s;
-  static int threads = 0;
-  static bool dry_run = false, no_prefix = false;
-  sub->add_option("config", config, "sweep JSON: {base, axes, horizon, early_exit} (docs/sweep.md)")->required();
-  sub->add_option("-o,--output", out, "survival map path; its journal is OUTPUT.journal");
-  sub->add_option("--csv", csv, "also write one CSV row per cell here");
-  sub->add_option("--shard", shard_s, "run only shard I of N (cells with index % N == I), e.g. 0/4");
-  sub->add_option("-j,--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
-  sub->add_flag("--dry-run", dry_run, "print the cell count and an estimated wall time, run nothing");
-  sub->add_flag("--no-prefix", no_prefix, "walk every cell from its start instead of resuming the run "
-                                         "prefix cells share up to the first push (same results; for benchmarks)");
-  sub->add_option("--cell", cell_s, "print the scenario JSON of cell K (replay it with 'reinit simulate')");
-  register_command(sub, [] {
-    const SweepConfig cfg = sweep_from_json(read_json_file(config));
-    Shard shard;
-    const bool sharded = !shard_s.empty();
-    if (sharded) shard = parse_shard(shard_s);
-    if (threads < 0 || threads > 1024)
-      throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(threads));
-    const int nthreads = threads > 0 ? threads : omp_get_max_threads();
-    if (!cell_s.empty()) {
-      size_t k = 0;
-      const bool digits = !cell_s.empty() && cell_s.size() <= 18 &&
-                          cell_s.find_first_not_of("0123456789") == std::string::npos;
-      if (!digits) throw ConfigError("--cell", "expected a cell index (0, 1, ...), got '" + cell_s + "'");
-      k = std::stoul(cell_s);
-      if (k >= cfg.cells())
-        throw ConfigError("--cell", "cell " + cell_s + " out of range (sweep has " + std::to_string(cfg.cells()) + " cells)");
-      write_output("-", cfg.cell_json(k).dump(2) + "\n");
-      return 0;
-    }
-    size_t mine = 0;
-    for (size_t i = 0; i < cfg.cells(); ++i) mine += shard.owns(i) ? 1 : 0;
-    if (dry_run) {
-      // calibrate on a few cells spread over the grid, one thread
-      const auto t0 = std::chrono::steady_clock::now();
-      const SnapshotSet snaps = make_snapshots(cfg, nthreads);
-      const double t_snap = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const size_t probes = std::min<size_t>(8, cfg.cells());
-      const auto t1 = std::chrono::steady_clock::now();
-      for (size_t p = 0; p < probes; ++p) run_cell(cfg, snaps, (p * cfg.cells()) / probes);
-      const double per = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count() / static_cast<double>(probes);
-      const double est = t_snap + per * static_cast<double>(mine) / nthreads;
-      std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", cfg.cells(), mine,
-                  cfg.axes.size(), snaps.snaps.size());
-      std::printf("calibration: %.1f ms per cell over %zu cells, snapshots %.2f s\n", per * 1e3, probes, t_snap);
-      std::printf("estimated wall time with %d thread(s): %s\n", nthreads, fmt_duration(est).c_str());
-      return 0;
-    }
-    if (out.empty()) throw ConfigError("--output", "a map path is required (or use --dry-run / --cell)");
-    check_writable(out, "--output");
-    check_writable(csv, "--csv");
-    const StopSignals signals;
-    SweepOptions opt;
-    opt.journal_path = out + ".journal";
-    opt.shard = shard;
-    opt.sharded = sharded;
-    opt.threads = nthreads;
-    opt.share_prefixes = !no_prefix;
-    opt.stop = signals.flag();
-    Progress bar;
-    opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
-    const SweepOutcome r = run_sweep(cfg, opt);
-    if (r.interrupted) {
-      std::fprintf(stderr, "reinit: sweep stopped; %s keeps the finished cells: rerun the same command to resume\n",
-                   opt.journal_path.c_str());
-      return 130;
-    }
-    Json map = map_to_json(cfg, r.map);
-    map["run"]["config_file"] = config;
-    write_file_atomic(out, map.dump() + "\n");
-    if (!csv.empty()) write_file_atomic(csv, map_json_to_csv(map));
-    ::unlink(opt.journal_path.c_str());  // the map now holds every cell
-    size_t walking = 0, total = 0;
-    for (size_t i = 0; i < r.map.cells.size(); ++i)
-      if (r.map.cells[i].done) ++total, walking += r.map.cells[i].outcome == CellOutcome::walking;
-    std::fprintf(stderr, "reinit: %zu cells (%zu resumed) in %.1f s with %d thread(s): %zu walking, %zu not; map %s\n",
-                 total, r.map.run.cells_resumed, r.map.run.wall_time_s, r.map.run.threads, walking,
-                 total - walking, out.c_str());
-    return 0;
-  });
+// --cell K: the cell's scenario JSON on stdout
+int print_cell(const SweepConfig& cfg, const std::string& cell) {
+  const bool digits = !cell.empty() && cell.size() <= 18 && cell.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits) throw ConfigError("--cell", "expected a cell index (0, 1, ...), got '" + cell + "'");
+  const size_t k = std::stoul(cell);
+  if (k >= cfg.cells())
+    throw ConfigError("--cell", "cell " + cell + " out of range (sweep has " + std::to_string(cfg.cells()) + " cells)");
+  write_output("-", cfg.cell_json(k).dump(2) + "\n");
+  return 0;
 }
 
-void add_merge(CLI::App& app) {
+// --dry-run: counts and an estimated wall time, calibrated on a few cells spread over the
+// grid, one thread
+int dry_run(const SweepConfig& cfg, const Shard& shard, int nthreads) {
+  size_t mine = 0;
+  for (size_t i = 0; i < cfg.cells(); ++i) mine += shard.owns(i) ? 1 : 0;
+  const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const SnapshotSet snaps = make_snapshots(cfg, nthreads);
+  const double t_snap = seconds_since(t0);
+  const size_t probes = std::min<size_t>(8, cfg.cells());
+  const auto t1 = std::chrono::steady_clock::now();
+  for (size_t p = 0; p < probes; ++p) run_cell(cfg, snaps, (p * cfg.cells()) / probes);
+  const double per = seconds_since(t1) / static_cast<double>(probes);
+  const double est = t_snap + per * static_cast<double>(mine) / nthreads;
+  std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", cfg.cells(), mine, cfg.axes.size(),
+              snaps.snaps.size());
+  std::printf("calibration: %.1f ms per cell over %zu cells, snapshots %.2f s\n", per * 1e3, probes, t_snap);
+  std::printf("estimated wall time with %d thread(s): %s\n", nthreads, fmt_duration(est).c_str());
+  return 0;
+}
+
+// the map (and CSV) of a finished sweep; the journal is removed once the map holds every cell
+void write_map(const SweepConfig& cfg, const SweepArgs& a, const SweepOutcome& r, const std::string& journal) {
+  Json map = map_to_json(cfg, r.map);
+  map["run"]["config_file"] = a.config;
+  write_file_atomic(a.out, map.dump() + "\n");
+  if (!a.csv.empty()) write_file_atomic(a.csv, map_json_to_csv(map));
+  ::unlink(journal.c_str());
+  size_t walking = 0, total = 0;
+  for (const CellResult& c : r.map.cells)
+    if (c.done) ++total, walking += c.outcome == CellOutcome::walking;
+  std::fprintf(stderr, "reinit: %zu cells (%zu resumed) in %.1f s with %d thread(s): %zu walking, %zu not; map %s\n",
+               total, r.map.run.cells_resumed, r.map.run.wall_time_s, r.map.run.threads, walking, total - walking,
+               a.out.c_str());
+}
+
+// the sweep itself, resumable from OUTPUT.journal; exit 130 when stopped by a signal
+int run_map(const SweepConfig& cfg, const SweepArgs& a, const Shard& shard, int nthreads) {
+  if (a.out.empty()) throw ConfigError("--output", "a map path is required (or use --dry-run / --cell)");
+  check_writable(a.out, "--output");
+  check_writable(a.csv, "--csv");
+  const StopSignals signals;
+  SweepOptions opt;
+  opt.journal_path = a.out + ".journal";
+  opt.shard = shard;
+  opt.sharded = !a.shard.empty();
+  opt.threads = nthreads;
+  opt.share_prefixes = !a.no_prefix;
+  opt.stop = signals.flag();
+  Progress bar;
+  opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
+  const SweepOutcome r = run_sweep(cfg, opt);
+  if (r.interrupted) {
+    std::fprintf(stderr, "reinit: sweep stopped; %s keeps the finished cells: rerun the same command to resume\n",
+                 opt.journal_path.c_str());
+    return 130;
+  }
+  write_map(cfg, a, r, opt.journal_path);
+  return 0;
+}
+
+int sweep_command(const SweepArgs& a) {
+  const SweepConfig cfg = sweep_from_json(read_json_file(a.config));
+  const Shard shard = a.shard.empty() ? Shard{} : parse_shard(a.shard);
+  if (a.threads < 0 || a.threads > 1024)
+    throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(a.threads));
+  const int nthreads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  if (!a.cell.empty()) return print_cell(cfg, a.cell);
+  if (a.dry_run) return dry_run(cfg, shard, nthreads);
+  return run_map(cfg, a, shard, nthreads);
+}
+
+struct MergeArgs {
+  std::vector<std::string> inputs;
+  std::string out, csv;
+  bool mixed = false;
+};
+
+int merge_command(const MergeArgs& a) {
+  check_writable(a.out, "--output");
+  check_writable(a.csv, "--csv");
+  std::vector<Json> docs;
+  for (const std::string& p : a.inputs) docs.push_back(read_json_file(p));
+  const Json map = merge_shards(docs, a.inputs, a.mixed);
+  write_file_atomic(a.out, map.dump() + "\n");
+  if (!a.csv.empty()) write_file_atomic(a.csv, map_json_to_csv(map));
+  std::fprintf(stderr, "reinit: merged %zu shards into %s\n", a.inputs.size(), a.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Subcommand add_sweep(CLI::App& app) {
+  auto a = std::make_shared<SweepArgs>();
+  auto* sub = app.add_subcommand("sweep", "Run a sweep config and write a survival map (JSON)");
+  sub->add_option("config", a->config, "sweep JSON: {base, axes, horizon, early_exit} (docs/sweep.md)")->required();
+  sub->add_option("-o,--output", a->out, "survival map path; its journal is OUTPUT.journal");
+  sub->add_option("--csv", a->csv, "also write one CSV row per cell here");
+  sub->add_option("--shard", a->shard, "run only shard I of N (cells with index % N == I), e.g. 0/4");
+  sub->add_option("-j,--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
+  sub->add_flag("--dry-run", a->dry_run, "print the cell count and an estimated wall time, run nothing");
+  sub->add_flag("--no-prefix", a->no_prefix, "walk every cell from its start instead of resuming the run "
+                                             "prefix cells share up to the first push (same results; for benchmarks)");
+  sub->add_option("--cell", a->cell, "print the scenario JSON of cell K (replay it with 'reinit simulate')");
+  return {sub, [a] { return sweep_command(*a); }};
+}
+
+Subcommand add_merge(CLI::App& app) {
+  auto a = std::make_shared<MergeArgs>();
   auto* sub = app.add_subcommand("merge", "Merge the shard maps of one sweep into its full map");
-  static std::vector<std::string> inputs;
-  static std::string out, csv;
-  static bool mixed = false;
-  sub->add_option("shards", inputs, "shard maps written by 'reinit sweep --shard I/N'")->required();
-  sub->add_option("-o,--output", out, "merged map path")->required();
-  sub->add_option("--csv", csv, "also write one CSV row per cell here");
-  sub->add_flag("--allow-mixed-builds", mixed, "merge shards made by different reinit builds (git commits)");
-  register_command(sub, [] {
-    check_writable(out, "--output");
-    check_writable(csv, "--csv");
-    std::vector<Json> docs;
-    for (const std::string& p : inputs) docs.push_back(read_json_file(p));
-    const Json map = merge_shards(docs, inputs, mixed);
-    write_file_atomic(out, map.dump() + "\n");
-    if (!csv.empty()) write_file_atomic(csv, map_json_to_csv(map));
-    std::fprintf(stderr, "reinit: merged %zu shards into %s\n", inputs.size(), out.c_str());
-    return 0;
-  });
+  sub->add_option("shards", a->inputs, "shard maps written by 'reinit sweep --shard I/N'")->required();
+  sub->add_option("-o,--output", a->out, "merged map path")->required();
+  sub->add_option("--csv", a->csv, "also write one CSV row per cell here");
+  sub->add_flag("--allow-mixed-builds", a->mixed, "merge shards made by different reinit builds (git commits)");
+  return {sub, [a] { return merge_command(*a); }};
 }
 
 }  // namespace reinit::cli

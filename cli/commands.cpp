@@ -4,9 +4,6 @@
 #include <csignal>
 #include <cstring>
 #include <cstdio>
-#include <iostream>
-#include <utility>
-#include <vector>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -23,11 +20,6 @@ extern "C" void on_stop_signal(int) {
   std::signal(SIGINT, SIG_DFL);  // a second signal ends the process
   std::signal(SIGTERM, SIG_DFL);
 }
-
-std::vector<std::pair<CLI::App*, std::function<int()>>>& registry() {
-  static std::vector<std::pair<CLI::App*, std::function<int()>>> r;
-  return r;
-}
 }  // namespace
 
 StopSignals::StopSignals() {
@@ -43,14 +35,9 @@ StopSignals::~StopSignals() {
 
 const std::atomic<bool>* StopSignals::flag() const { return &g_stop; }
 
-void register_command(CLI::App* sub, std::function<int()> run) {
-  registry().emplace_back(sub, std::move(run));
-}
-
-int run_selected(CLI::App& app) {
-  (void)app;
-  for (auto& [sub, run] : registry())
-    if (sub->parsed()) return run();
+int run_selected(const std::vector<Subcommand>& subs) {
+  for (const Subcommand& s : subs)
+    if (s.app->parsed()) return s.run();
   return 2;
 }
 

@@ -1,9 +1,11 @@
-// Subcommands of the reinit executable. Each add_* registers its options; run_selected runs
-// the one given on the command line and returns the exit code.
+// Subcommands of the reinit executable. Each add_* declares its subcommand with a struct of its
+// options (filled by CLI11 when the command line is parsed) and returns what to run if it was
+// the one given.
 #pragma once
 
 #include <atomic>
 #include <functional>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -11,15 +13,20 @@
 
 namespace reinit::cli {
 
-void register_command(CLI::App* sub, std::function<int()> run);
-int run_selected(CLI::App& app);
+struct Subcommand {
+  CLI::App* app = nullptr;   // parsed() when given on the command line
+  std::function<int()> run;  // runs it with its options; returns the exit code
+};
 
-void add_simulate(CLI::App& app);
-void add_snapshot(CLI::App& app);
-void add_defaults(CLI::App& app);
-void add_sweep(CLI::App& app);     // cli/cmd_sweep.cpp
-void add_merge(CLI::App& app);     // cli/cmd_sweep.cpp
-void add_optimize(CLI::App& app);  // cli/cmd_optimize.cpp
+// the exit code of the subcommand given (2 if none was)
+int run_selected(const std::vector<Subcommand>& subs);
+
+Subcommand add_simulate(CLI::App& app);  // cli/cmd_simulate.cpp
+Subcommand add_snapshot(CLI::App& app);
+Subcommand add_defaults(CLI::App& app);
+Subcommand add_sweep(CLI::App& app);     // cli/cmd_sweep.cpp
+Subcommand add_merge(CLI::App& app);
+Subcommand add_optimize(CLI::App& app);  // cli/cmd_optimize.cpp
 
 // while alive, SIGINT and SIGTERM (Ctrl-C, scancel, Slurm preemption) set flag() so a long
 // command can stop cleanly with what it has; a second signal ends the process. The previous

@@ -1,7 +1,7 @@
 // reinit: the one executable, with subcommands. Exit codes: 0 ok, 1 run failed, 2 bad input.
 #include <cstdio>
-#include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -14,12 +14,9 @@ int main(int argc, char** argv) {
                "knee-target (phi_c) reinitialization"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(reinit::version()) + " (" + reinit::git_commit() + ")");
-  reinit::cli::add_simulate(app);
-  reinit::cli::add_snapshot(app);
-  reinit::cli::add_defaults(app);
-  reinit::cli::add_sweep(app);
-  reinit::cli::add_merge(app);
-  reinit::cli::add_optimize(app);
+  namespace cli = reinit::cli;
+  const std::vector<cli::Subcommand> subs = {cli::add_simulate(app), cli::add_snapshot(app), cli::add_defaults(app),
+                                             cli::add_sweep(app),    cli::add_merge(app),    cli::add_optimize(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -27,7 +24,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   try {
-    return reinit::cli::run_selected(app);
+    return cli::run_selected(subs);
   } catch (const reinit::ConfigError& e) {
     std::fprintf(stderr, "reinit: error: %s\n", e.what());
     return 2;
