@@ -11,6 +11,8 @@
 
 #include <nlopt.hpp>
 
+#include "core/error.h"
+
 namespace reinit::opt {
 
 namespace {
@@ -26,7 +28,24 @@ struct Shared {
   std::atomic<bool> abort{false};
   std::mutex mu;
   std::string error;
+
+  void fail(const std::string& what) {
+    std::lock_guard<std::mutex> lock(mu);
+    if (error.empty()) error = what;
+    abort = true;
+  }
 };
+
+// the message of the exception being handled
+std::string current_message() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown exception";
+  }
+}
 
 // one start's evaluation record; the NLopt callback's data
 struct Tracker {
@@ -35,7 +54,6 @@ struct Tracker {
   const std::vector<double>* lower = nullptr;
   const std::vector<double>* upper = nullptr;
   Shared* shared = nullptr;
-  nlopt::opt* current = nullptr;  // the stage running now (for force_stop)
   std::vector<double> xbuf;       // the point handed to f, clamped into the bounds
   std::vector<double> best_x;
   double best_f = HUGE_VAL;
@@ -48,31 +66,22 @@ struct Tracker {
   }
 };
 
+// an exception thrown here ends the stage: nlopt::opt's objective wrapper catches it, forces a
+// stop (result FORCED_STOP) and optimize() throws
 double callback(unsigned n, const double* x, double* /*grad*/, void* data) {
   Tracker& t = *static_cast<Tracker*>(data);
   if (t.stop_requested()) {
     t.stopped = true;
-    t.current->force_stop();
-    return HUGE_VAL;
+    throw nlopt::forced_stop();
   }
   for (unsigned i = 0; i < n; ++i) t.xbuf[i] = std::clamp(x[i], (*t.lower)[i], (*t.upper)[i]);
   double v;
   try {
     v = (*t.f)(t.xbuf);
-  } catch (const std::exception& e) {
-    std::lock_guard<std::mutex> lock(t.shared->mu);
-    if (t.shared->error.empty()) t.shared->error = e.what();
-    t.shared->abort = true;
+  } catch (...) {  // the first message is kept; the other starts stop at their next call
+    t.shared->fail(current_message());
     t.stopped = true;
-    t.current->force_stop();
-    return HUGE_VAL;
-  } catch (...) {
-    std::lock_guard<std::mutex> lock(t.shared->mu);
-    if (t.shared->error.empty()) t.shared->error = "unknown exception";
-    t.shared->abort = true;
-    t.stopped = true;
-    t.current->force_stop();
-    return HUGE_VAL;
+    throw;
   }
   if (!std::isfinite(v)) v = t.s->bad_value;
   ++t.evals;
@@ -116,15 +125,11 @@ std::string run_stage(const std::string& alg, int maxeval, bool local, Tracker& 
     o.set_xtol_abs(0.0);
   }
   o.set_min_objective(callback, &t);
-  t.current = &o;
   double fx = HUGE_VAL;
   try {
     o.optimize(x, fx);
-  } catch (const nlopt::forced_stop&) {
-  } catch (const nlopt::roundoff_limited&) {
-  } catch (const std::exception&) {  // invalid arguments, failure: the code says which
+  } catch (const std::exception&) {  // forced stop, roundoff, invalid arguments, failure: the code says which
   }
-  t.current = nullptr;
   return result_string(o.last_optimize_result());
 }
 
@@ -169,80 +174,67 @@ std::vector<std::string> usable_algorithms(bool local) {
   return v;
 }
 
-DriverResult minimize(const Objective& f, const std::vector<double>& lower,
-                      const std::vector<double>& upper, const DriverSettings& s) {
-  const size_t n = lower.size();
-  if (n == 0 || upper.size() != n) throw std::invalid_argument("minimize: bad bounds");
-  for (size_t i = 0; i < n; ++i)
-    if (!(lower[i] < upper[i])) throw std::invalid_argument("minimize: lower bound not below upper");
-  if (s.starts < 1) throw std::invalid_argument("minimize: starts < 1");
+void validate(const SearchSettings& s) {
+  if (s.starts < 1) throw ConfigError("starts", "value " + std::to_string(s.starts) + " is below 1");
   if (s.algorithm.empty() && s.local_algorithm.empty())
-    throw std::invalid_argument("minimize: no algorithm");
+    throw ConfigError("algorithm", "no algorithm: set algorithm, local_algorithm or both");
   for (const auto& [alg, local] : {std::pair{s.algorithm, false}, std::pair{s.local_algorithm, true}})
     if (!alg.empty()) {
       const std::string why = algorithm_unusable(alg, local);
-      if (!why.empty()) throw std::invalid_argument(why);
+      if (!why.empty()) throw ConfigError(local ? "local_algorithm" : "algorithm", why);
     }
+}
 
-  const auto t0 = Clock::now();
-  Shared shared;
-  DriverResult out;
-  out.starts.resize(s.starts);
-  const int starts = s.starts;
+namespace {
 
-  // start points, fixed before any thread runs
-  for (int k = 0; k < starts; ++k) {
-    std::vector<double>& x0 = out.starts[k].x0;
-    x0.resize(n);
-    if (k == 0) {
-      for (size_t i = 0; i < n; ++i)
-        x0[i] = s.x0.size() == n ? std::clamp(s.x0[i], lower[i], upper[i]) : 0.5 * (lower[i] + upper[i]);
-    } else {
-      std::mt19937_64 g(s.seed * 1000003ULL + static_cast<unsigned long long>(k));
-      for (size_t i = 0; i < n; ++i) x0[i] = lower[i] + unit(g) * (upper[i] - lower[i]);
-    }
+// start points, fixed before any thread runs: start 0 at s.x0 (or the centre), the others
+// uniform in the bounds from (seed, k)
+std::vector<std::vector<double>> start_points(const std::vector<double>& lower, const std::vector<double>& upper,
+                                              const DriverSettings& s) {
+  const size_t n = lower.size();
+  std::vector<std::vector<double>> x0(static_cast<size_t>(s.starts), std::vector<double>(n));
+  for (size_t i = 0; i < n; ++i)
+    x0[0][i] = s.x0.size() == n ? std::clamp(s.x0[i], lower[i], upper[i]) : 0.5 * (lower[i] + upper[i]);
+  for (size_t k = 1; k < x0.size(); ++k) {
+    std::mt19937_64 g(static_cast<unsigned long long>(s.seed) * 1000003ULL + k);
+    for (size_t i = 0; i < n; ++i) x0[k][i] = lower[i] + unit(g) * (upper[i] - lower[i]);
   }
+  return x0;
+}
 
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int k = 0; k < starts; ++k) {
-    StartResult& r = out.starts[k];
-    Tracker t;
-    t.f = &f;
-    t.s = &s;
-    t.lower = &lower;
-    t.upper = &upper;
-    t.shared = &shared;
-    t.xbuf.assign(n, 0.0);
-    t.history.reserve(static_cast<size_t>(std::max(0, s.maxeval)) + std::max(0, s.local_maxeval) + 16);
-    if (t.stop_requested() || (s.maxtime > 0 && seconds_since(t0) >= s.maxtime)) {
-      r.x = r.x0;
-      r.f = HUGE_VAL;
-      continue;
-    }
-    const auto ts = Clock::now();
-    r.ran = true;
-    // NLopt's RNG (CRS2, MLSL, ISRES, ESCH, *_RAND) is thread-local in NLopt 2.7 (the
-    // library's TLS segment holds the Mersenne Twister state): seed it per start, in this thread
-    nlopt::srand(s.seed * 7919UL + static_cast<unsigned long>(k) + 1UL);
-    std::vector<double> x = r.x0;
-    if (!s.algorithm.empty()) r.global_result = run_stage(s.algorithm, s.maxeval, false, t, x, t0);
-    if (!s.local_algorithm.empty() && !t.stopped) {
-      if (!t.best_x.empty()) x = t.best_x;
-      r.local_result = run_stage(s.local_algorithm, s.local_maxeval, true, t, x, t0);
-    }
-    r.x = t.best_x.empty() ? r.x0 : t.best_x;
-    r.f = t.best_f;
-    r.evaluations = t.evals;
-    r.history = std::move(t.history);
-    r.wall_time = seconds_since(ts);
+// start k: its global stage, then its local polish from the best point so far
+void run_start(int k, Tracker& t, StartResult& r, Clock::time_point t0) {
+  const DriverSettings& s = *t.s;
+  t.xbuf.assign(r.x0.size(), 0.0);
+  t.history.reserve(static_cast<size_t>(std::max(0, s.maxeval)) + static_cast<size_t>(std::max(0, s.local_maxeval)) + 16);
+  if (t.stop_requested() || (s.maxtime > 0 && seconds_since(t0) >= s.maxtime)) {
+    r.x = r.x0;
+    r.f = HUGE_VAL;
+    return;
   }
+  const auto ts = Clock::now();
+  r.ran = true;
+  // NLopt's RNG (CRS2, MLSL, ISRES, ESCH, *_RAND) is thread-local in NLopt 2.7 (the
+  // library's TLS segment holds the Mersenne Twister state): seed it per start, in this thread
+  nlopt::srand(static_cast<unsigned long>(s.seed) * 7919UL + static_cast<unsigned long>(k) + 1UL);
+  std::vector<double> x = r.x0;
+  if (!s.algorithm.empty()) r.global_result = run_stage(s.algorithm, s.maxeval, false, t, x, t0);
+  if (!s.local_algorithm.empty() && !t.stopped) {
+    if (!t.best_x.empty()) x = t.best_x;
+    r.local_result = run_stage(s.local_algorithm, s.local_maxeval, true, t, x, t0);
+  }
+  r.x = t.best_x.empty() ? r.x0 : t.best_x;
+  r.f = t.best_f;
+  r.evaluations = t.evals;
+  r.history = std::move(t.history);
+  r.wall_time = seconds_since(ts);
+}
 
-  out.wall_time = seconds_since(t0);
-  out.error = shared.error;
-  out.interrupted = s.interrupt && s.interrupt->load();
+// the best start (lowest f, then lowest index), the totals and why the search ended
+void combine(DriverResult& out) {
   double best = HUGE_VAL;
   double run_best = HUGE_VAL;
-  for (int k = 0; k < starts; ++k) {
+  for (size_t k = 0; k < out.starts.size(); ++k) {
     const StartResult& r = out.starts[k];
     out.evaluations += r.evaluations;
     for (double v : r.history) {
@@ -251,14 +243,13 @@ DriverResult minimize(const Objective& f, const std::vector<double>& lower,
     }
     if (r.ran && r.evaluations > 0 && r.f < best) {  // strict: lowest start index wins ties
       best = r.f;
-      out.best_start = k;
+      out.best_start = static_cast<int>(k);
     }
     const std::string& last = r.local_result.empty() ? r.global_result : r.local_result;
-    if (last == "MAXTIME_REACHED" || (!r.ran && !out.interrupted && out.error.empty()))
-      out.timed_out = true;
+    if (last == "MAXTIME_REACHED" || (!r.ran && !out.interrupted && out.error.empty())) out.timed_out = true;
   }
   if (out.best_start >= 0) {
-    const StartResult& b = out.starts[out.best_start];
+    const StartResult& b = out.starts[static_cast<size_t>(out.best_start)];
     out.x = b.x;
     out.f = b.f;
     out.result = b.local_result.empty() ? b.global_result : b.local_result;
@@ -268,6 +259,38 @@ DriverResult minimize(const Objective& f, const std::vector<double>& lower,
     out.result = "FORCED_STOP";
   }
   if (out.interrupted || !out.error.empty()) out.result = "FORCED_STOP";
+}
+
+}  // namespace
+
+DriverResult minimize(const Objective& f, const std::vector<double>& lower,
+                      const std::vector<double>& upper, const DriverSettings& s) {
+  const size_t n = lower.size();
+  if (n == 0 || upper.size() != n) throw std::invalid_argument("minimize: bad bounds");
+  for (size_t i = 0; i < n; ++i)
+    if (!(lower[i] < upper[i])) throw std::invalid_argument("minimize: lower bound not below upper");
+  validate(s);
+
+  const auto t0 = Clock::now();
+  Shared shared;
+  DriverResult out;
+  out.starts.resize(static_cast<size_t>(s.starts));
+  const std::vector<std::vector<double>> x0 = start_points(lower, upper, s);
+  for (size_t k = 0; k < x0.size(); ++k) out.starts[k].x0 = x0[k];
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < s.starts; ++k) {
+    Tracker t;
+    t.f = &f;
+    t.s = &s;
+    t.lower = &lower;
+    t.upper = &upper;
+    t.shared = &shared;
+    run_start(k, t, out.starts[static_cast<size_t>(k)], t0);
+  }
+  out.wall_time = seconds_since(t0);
+  out.error = shared.error;
+  out.interrupted = s.interrupt && s.interrupt->load();
+  combine(out);
   return out;
 }
 

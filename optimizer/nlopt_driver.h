@@ -16,16 +16,26 @@ namespace reinit::opt {
 // f(x) to minimise; called concurrently from several threads (one per running start)
 using Objective = std::function<double(const std::vector<double>& x)>;
 
-struct DriverSettings {
+// the search: its stages, budgets and starts. reinit optimize reads it from its config's
+// "optimize" object (optimizer/optimize.h); validate() is its one check
+struct SearchSettings {
   std::string algorithm = "GN_CRS2_LM";     // global stage, NLopt name ("" = none)
   std::string local_algorithm = "LN_SBPLX";  // local polish, NLopt name ("" = none)
   int maxeval = 300;          // evaluations of the global stage, per start [1]
   int local_maxeval = 150;    // evaluations of the local stage, per start [1]
   double maxtime = 0;         // wall-clock limit of the whole search (0 = none) [s]
   int starts = 4;             // independent starts [1]
-  unsigned long seed = 1;     // start k uses x0 and NLopt RNG seeds derived from (seed, k)
+  int seed = 1;               // start k uses x0 and NLopt RNG seeds derived from (seed, k) [1]
   double local_step = 0;      // initial step of the local stage (0 = 10 % of each bound range) [x]
   double xtol_abs = 0;        // local stage: stop when a step moves x less than this (0 = off) [x]
+};
+
+// ConfigError naming the field ("algorithm", "local_algorithm", "starts") for settings the
+// driver cannot run: no stage, an unusable algorithm, no start
+void validate(const SearchSettings& s);
+
+// the settings with what one run adds
+struct DriverSettings : SearchSettings {
   double bad_value = 1e10;    // what a non-finite objective value counts as [f]
   std::vector<double> x0;     // start 0 begins here (empty = centre of the bounds); others random
   const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT) to stop every start
@@ -66,6 +76,7 @@ std::string algorithm_unusable(const std::string& name, bool local);
 // the derivative-free algorithms this driver accepts (for messages and docs)
 std::vector<std::string> usable_algorithms(bool local);
 
+// validate(s) first (ConfigError); std::invalid_argument for empty or inverted bounds
 DriverResult minimize(const Objective& f, const std::vector<double>& lower,
                       const std::vector<double>& upper, const DriverSettings& s);
 

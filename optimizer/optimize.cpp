@@ -34,15 +34,10 @@ void validate(const OptimizeConfig& c) {
   if (!(s.lower < s.upper))
     throw ConfigError("optimize.upper", "value " + format_number(s.upper) +
                                             " is not above optimize.lower (" + format_number(s.lower) + ")");
-  if (s.algorithm.empty() && s.local_algorithm.empty())
-    throw ConfigError("optimize.algorithm", "no algorithm: set algorithm, local_algorithm or both");
-  if (!s.algorithm.empty()) {
-    const std::string why = opt::algorithm_unusable(s.algorithm, false);
-    if (!why.empty()) throw ConfigError("optimize.algorithm", why);
-  }
-  if (!s.local_algorithm.empty()) {
-    const std::string why = opt::algorithm_unusable(s.local_algorithm, true);
-    if (!why.empty()) throw ConfigError("optimize.local_algorithm", why);
+  try {
+    opt::validate(s.search);
+  } catch (const ConfigError& e) {
+    throw ConfigError("optimize." + e.path(), e.message());
   }
 }
 
@@ -211,50 +206,25 @@ Json constant_scan(const WalkerObjective& obj, const SearchParams& s, const std:
 
 }  // namespace
 
-OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* interrupt, bool progress) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
+namespace {
+
+// the NLopt search over the free phi_c, start 0 at phi_c_normal
+opt::DriverResult search(const OptimizeConfig& c, const WalkerObjective& obj, const std::atomic<bool>* interrupt) {
   const SearchParams& s = c.optimize;
-  const WalkerObjective obj(c);
   const int dim = obj.dimension();
-  const Evaluation baseline = obj.evaluate_schedule({});
-  if (progress)
-    std::fprintf(stderr, "reinit: phi_c_normal (%.4f rad) everywhere: %s (objective %.4f)\n",
-                 c.scenario.model.posture.phi_c_normal, outcome_name(baseline.run.outcome),
-                 baseline.objective);
-
   opt::DriverSettings ds;
-  ds.algorithm = s.algorithm;
-  ds.local_algorithm = s.local_algorithm;
-  ds.maxeval = s.maxeval;
-  ds.local_maxeval = s.local_maxeval;
-  ds.maxtime = s.maxtime;
-  ds.starts = s.starts;
-  ds.seed = static_cast<unsigned long>(s.seed);
-  ds.local_step = s.local_step;
-  ds.xtol_abs = s.xtol_abs;
+  static_cast<opt::SearchSettings&>(ds) = s.search;
   ds.bad_value = 4.0;
-  ds.x0.assign(dim, c.scenario.model.posture.phi_c_normal);
+  ds.x0.assign(static_cast<size_t>(dim), c.scenario.model.posture.phi_c_normal);
   ds.interrupt = interrupt;
-  const std::vector<double> lo(dim, s.lower), hi(dim, s.upper);
-  const opt::DriverResult res =
-      opt::minimize([&obj](const std::vector<double>& x) { return obj.evaluate(x).objective; }, lo, hi, ds);
-  if (progress)
-    std::fprintf(stderr, "reinit: %s after %d evaluations in %.1f s, best objective %.6g\n",
-                 res.result.c_str(), res.evaluations, res.wall_time, res.f);
+  const std::vector<double> lo(static_cast<size_t>(dim), s.lower), hi(static_cast<size_t>(dim), s.upper);
+  return opt::minimize([&obj](const std::vector<double>& x) { return obj.evaluate(x).objective; }, lo, hi, ds);
+}
 
-  OptimizeOutput out;
-  out.interrupted = res.interrupted;
-  out.error = res.error;
-  Json j;
-  j["mode"] = s.mode == OptMode::constant ? "constant" : "schedule";
-  j["x"] = res.x;
-  const std::vector<double> sched = obj.schedule(res.x);
-  j["schedule"] = sched;
-  j["objective"] = num_or_null(res.f);
-
-  // the independent check: a new model and snapshot, the schedule simulated again
-  const WalkerObjective ver(c);
+// the independent check of a schedule (ver: a new model and snapshot): simulated again as
+// searched, and for longer
+Scenario verify(const OptimizeConfig& c, const WalkerObjective& ver, const std::vector<double>& sched,
+                const opt::DriverResult& res, OptimizeOutput& out, Json& j) {
   const Evaluation v = ver.evaluate_schedule(sched);
   out.survives = v.survives;
   out.recovered = v.recovered;
@@ -262,35 +232,35 @@ OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* in
   j["recovered"] = v.recovered;
   j["verified"] = evaluation_json(v, true);
   j["verified"]["matches_search"] = res.best_start >= 0 && v.objective == res.f;
-
   Scenario longer = ver.scenario();
   longer.stop.horizon = -1;
   longer.stop.stop_on_recovery = false;
   longer.stop.duration = c.verify.duration;
   j["long_run"] = evaluation_json(ver.evaluate_schedule(sched, longer), false);
   j["long_run"].erase("objective");  // scored against the search's horizon, not meaningful here
-  j["baseline"] = evaluation_json(baseline, false);
-  j["baseline"]["schedule"] = Json::array();
+  return longer;
+}
 
-  if (c.verify.pushes_stop) {
-    Json ps = Json::array();
-    for (size_t k = 1; k < c.scenario.pushes.size(); ++k) {
-      Scenario sk = longer;
-      sk.pushes.resize(k);
-      const std::vector<double> vals(sched.begin(), sched.begin() + std::min(k, sched.size()));
-      const Evaluation with = ver.evaluate_schedule(vals, sk);
-      const Evaluation normal = ver.evaluate_schedule({}, sk);
-      Json e = {{"pushes", k}, {"schedule", vals}};
-      e["with_schedule"] = evaluation_json(with, false);
-      e["with_schedule"].erase("objective");
-      e["phi_c_normal"] = evaluation_json(normal, false);
-      e["phi_c_normal"].erase("objective");
-      ps.push_back(std::move(e));
-    }
-    j["pushes_stop"] = std::move(ps);
+// the longer run with only the first k pushes, with the schedule and with phi_c_normal
+Json pushes_stop(const OptimizeConfig& c, const WalkerObjective& ver, const std::vector<double>& sched,
+                 const Scenario& longer) {
+  Json ps = Json::array();
+  for (size_t k = 1; k < c.scenario.pushes.size(); ++k) {
+    Scenario sk = longer;
+    sk.pushes.resize(k);
+    const std::vector<double> vals(sched.begin(), sched.begin() + static_cast<long>(std::min(k, sched.size())));
+    Json e = {{"pushes", k}, {"schedule", vals}};
+    e["with_schedule"] = evaluation_json(ver.evaluate_schedule(vals, sk), false);
+    e["with_schedule"].erase("objective");
+    e["phi_c_normal"] = evaluation_json(ver.evaluate_schedule({}, sk), false);
+    e["phi_c_normal"].erase("objective");
+    ps.push_back(std::move(e));
   }
-  if (s.mode == OptMode::constant) j["constant_scan"] = constant_scan(ver, s, interrupt);
+  return ps;
+}
 
+// how the search went: its result, each start and the best-so-far history
+void search_json(const opt::DriverResult& res, Json& j) {
   j["result"] = res.result;
   j["evaluations"] = res.evaluations;
   j["interrupted"] = res.interrupted;
@@ -308,6 +278,39 @@ OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* in
                       {"evaluations", r.evaluations},
                       {"wall_time_s", r.wall_time}});
   j["starts"] = std::move(starts);
+}
+
+}  // namespace
+
+OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* interrupt, bool progress) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const WalkerObjective obj(c);
+  const Evaluation baseline = obj.evaluate_schedule({});
+  if (progress)
+    std::fprintf(stderr, "reinit: phi_c_normal (%.4f rad) everywhere: %s (objective %.4f)\n",
+                 c.scenario.model.posture.phi_c_normal, outcome_name(baseline.run.outcome), baseline.objective);
+  const opt::DriverResult res = search(c, obj, interrupt);
+  if (progress)
+    std::fprintf(stderr, "reinit: %s after %d evaluations in %.1f s, best objective %.6g\n", res.result.c_str(),
+                 res.evaluations, res.wall_time, res.f);
+
+  OptimizeOutput out;
+  out.interrupted = res.interrupted;
+  out.error = res.error;
+  Json j;
+  j["mode"] = c.optimize.mode == OptMode::constant ? "constant" : "schedule";
+  j["x"] = res.x;
+  const std::vector<double> sched = obj.schedule(res.x);
+  j["schedule"] = sched;
+  j["objective"] = num_or_null(res.f);
+  const WalkerObjective ver(c);
+  const Scenario longer = verify(c, ver, sched, res, out, j);
+  j["baseline"] = evaluation_json(baseline, false);
+  j["baseline"]["schedule"] = Json::array();
+  if (c.verify.pushes_stop) j["pushes_stop"] = pushes_stop(c, ver, sched, longer);
+  if (c.optimize.mode == OptMode::constant) j["constant_scan"] = constant_scan(ver, c.optimize, interrupt);
+  search_json(res, j);
   j["hip_reference"] = obj.hip_reference();
   j["search_wall_time_s"] = res.wall_time;
   j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -25,20 +25,23 @@ struct WindowParams {
   int length = 4;  // free BSPs [1]
 };
 
+// the search's defaults for phi_c schedules: a time limit, and a local stage in radians
+inline opt::SearchSettings schedule_search_defaults() {
+  opt::SearchSettings s;
+  s.maxtime = 1800;     // [s]
+  s.local_step = 0.02;  // [rad]
+  s.xtol_abs = 1e-4;    // [rad]
+  return s;
+}
+
 struct SearchParams {
   OptMode mode = OptMode::schedule;  // "schedule": one phi_c per BSP; "constant": one for all
   WindowParams window;
   double lower = -0.25;  // lower bound of every phi_c [rad]
   double upper = -0.02;  // upper bound [rad]
-  std::string algorithm = "GN_CRS2_LM";     // global stage, NLopt name ("" = none)
-  std::string local_algorithm = "LN_SBPLX";  // local polish, NLopt name ("" = none)
-  int maxeval = 300;         // global-stage evaluations per start [1]
-  int local_maxeval = 150;   // local-stage evaluations per start [1]
-  double maxtime = 1800;     // wall-clock limit of the whole search (0 = none) [s]
-  int starts = 4;            // starts, run in parallel (start 0 from phi_c_normal) [1]
-  int seed = 1;              // seeds each start's x0 and NLopt RNG [1]
-  double local_step = 0.02;  // initial step of the local stage [rad]
-  double xtol_abs = 1e-4;    // local stage stops when a step moves phi_c less than this [rad]
+  // the NLopt search (its fields sit in the "optimize" object beside these): start 0 from
+  // phi_c_normal, x in rad
+  opt::SearchSettings search = schedule_search_defaults();
   int scan_points = 47;      // constant mode: grid over [lower, upper] for the surviving range [1]
   double scan_tolerance = 1e-3;  // constant mode: range edges refined by bisection to this [rad]
 };
@@ -65,11 +68,9 @@ template <class V> void visit_fields(WindowParams& w, V& v) {
   v.integer("length", w.length, 1, 1000);
 }
 
-template <class V> void visit_fields(SearchParams& s, V& v) {
-  v.choice("mode", s.mode, {{"schedule", OptMode::schedule}, {"constant", OptMode::constant}});
-  v.object("window", s.window);
-  v.num("lower", s.lower, "rad", Range{-kPi / 2, kPi / 2});
-  v.num("upper", s.upper, "rad", Range{-kPi / 2, kPi / 2});
+namespace opt {
+// the search's fields in an optimize config, x being phi_c
+template <class V> void visit_fields(SearchSettings& s, V& v) {
   v.text("algorithm", s.algorithm);
   v.text("local_algorithm", s.local_algorithm);
   v.integer("maxeval", s.maxeval, 1, 100000000);
@@ -79,6 +80,15 @@ template <class V> void visit_fields(SearchParams& s, V& v) {
   v.integer("seed", s.seed, 0, 2147483647);
   v.num("local_step", s.local_step, "rad", Range{0.0, kPi, true, false});
   v.num("xtol_abs", s.xtol_abs, "rad", kNonNegative);
+}
+}  // namespace opt
+
+template <class V> void visit_fields(SearchParams& s, V& v) {
+  v.choice("mode", s.mode, {{"schedule", OptMode::schedule}, {"constant", OptMode::constant}});
+  v.object("window", s.window);
+  v.num("lower", s.lower, "rad", Range{-kPi / 2, kPi / 2});
+  v.num("upper", s.upper, "rad", Range{-kPi / 2, kPi / 2});
+  visit_fields(s.search, v);  // flat: the same level as mode and window
   v.integer("scan_points", s.scan_points, 2, 100000);
   v.num("scan_tolerance", s.scan_tolerance, "rad", Range{0.0, 1.0, true, false});
 }
