@@ -33,7 +33,7 @@ add_compile_options(-ffp-contract=off)
 # ---- core: the model, events, scenarios, snapshot
 add_library(reinit_core
   core/model.cpp core/dynamics.cpp core/walker.cpp core/simulate.cpp
-  core/config_io.cpp core/report.cpp)
+  core/config_io.cpp core/file_io.cpp core/json_strict.cpp core/report.cpp)
 target_include_directories(reinit_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(reinit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(reinit_core PRIVATE ${REINIT_WARNINGS})

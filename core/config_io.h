@@ -10,20 +10,18 @@
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/params.h"
 
 namespace reinit {
 
-using Json = nlohmann::ordered_json;
-
 std::string json_type_name(const Json& j);
 std::string format_number(double v);
 
-// parse a file as JSON; ConfigError for a missing file or malformed JSON (with line/column)
-Json read_json_file(const std::string& path);
+// a JSON integer in [lo, hi] (unsigned values above the range of long long included); false
+// for anything else: a float, a string, an out-of-range value
+bool integer_in(const Json& e, long long lo, long long hi, long long& out);
 
 class JsonReader {
  public:
@@ -45,12 +43,9 @@ class JsonReader {
     const Json* e = take(name);
     if (!e) return;
     if (!e->is_number_integer()) fail(name, "expected an integer, got " + describe(*e));
-    if (e->is_number_unsigned() && e->get<unsigned long long>() > static_cast<unsigned long long>(hi))
+    long long x = 0;
+    if (!integer_in(*e, lo, hi, x))
       fail(name, "value " + e->dump() + " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    const long long x = e->get<long long>();
-    if (x < lo || x > hi)
-      fail(name, "value " + std::to_string(x) + " out of range [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "]");
     v = static_cast<int>(x);
   }
   void flag(const char* name, bool& v) {
@@ -122,7 +117,6 @@ class JsonReader {
       if (!seen_.count(it.key()) && it.key().rfind('_', 0) != 0)
         throw ConfigError(child(it.key().c_str()), "unknown key");
   }
-  bool has(const char* name) const { return j_.contains(name); }
   [[noreturn]] void fail(const char* name, const std::string& msg) const {
     throw ConfigError(child(name), msg);
   }
@@ -219,11 +213,5 @@ Json to_json(const T& v, std::map<std::string, std::string>* units = nullptr) {
   visit_fields(copy, w);
   return w.take();
 }
-
-// write all of text to fd (retrying short writes and EINTR); ConfigError naming path on failure
-void write_all(int fd, const std::string& text, const std::string& path);
-
-// write text to path atomically: a temp file in the same folder, fsync, rename
-void write_file_atomic(const std::string& path, const std::string& text);
 
 }  // namespace reinit

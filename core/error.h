@@ -1,5 +1,6 @@
 // User-facing errors: a typed exception that names the field (as a path) and the value.
-// Code invariants use assert; anything a user supplies is validated at load and throws this.
+// Code invariants use assert; anything a user supplies is validated at load and throws this
+// (exit 2). IoError: the input was fine but the machine failed it (a full disk; exit 1).
 #pragma once
 
 #include <stdexcept>
@@ -17,6 +18,11 @@ class ConfigError : public std::runtime_error {
 
  private:
   std::string path_, message_;
+};
+
+class IoError : public std::runtime_error {
+ public:
+  IoError(const std::string& path, const std::string& message) : std::runtime_error(path + ": " + message) {}
 };
 
 }  // namespace reinit
