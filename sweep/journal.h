@@ -1,7 +1,9 @@
 // Checkpoint journal of a sweep: finished cells appended as JSON lines beside the output, so a
 // killed run (kill -9 included) loses no finished cell and a rerun redoes only the rest.
 // The first line names the config hash, shard and build; a journal of another sweep, shard or
-// build of reinit is refused.
+// build of reinit is refused, and so is any other file at that path (left as it is). Each cell
+// line carries a checksum of its text; a line edited or damaged, or holding values no run
+// gives, is refused naming the line.
 #pragma once
 
 #include <string>
@@ -15,7 +17,8 @@ class Journal {
  public:
   // open or create path for this config and shard; loads finished cells into `cells`
   // (sized to the grid) and returns how many were loaded. A torn last line (a kill during a
-  // write) is dropped. ConfigError if the journal belongs to another sweep, shard or build.
+  // write) is dropped. ConfigError if the file is not this sweep's journal (another sweep,
+  // shard or build, or no journal at all) or a line is not a cell this sweep wrote.
   Journal(const std::string& path, const SweepConfig& cfg, const Shard& shard, bool sharded,
           std::vector<CellResult>& cells, size_t& loaded);
   ~Journal();
@@ -35,5 +38,8 @@ class Journal {
   int fd_ = -1;
   double last_sync_ = 0;
 };
+
+// path begins with a sweep journal's header (an output must not replace one, live or not)
+bool is_sweep_journal(const std::string& path);
 
 }  // namespace reinit

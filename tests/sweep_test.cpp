@@ -372,7 +372,7 @@ TEST_CASE("a journal from another sweep config is refused", "[sweep][resume]") {
     CHECK_THAT(err, Catch::Matchers::Contains(path + ".journal"));
     CHECK(header_line(path + ".journal") + "\n" == text);  // left untouched
   }
-  CHECK_THAT(err, Catch::Matchers::Contains("not a journal header"));
+  CHECK_THAT(err, Catch::Matchers::Contains("not a reinit sweep journal"));
 }
 
 TEST_CASE("bad sweep configs exit 2 naming the field", "[sweep][config]") {
