@@ -25,18 +25,15 @@ def parse_args(argv=None):
     rp.add_trajectory_args(p)
     p.add_argument("-o", "--output", default="stick_figure.gif",
                    help="output .gif (Pillow) or .mp4 (needs ffmpeg) (default: %(default)s)")
-    p.add_argument("--fps", type=float, default=20.0, help="frames per second (default: %(default)s)")
-    p.add_argument("--speed", type=float, default=0.5,
+    p.add_argument("--fps", type=rp.positive_float, default=20.0, help="frames per second (default: %(default)s)")
+    p.add_argument("--speed", type=rp.positive_float, default=0.5,
                    help="simulated seconds per second of film (default: %(default)s)")
     p.add_argument("--max-frames", type=int, default=400, help="upper bound on frames (default: %(default)s)")
-    p.add_argument("--dpi", type=float, default=80, help="resolution (default: %(default)s)")
-    p.add_argument("--width", type=float, default=6.0, help="frame width [in] (default: %(default)s)")
-    p.add_argument("--view", type=float, default=2.4, help="width of ground in view [m] (default: %(default)s)")
+    p.add_argument("--dpi", type=rp.positive_float, default=80, help="resolution (default: %(default)s)")
+    p.add_argument("--width", type=rp.positive_float, default=6.0, help="frame width [in] (default: %(default)s)")
+    p.add_argument("--view", type=rp.positive_float, default=2.4, help="width of ground in view [m] (default: %(default)s)")
     p.add_argument("--title", default=None, help="title over the frames")
     a = p.parse_args(argv)
-    for name in ("fps", "speed", "view", "width", "dpi"):
-        if not getattr(a, name) > 0:
-            p.error("--%s must be > 0" % name)
     if a.max_frames < 2:
         p.error("--max-frames must be >= 2")
     return a

@@ -27,8 +27,8 @@ def parse_args(argv=None):
     rp.add_output_args(p, "gait_overview.png")
     p.add_argument("--strides", type=int, default=3, help="strides in the default window (default: %(default)s)")
     p.add_argument("--newtons", action="store_true", help="ground forces in N instead of body weights")
-    p.add_argument("--width", type=float, default=7.5, help="figure width [in] (default: %(default)s)")
-    p.add_argument("--height", type=float, default=7.5, help="figure height [in] (default: %(default)s)")
+    p.add_argument("--width", type=rp.positive_float, default=7.5, help="figure width [in] (default: %(default)s)")
+    p.add_argument("--height", type=rp.positive_float, default=7.5, help="figure height [in] (default: %(default)s)")
     a = p.parse_args(argv)
     if a.strides < 1:
         p.error("--strides must be >= 1")

@@ -12,6 +12,7 @@ other maps are sliced: choose the two drawn axes with --x/--y and fix the rest w
 its path ("pushes[0].force") or its name ("push force"). --list prints the axes.
 """
 
+import argparse
 import sys
 
 import numpy as np
@@ -42,8 +43,8 @@ def parse_args(argv=None):
     p.add_argument("--no-threshold", action="store_true",
                    help="do not mark the unmodulated survival threshold")
     p.add_argument("--list", action="store_true", help="print the map's axes and exit")
-    p.add_argument("--width", type=float, default=7.0, help="figure width [in] (default: %(default)s)")
-    p.add_argument("--height", type=float, default=4.6, help="figure height [in] (default: %(default)s)")
+    p.add_argument("--width", type=rp.positive_float, default=7.0, help="figure width [in] (default: %(default)s)")
+    p.add_argument("--height", type=rp.positive_float, default=4.6, help="figure height [in] (default: %(default)s)")
     return p.parse_args(argv)
 
 
@@ -79,9 +80,9 @@ def slice_indices(m, args, drawn):
         if k in drawn:
             raise rp.InputError(m.path, "--slice %r: axis '%s' is drawn, not sliced" % (s, m.axes[k]["name"]))
         try:
-            v = float(val)
-        except ValueError:
-            raise rp.InputError(m.path, "--slice %r: %r is not a number" % (s, val))
+            v = rp.finite_float(val)
+        except argparse.ArgumentTypeError as e:
+            raise rp.InputError(m.path, "--slice %r: %s" % (s, e))
         fixed[k] = int(np.argmin(np.abs(m.axes[k]["values"] - v)))
     idx = []
     for k in range(len(m.axes)):
@@ -133,6 +134,40 @@ def unmodulated_threshold(m, idx):
         return (None, None, phi_used, ci)
     j = int(np.argmax(np.where(walking, forces, -np.inf)))
     return (float(forces[j]), j, phi_used, ci)
+
+
+ONSET_REFS = {"left_bsp": "left BSP", "right_bsp": "right BSP", "any_bsp": "BSP"}
+
+
+def push_settings(m):
+    """One line per push of the sweep's base scenario with the settings no axis varies:
+    'push 0: 0.1 s square, 0.25 s after left BSP 2' (empty for a map without its config)."""
+    cfg = m.doc.get("config")
+    base = cfg.get("base") if isinstance(cfg, dict) else None
+    pushes = base.get("pushes") if isinstance(base, dict) else None
+    if not isinstance(pushes, list):
+        return []
+    swept = {a["path"] for a in m.axes}
+    lines = []
+    for k, p in enumerate(pushes):
+        if not isinstance(p, dict):
+            continue
+        pre = "pushes[%d]." % k
+        parts = []
+        if pre + "duration" not in swept and isinstance(p.get("duration"), (int, float)):
+            parts.append("%s s" % fmt_num(p["duration"]) + (" half-sine" if p.get("shape") == "half_sine" else ""))
+        on = p.get("onset") if isinstance(p.get("onset"), dict) else {}
+        if any(a.startswith(pre + "onset.") for a in swept):
+            parts.append("onset swept")
+        elif on.get("after") == "time" and isinstance(on.get("time"), (int, float)):
+            parts.append("at t = %s s" % fmt_num(on["time"]))
+        elif on.get("after") in ONSET_REFS and isinstance(on.get("delay"), (int, float)):
+            parts.append("%s s after %s %s" % (fmt_num(on["delay"]), ONSET_REFS[on["after"]], on.get("index", "?")))
+        if pre + "force" not in swept and isinstance(p.get("force"), (int, float)):
+            parts.insert(0, "%s N" % fmt_num(p["force"]))
+        if parts:
+            lines.append("push %d: %s" % (k, ", ".join(parts)))
+    return lines
 
 
 def fmt_num(v):
@@ -287,7 +322,8 @@ def main(argv=None):
     else:
         what = " (walking = %s BSPs survived after the last push)" % horizon
     title = args.title or ("Survival map" + what)
-    ax.set_title(title + ("\n" + ", ".join(fixed) if fixed else ""), loc="left")
+    settings = push_settings(m)
+    ax.set_title(title + "".join("\n" + line for line in ([", ".join(fixed)] if fixed else []) + settings), loc="left")
     prov = "reinit %s, commit %s, config %s" % (m.doc.get("reinit_version", "?"),
                                                str(m.doc.get("git_commit", "?"))[:10],
                                                str(m.doc.get("config_hash", "?"))[:12])

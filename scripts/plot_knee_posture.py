@@ -25,8 +25,8 @@ def parse_args(argv=None):
     rp.add_output_args(p, "knee_posture.png")
     p.add_argument("--raw", action="store_true",
                    help="plot the posture-neuron states u_p1, u_p2 instead of their outputs f(u) = max(0, u)")
-    p.add_argument("--width", type=float, default=7.5, help="figure width [in] (default: %(default)s)")
-    p.add_argument("--height", type=float, default=7.0, help="figure height [in] (default: %(default)s)")
+    p.add_argument("--width", type=rp.positive_float, default=7.5, help="figure width [in] (default: %(default)s)")
+    p.add_argument("--height", type=rp.positive_float, default=7.0, help="figure height [in] (default: %(default)s)")
     return p.parse_args(argv)
 
 

@@ -26,8 +26,8 @@ def parse_args(argv=None):
     rp.add_output_args(p, "knee_torque.png")
     p.add_argument("--column", default="T_r2",
                    help="torque column to plot (default: %(default)s, the left knee; T_r5 is the right)")
-    p.add_argument("--width", type=float, default=7.5, help="figure width [in] (default: %(default)s)")
-    p.add_argument("--height", type=float, default=3.2, help="figure height [in] (default: %(default)s)")
+    p.add_argument("--width", type=rp.positive_float, default=7.5, help="figure width [in] (default: %(default)s)")
+    p.add_argument("--height", type=rp.positive_float, default=3.2, help="figure height [in] (default: %(default)s)")
     return p.parse_args(argv)
 
 

@@ -25,17 +25,12 @@ def parse_args(argv=None):
     p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
     rp.add_trajectory_args(p)
     rp.add_output_args(p, "stick_figure.png")
-    p.add_argument("--interval", type=float, default=0.1,
+    p.add_argument("--interval", type=rp.positive_float, default=0.1,
                    help="time between drawn figures [s] (default: %(default)s)")
-    p.add_argument("--row-length", type=float, default=4.0,
+    p.add_argument("--row-length", type=rp.positive_float, default=4.0,
                    help="longest stretch of ground per row [m] (default: %(default)s)")
-    p.add_argument("--width", type=float, default=10.0, help="figure width [in] (default: %(default)s)")
-    a = p.parse_args(argv)
-    if not a.interval > 0:
-        p.error("--interval must be > 0")
-    if not a.row_length > 0:
-        p.error("--row-length must be > 0")
-    return a
+    p.add_argument("--width", type=rp.positive_float, default=10.0, help="figure width [in] (default: %(default)s)")
+    return p.parse_args(argv)
 
 
 def sample_rows(t, interval):

@@ -345,6 +345,7 @@ class SurvivalMap:
             if not isinstance(vals, list) or not vals or not all(
                     isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals):
                 raise InputError(path, "field '%s.values' should be a non-empty list of numbers" % where)
+            check_axis_values(vals, where, path)
             self.axes.append({"name": str(a.get("name") or a["path"]), "path": str(a["path"]),
                               "unit": str(a.get("unit", "")), "values": np.array(vals, float)})
         shape = need(doc, "shape", path, list)
@@ -422,6 +423,18 @@ class SurvivalMap:
         return cand[0] if cand else None
 
 
+def check_axis_values(vals, where, path):
+    """Finite and strictly increasing, as reinit writes every axis: cells are drawn at their
+    values' places, so any other order would put them in the wrong places."""
+    for i, v in enumerate(vals):
+        if not math.isfinite(v):
+            raise InputError(path, "field '%s.values[%d]' is %r, not a finite number" % (where, i, v))
+        if i and not v > vals[i - 1]:
+            raise InputError(path, "field '%s.values' is not increasing (%r at index %d, then %r): "
+                             "reinit writes axes in increasing order, so this map was edited"
+                             % (where, vals[i - 1], i - 1, v))
+
+
 def is_push_force_path(p):
     return p.startswith("pushes[") and p.endswith("].force")
 
@@ -477,13 +490,32 @@ def make_parser(description, epilog=None):
                                    formatter_class=argparse.RawDescriptionHelpFormatter)
 
 
+def finite_float(text):
+    """argparse type: a finite number ('nan' and 'inf' are refused with exit 2)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError("%r is not a number" % text)
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError("%r is not a finite number" % text)
+    return v
+
+
+def positive_float(text):
+    """argparse type: a finite number > 0."""
+    v = finite_float(text)
+    if not v > 0:
+        raise argparse.ArgumentTypeError("%r is not a positive number" % text)
+    return v
+
+
 def add_output_args(p, default_name):
     p.add_argument("-o", "--output", default=default_name,
                    help="output file; the extension picks the format: .png, .svg or .pdf "
                         "(default: %(default)s)")
     p.add_argument("--also", nargs="+", default=[], choices=FIGURE_FORMATS, metavar="FMT",
                    help="also write these formats next to the output, same stem (png, svg, pdf)")
-    p.add_argument("--dpi", type=float, default=150, help="raster resolution (default: %(default)s)")
+    p.add_argument("--dpi", type=positive_float, default=150, help="raster resolution (default: %(default)s)")
     p.add_argument("--title", default=None, help="figure title (default: made from the input)")
 
 
@@ -491,8 +523,8 @@ def add_trajectory_args(p):
     p.add_argument("summary", help="JSON summary written by 'reinit simulate CONFIG -o SUMMARY.json'")
     p.add_argument("trajectory", help="trajectory written by 'reinit simulate CONFIG -t TRAJ.csv' "
                                        "(or .json)")
-    p.add_argument("--t0", type=float, default=None, help="start of the time window [s]")
-    p.add_argument("--t1", type=float, default=None, help="end of the time window [s]")
+    p.add_argument("--t0", type=finite_float, default=None, help="start of the time window [s]")
+    p.add_argument("--t1", type=finite_float, default=None, help="end of the time window [s]")
 
 
 def output_paths(args):

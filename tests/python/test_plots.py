@@ -499,6 +499,79 @@ class Heatmap(PlotTestBase):
         self.assertIn("/proc/reinit_heatmap.png", r.stderr)
         self.assertNotIn("Traceback", r.stderr)
 
+    def test_axes_out_of_order_or_not_finite_are_exit_2(self):
+        # a map whose axis values are not increasing was drawn with cells in the wrong places
+        outcomes = np.array([["walking", "fell_backward"], ["walking", "walking"]], dtype=object)
+        cases = {
+            "descending": ([0.0, -0.1], "axes[0].values", "not increasing"),
+            "repeated": ([-0.1, -0.1], "axes[0].values", "not increasing"),
+            "nan": ([float("nan"), 0.0], "axes[0].values[0]", "not a finite number"),
+        }
+        for name, (values, field, what) in cases.items():
+            axes = [{"name": "phi_c", "path": "phi_c_schedule.values[0]", "unit": "rad", "values": values},
+                    {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": [0.0, 50.0]}]
+            path = self.path("map_axis_%s.json" % name)
+            with open(path, "w") as f:
+                json.dump(synthetic_map(outcomes, axes), f)  # Python writes NaN as a bare NaN
+            r = self.script("plot_heatmap.py", path, "-o", self.path("axis_%s.png" % name), expect=2)
+            self.assertIn(field, r.stderr, name)
+            self.assertIn(what, r.stderr, name)
+            self.assertNotIn("Traceback", r.stderr, name)
+            self.assertFalse(os.path.exists(self.path("axis_%s.png" % name)), name)
+
+    def test_bad_numbers_on_the_command_line_are_exit_2(self):
+        good = self.path("map_mixed.json")
+        for args in (["--dpi", "-5"], ["--dpi", "nan"], ["--width", "0"], ["--height", "inf"]):
+            r = self.script("plot_heatmap.py", good, "-o", self.path("bad_args.png"), *args, expect=2)
+            self.assertIn(args[0], r.stderr, args)
+            self.assertNotIn("Traceback", r.stderr, args)
+        # a 3-D map sliced at NaN was drawn at the first value
+        axes = [{"name": "push delay", "path": "pushes[0].onset.delay", "unit": "s", "values": [0.1, 0.3]},
+                {"name": "phi_c", "path": "phi_c_schedule.values[0]", "unit": "rad", "values": [-0.1, 0.0]},
+                {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": [0.0, 50.0]}]
+        path = self.path("map3d_nan.json")
+        with open(path, "w") as f:
+            json.dump(synthetic_map(np.full((2, 2, 2), "walking", dtype=object), axes), f)
+        r = self.script("plot_heatmap.py", path, "-o", self.path("bad_args.png"), "--slice", "push delay=nan", expect=2)
+        self.assertIn("--slice", r.stderr)
+        self.assertIn("not a finite number", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+        self.assertFalse(os.path.exists(self.path("bad_args.png")))
+        # the trajectory scripts share the checks (argparse refuses before any file is read)
+        r = self.script("plot_stick_figure.py", "s.json", "t.csv", "--dpi", "-5", expect=2)
+        self.assertIn("--dpi", r.stderr)
+        r = self.script("plot_knee_torque.py", "s.json", "t.csv", "--t0", "nan", expect=2)
+        self.assertIn("--t0", r.stderr)
+
+    def test_title_names_the_fixed_push_settings(self):
+        import plot_heatmap
+        m = rp.SurvivalMap(self.path("map_mixed.json"))
+        # force is an axis; the base's duration and onset are fixed
+        self.assertEqual(plot_heatmap.push_settings(m), ["push 0: 0.1 s, 0.25 s after left BSP 2"])
+        swept = copy.deepcopy(m.doc)
+        swept["axes"][0] = {"name": "delay", "path": "pushes[0].onset.delay", "unit": "s", "values": [0.1, 0.2, 0.3]}
+        path = self.path("map_delay_axis.json")
+        with open(path, "w") as f:
+            json.dump(swept, f)
+        self.assertEqual(plot_heatmap.push_settings(rp.SurvivalMap(path)), ["push 0: 0.1 s, onset swept"])
+        figs = []
+        save = rp.save_figure
+
+        def keep(fig, args):
+            figs.append(fig)
+            return save(fig, args)
+
+        rp.save_figure = keep
+        try:
+            with contextlib.redirect_stdout(io.StringIO()):
+                self.assertEqual(plot_heatmap.main([self.path("map_mixed.json"), "-o", self.path("heat_title.png")]), 0)
+        finally:
+            rp.save_figure = save
+        title = figs[0].axes[0].get_title(loc="left")
+        import matplotlib.pyplot as plt
+        plt.close(figs[0])
+        self.assertIn("push 0: 0.1 s, 0.25 s after left BSP 2", title)
+
 
 if __name__ == "__main__":
     unittest.main()
