@@ -18,7 +18,7 @@ std::string cell_value_problem(const CellResult& c) {
       return bad(name, v) + " beyond " + format_number(kMaxCellLength) + " m";
   const bool fell = c.outcome == CellOutcome::fell_forward || c.outcome == CellOutcome::fell_backward ||
                     c.outcome == CellOutcome::diverged;
-  if (!fell && !std::isnan(t)) return std::string("a time_to_fall on a ") + cell_outcome_name(c.outcome) + " cell";
+  if (!fell && !std::isnan(t)) return std::string("a time_to_fall on a ") + outcome_class_name(c.outcome) + " cell";
   if (c.outcome == CellOutcome::no_gait && (!std::isnan(c.distance) || c.bsps_survived != 0))
     return "a no_gait cell with a run's values";
   return "";
