@@ -43,13 +43,6 @@ bool is_char_device(const std::string& p) {
   return ::lstat(p.c_str(), &st) == 0 && S_ISCHR(st.st_mode);
 }
 
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
 TEST_CASE("JSON is parsed strictly: duplicate keys and deep nesting are errors naming where", "[io][config]") {
@@ -148,7 +141,7 @@ TEST_CASE("an output that is a device or a FIFO is written in place, a link keep
   CHECK(S_ISFIFO(st.st_mode));
   Json summary;
   for (int i = 0; i < 500 && summary.is_null(); ++i) {  // the reader may still be writing
-    summary = Json::parse(slurp(got), nullptr, false);
+    summary = Json::parse(test::read_text(got), nullptr, false);
     if (summary.is_discarded()) summary = Json();
     if (summary.is_null()) ::usleep(10000);
   }

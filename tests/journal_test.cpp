@@ -24,13 +24,6 @@ SweepConfig tiny_sweep(int n) {
       "axes": [{"path": "pushes[0].force", "linspace": {"start": 0, "stop": 100, "count": )" + std::to_string(n) + "}}]}"));
 }
 
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 void spit(const std::string& p, const std::string& text) { std::ofstream(p, std::ios::binary | std::ios::trunc) << text; }
 
 // a cell a run could give
@@ -100,7 +93,7 @@ TEST_CASE("a file at OUT.journal that is not this sweep's journal is left as it 
         " -o " + out);
     CHECK(r.code == 2);
     CHECK_THAT(r.err, Contains(out + ".journal") && Contains("not a reinit sweep journal"));
-    CHECK(slurp(out + ".journal") == text);
+    CHECK(test::read_text(out + ".journal") == text);
     CHECK(!fs::exists(out));
   }
   CHECK(is_sweep_journal(journal_with(cfg, "real.journal", 1)));
@@ -112,7 +105,7 @@ TEST_CASE("an edited or damaged journal line is refused by its number, and nothi
           "[sweep][journal]") {
   const SweepConfig cfg = tiny_sweep(92);
   const std::string path = journal_with(cfg, "damaged.json.journal", 92);
-  const std::string good = slurp(path);
+  const std::string good = test::read_text(path);
   size_t loaded = 0;
   REQUIRE(open_error(cfg, path, &loaded).empty());
   CHECK(loaded == 92);
@@ -137,7 +130,7 @@ TEST_CASE("an edited or damaged journal line is refused by its number, and nothi
     l[46] = bad;
     spit(path, joined(l));
     CHECK_THAT(open_error(cfg, path), Contains(path) && Contains("line 47"));
-    CHECK(slurp(path) == joined(l));  // refused, not cut short
+    CHECK(test::read_text(path) == joined(l));  // refused, not cut short
   }
   // without the bad line the other 91 cells load: nothing after it was lost
   std::vector<std::string> l = lines;
@@ -149,7 +142,7 @@ TEST_CASE("an edited or damaged journal line is refused by its number, and nothi
   spit(path, good + mid.substr(0, 20));
   REQUIRE(open_error(cfg, path, &loaded).empty());
   CHECK(loaded == 92);
-  CHECK(slurp(path) == good);
+  CHECK(test::read_text(path) == good);
 }
 
 TEST_CASE("journal cells are range-checked even with a matching checksum", "[sweep][journal]") {

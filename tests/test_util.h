@@ -78,17 +78,22 @@ inline std::string write_temp(const std::string& name, const std::string& text) 
 struct Ran {
   int code;         // exit status (-1 if killed by a signal)
   std::string err;  // what it wrote to stderr
+  std::string out;  // what it wrote to stdout
 };
 
-// run the built reinit with args (stdout discarded); env is prepended (e.g. "OMP_NUM_THREADS=1")
-inline Ran run_reinit(const std::string& args, const std::string& env = "") {
-  const std::string errf = temp_dir() + "/stderr.txt";
-  const std::string cmd = env + " " + std::string(REINIT_BINARY) + " " + args + " >/dev/null 2>" + errf;
-  const int st = std::system(cmd.c_str());
-  std::ifstream in(errf);
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
-  return Ran{WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
+  return ss.str();
+}
+
+// run the built reinit with args; env is prepended (e.g. "OMP_NUM_THREADS=1")
+inline Ran run_reinit(const std::string& args, const std::string& env = "") {
+  const std::string errf = temp_dir() + "/stderr.txt", outf = temp_dir() + "/stdout.txt";
+  const std::string cmd = env + " " + std::string(REINIT_BINARY) + " " + args + " >" + outf + " 2>" + errf;
+  const int st = std::system(cmd.c_str());
+  return Ran{WIFEXITED(st) ? WEXITSTATUS(st) : -1, read_text(errf), read_text(outf)};
 }
 
 }  // namespace reinit::test
