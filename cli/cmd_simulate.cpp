@@ -17,25 +17,17 @@ struct SimulateArgs {
   bool no_bsps = false;
 };
 
-// the scenario with -t applied; ConfigError for outputs that cannot be written, before the run
-Scenario simulate_scenario(const SimulateArgs& a) {
-  Scenario sc = load_scenario_file(a.config);
-  if (!a.traj.empty()) {
-    sc.output.trajectory = a.traj;
-    const bool json = a.traj.size() > 5 && a.traj.substr(a.traj.size() - 5) == ".json";
-    sc.output.format = json ? TrajFormat::json : TrajFormat::csv;
-  }
-  const std::string traj_option = a.traj.empty() ? "output.trajectory" : "--trajectory";
+// ConfigError for outputs that cannot be written, before the run
+void check_outputs(const SimulateArgs& a) {
   check_writable(a.out, "--output");
-  check_writable(sc.output.trajectory, traj_option);
-  if (!sc.output.trajectory.empty() && a.out != "-" && !a.out.empty()) {
+  check_writable(a.traj, "--trajectory");
+  if (!a.traj.empty() && a.out != "-" && !a.out.empty()) {
     std::error_code ec1, ec2;
     const auto p = std::filesystem::weakly_canonical(a.out, ec1);
-    const auto q = std::filesystem::weakly_canonical(sc.output.trajectory, ec2);
+    const auto q = std::filesystem::weakly_canonical(a.traj, ec2);
     if (!ec1 && !ec2 && p == q)
-      throw ConfigError(traj_option, "'" + sc.output.trajectory + "' is also the summary's path (--output): give two files");
+      throw ConfigError("--trajectory", "'" + a.traj + "' is also the summary's path (--output): give two files");
   }
-  return sc;
 }
 
 // the steady gait the run starts from; runtime_error if it was not reached
@@ -51,13 +43,14 @@ Snapshot start_snapshot(const Model& m, const Scenario& sc) {
 }
 
 int simulate_command(const SimulateArgs& a) {
-  const Scenario sc = simulate_scenario(a);
+  const Scenario sc = load_scenario_file(a.config);
+  check_outputs(a);
   const Model m = make_model(sc.model);
   const auto t0 = std::chrono::steady_clock::now();
   const bool need_snap = sc.start == StartKind::snapshot;
   const Snapshot snap = need_snap ? start_snapshot(m, sc) : Snapshot{};
   Trajectory tr;
-  const bool want_traj = !sc.output.trajectory.empty();
+  const bool want_traj = !a.traj.empty();
   const RunResult r = simulate(m, sc, need_snap ? &snap : nullptr, want_traj ? &tr : nullptr);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Json j = metadata();
@@ -68,13 +61,15 @@ int simulate_command(const SimulateArgs& a) {
   j["wall_time_s"] = wall;
   j["config"] = to_json(sc);
   // the trajectory first: a failure then leaves no summary that claims a finished run
-  if (want_traj)
-    write_file_atomic(sc.output.trajectory, sc.output.format == TrajFormat::json ? tr.to_json() : tr.to_csv());
+  if (want_traj) {
+    const bool traj_json = a.traj.size() > 5 && a.traj.substr(a.traj.size() - 5) == ".json";
+    write_file_atomic(a.traj, traj_json ? tr.to_json() : tr.to_csv());
+  }
   write_output(a.out, j.dump(2) + "\n");
   std::fprintf(stderr,
                "reinit: %s after %.2f s: %d BSPs, %.3f m, mean speed %.3f m/s, step period "
                "%.4f s, step length %.4f m, knee at BSP %.4f rad, peak knee torque in stance %.3f Nm/N\n",
-               outcome_name(r.outcome), r.t_end, r.steps, r.distance, r.mean_speed, r.step_period,
+               outcome_name(r.outcome), r.t_end, r.n_bsps, r.distance, r.mean_speed, r.step_period,
                r.step_length, r.knee_at_bsp, r.peak_torque_stance.knee);
   return 0;
 }
@@ -89,7 +84,7 @@ int snapshot_command(const SnapshotArgs& a) {
   const Model m = make_model(sc.model);
   const Snapshot s = make_snapshot(m, sc);
   Json j = metadata();
-  j["snapshot"] = snapshot_to_json(s);
+  j["snapshot"] = snapshot_to_json(s, sc.model);
   write_output(a.out, j.dump(2) + "\n");
   std::fprintf(stderr, "reinit: snapshot %s after %d strides (%.2f s), residual %.3g, period %.5f s\n",
                s.converged ? "converged" : "NOT converged", s.strides, s.time, s.residual, s.period);
@@ -103,8 +98,8 @@ Subcommand add_simulate(CLI::App& app) {
   auto* sub = app.add_subcommand("simulate", "Run one scenario and write a JSON summary");
   sub->add_option("config", a->config, "scenario JSON (see configs/ and docs/config.md)")->required();
   sub->add_option("-o,--output", a->out, "summary JSON path ('-' = stdout)");
-  sub->add_option("-t,--trajectory", a->traj, "write a decimated trajectory here (.csv or .json); "
-                                              "overrides output.trajectory");
+  sub->add_option("-t,--trajectory", a->traj, "write a decimated trajectory here (.csv or .json; "
+                                              "output.every sets the decimation)");
   sub->add_flag("--no-bsps", a->no_bsps, "leave the per-BSP list out of the summary");
   return {sub, [a] { return simulate_command(*a); }};
 }
