@@ -93,23 +93,24 @@ if(REINIT_BUILD_BENCH)
     target_link_libraries(${name} PRIVATE reinit_sweep reinit_optimizer)
   endforeach()
   if(REINIT_BUILD_TESTS)
+    # bench/check_recovery.py runs bench_recovery and tests the numbers of its JSON output
+    set(REINIT_CHECK_RECOVERY /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/check_recovery.py)
     # the early-exit study keeps working on a small grid with a known near miss: the
     # one-section rule must show a false recovery, the default rule (k = 2, tol 0.15) none
     add_test(NAME bench_recovery_smoke
-             COMMAND bench_recovery --strides 20 -j 2 ${CMAKE_SOURCE_DIR}/tests/data/recovery_smoke.json)
-    set_tests_properties(bench_recovery_smoke PROPERTIES TIMEOUT 300
-      PASS_REGULAR_EXPRESSION "\"k\": 1, \"tol\": 0\\.15, \"false_in_horizon\": [1-9]"
-      FAIL_REGULAR_EXPRESSION "\"k\": 2, \"tol\": 0\\.15, \"false_in_horizon\": [1-9]|\"k\": 2, \"tol\": 0\\.15, \"false_in_horizon\": 0, \"false_any_time\": [1-9]")
+             COMMAND ${REINIT_CHECK_RECOVERY} near_miss -- $<TARGET_FILE:bench_recovery> --strides 20 -j 2
+                     ${CMAKE_SOURCE_DIR}/tests/data/recovery_smoke.json)
+    set_tests_properties(bench_recovery_smoke PROPERTIES TIMEOUT 300)
     # --check fails a rule that the grid shows to be wrong (the one-section rule above) ...
     add_test(NAME bench_recovery_check_fails
-             COMMAND bench_recovery --check --rule 1,0.15 --strides 20 -j 2 ${CMAKE_SOURCE_DIR}/tests/data/recovery_smoke.json)
-    set_tests_properties(bench_recovery_check_fails PROPERTIES TIMEOUT 300
-      PASS_REGULAR_EXPRESSION "\"check\": {\"false_any_time\": [1-9][^}]*\"pass\": false}")
+             COMMAND ${REINIT_CHECK_RECOVERY} check_fails -- $<TARGET_FILE:bench_recovery> --check --rule 1,0.15
+                     --strides 20 -j 2 ${CMAKE_SOURCE_DIR}/tests/data/recovery_smoke.json)
+    set_tests_properties(bench_recovery_check_fails PROPERTIES TIMEOUT 300)
     # ... and the demo's own rule (tolerance 0.5, looser than the default) holds on the demo's
     # whole grid, run without early exit to 20 strides after the push
     add_test(NAME demo_early_exit_check
-             COMMAND bench_recovery --check --strides 20 -j 2 ${CMAKE_SOURCE_DIR}/configs/sweep_demo.json)
-    set_tests_properties(demo_early_exit_check PROPERTIES TIMEOUT 600
-      PASS_REGULAR_EXPRESSION "\"check\": {\"false_any_time\": 0, [^}]*\"pass\": true}")
+             COMMAND ${REINIT_CHECK_RECOVERY} check_passes -- $<TARGET_FILE:bench_recovery> --check --strides 20 -j 2
+                     ${CMAKE_SOURCE_DIR}/configs/sweep_demo.json)
+    set_tests_properties(demo_early_exit_check PROPERTIES TIMEOUT 600)
   endif()
 endif()
