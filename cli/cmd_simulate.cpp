@@ -17,10 +17,8 @@ struct SimulateArgs {
   bool no_bsps = false;
 };
 
-// the scenario; ConfigError for outputs that cannot be written, before the run (only the
-// command line says where the trajectory goes: -t)
-Scenario simulate_scenario(const SimulateArgs& a) {
-  Scenario sc = load_scenario_file(a.config);
+// ConfigError for outputs that cannot be written, before the run
+void check_outputs(const SimulateArgs& a) {
   check_writable(a.out, "--output");
   check_writable(a.traj, "--trajectory");
   if (!a.traj.empty() && a.out != "-" && !a.out.empty()) {
@@ -30,10 +28,7 @@ Scenario simulate_scenario(const SimulateArgs& a) {
     if (!ec1 && !ec2 && p == q)
       throw ConfigError("--trajectory", "'" + a.traj + "' is also the summary's path (--output): give two files");
   }
-  return sc;
 }
-
-bool is_json_path(const std::string& p) { return p.size() > 5 && p.substr(p.size() - 5) == ".json"; }
 
 // the steady gait the run starts from; runtime_error if it was not reached
 Snapshot start_snapshot(const Model& m, const Scenario& sc) {
@@ -48,7 +43,8 @@ Snapshot start_snapshot(const Model& m, const Scenario& sc) {
 }
 
 int simulate_command(const SimulateArgs& a) {
-  const Scenario sc = simulate_scenario(a);
+  const Scenario sc = load_scenario_file(a.config);
+  check_outputs(a);
   const Model m = make_model(sc.model);
   const auto t0 = std::chrono::steady_clock::now();
   const bool need_snap = sc.start == StartKind::snapshot;
@@ -65,8 +61,10 @@ int simulate_command(const SimulateArgs& a) {
   j["wall_time_s"] = wall;
   j["config"] = to_json(sc);
   // the trajectory first: a failure then leaves no summary that claims a finished run
-  if (want_traj)
-    write_file_atomic(a.traj, is_json_path(a.traj) ? tr.to_json() : tr.to_csv());
+  if (want_traj) {
+    const bool traj_json = a.traj.size() > 5 && a.traj.substr(a.traj.size() - 5) == ".json";
+    write_file_atomic(a.traj, traj_json ? tr.to_json() : tr.to_csv());
+  }
   write_output(a.out, j.dump(2) + "\n");
   std::fprintf(stderr,
                "reinit: %s after %.2f s: %d BSPs, %.3f m, mean speed %.3f m/s, step period "
