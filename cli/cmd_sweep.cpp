@@ -9,77 +9,12 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "cli/progress.h"
+#include "sweep/critical_curve.h"
+#include "sweep/estimate.h"
 #include "sweep/runner.h"
 
 namespace reinit::cli {
-
-namespace {
-
-Shard parse_shard(const std::string& s) {
-  const size_t slash = s.find('/');
-  int i = -1, n = -1;
-  try {
-    if (slash != std::string::npos) {
-      size_t p1 = 0, p2 = 0;
-      i = std::stoi(s.substr(0, slash), &p1);
-      n = std::stoi(s.substr(slash + 1), &p2);
-      if (p1 != slash || p2 != s.size() - slash - 1) i = -1;
-    }
-  } catch (const std::exception&) {
-    i = -1;
-  }
-  if (i < 0 || n < 1 || i >= n)
-    throw ConfigError("--shard", "expected I/N with 0 <= I < N, got '" + s + "'");
-  return Shard{i, n};
-}
-
-std::string fmt_duration(double s) {
-  char b[32];
-  if (!(s >= 0) || s > 1e7) return "?";
-  if (s < 90) std::snprintf(b, sizeof b, "%.0fs", s);
-  else if (s < 5400) std::snprintf(b, sizeof b, "%.0fm%02.0fs", std::floor(s / 60), std::fmod(s, 60));
-  else std::snprintf(b, sizeof b, "%.0fh%02.0fm", std::floor(s / 3600), std::floor(std::fmod(s, 3600) / 60));
-  return b;
-}
-
-// a bar on a terminal, a plain line every 10 s otherwise
-class Progress {
- public:
-  Progress() : tty_(::isatty(2) != 0), t0_(now()) {}
-  void operator()(size_t done, size_t total) {
-    const double t = now() - t0_;
-    if (first_) {
-      first_ = false;
-      start_done_ = done;
-    }
-    const bool end = done == total;
-    if (!end && t - last_ < (tty_ ? 0.2 : 10.0)) return;
-    last_ = t;
-    const double rate = t > 0 ? static_cast<double>(done - start_done_) / t : 0;
-    const double eta = rate > 0 ? static_cast<double>(total - done) / rate : -1;
-    if (tty_) {
-      const int width = 30;
-      const int fill = total ? static_cast<int>(width * done / total) : width;
-      std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu cells  %.1f cells/s  ETA %s   ", fill,
-                   "##############################", width - fill, "", done, total, rate,
-                   fmt_duration(eta).c_str());
-      if (end) std::fprintf(stderr, "\n");
-    } else {
-      std::fprintf(stderr, "sweep: %zu/%zu cells, %.1f cells/s, ETA %s\n", done, total, rate,
-                   fmt_duration(eta).c_str());
-    }
-  }
-
- private:
-  static double now() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  }
-  bool tty_, first_ = true;
-  double t0_, last_ = -1e9;
-  size_t start_done_ = 0;
-};
-
-}  // namespace
 
 void add_sweep(CLI::App& app) {
   auto* sub = app.add_subcommand("sweep", "Run a sweep config and write a survival map (JSON)");
@@ -117,18 +52,12 @@ void add_sweep(CLI::App& app) {
     size_t mine = 0;
     for (size_t i = 0; i < cfg.cells(); ++i) mine += shard.owns(i) ? 1 : 0;
     if (dry_run) {
-      // calibrate on a few cells spread over the grid, one thread
-      const auto t0 = std::chrono::steady_clock::now();
-      const SnapshotSet snaps = make_snapshots(cfg, nthreads);
-      const double t_snap = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const size_t probes = std::min<size_t>(8, cfg.cells());
-      const auto t1 = std::chrono::steady_clock::now();
-      for (size_t p = 0; p < probes; ++p) run_cell(cfg, snaps, (p * cfg.cells()) / probes);
-      const double per = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count() / static_cast<double>(probes);
-      const double est = t_snap + per * static_cast<double>(mine) / nthreads;
+      const CostEstimate e = estimate_cost(cfg, nthreads);  // a few cells spread over the grid
+      const double est = e.snapshot_s + e.per_cell_s * static_cast<double>(mine) / nthreads;
       std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", cfg.cells(), mine,
-                  cfg.axes.size(), snaps.snaps.size());
-      std::printf("calibration: %.1f ms per cell over %zu cells, snapshots %.2f s\n", per * 1e3, probes, t_snap);
+                  cfg.axes.size(), e.snapshots);
+      std::printf("calibration: %.1f ms per cell over %zu cells, snapshots %.2f s\n", e.per_cell_s * 1e3,
+                  e.calibration_cells, e.snapshot_s);
       std::printf("estimated wall time with %d thread(s): %s\n", nthreads, fmt_duration(est).c_str());
       return 0;
     }
@@ -167,7 +96,7 @@ void add_sweep(CLI::App& app) {
 }
 
 void add_merge(CLI::App& app) {
-  auto* sub = app.add_subcommand("merge", "Merge the shard maps of one sweep into its full map");
+  auto* sub = app.add_subcommand("merge", "Merge the shard maps of one sweep (or the shard curves of one critical search) into the whole");
   static std::vector<std::string> inputs;
   static std::string out, csv;
   static bool mixed = false;
@@ -180,9 +109,10 @@ void add_merge(CLI::App& app) {
     check_writable(csv, "--csv");
     std::vector<Json> docs;
     for (const std::string& p : inputs) docs.push_back(read_json_file(p));
-    const Json map = merge_shards(docs, inputs, mixed);
+    const bool curves = !docs.empty() && is_curve(docs[0]);  // shards of `reinit critical`
+    const Json map = curves ? merge_curves(docs, inputs, mixed) : merge_shards(docs, inputs, mixed);
     write_file_atomic(out, map.dump() + "\n");
-    if (!csv.empty()) write_file_atomic(csv, map_json_to_csv(map));
+    if (!csv.empty()) write_file_atomic(csv, curves ? curve_json_to_csv(map) : map_json_to_csv(map));
     std::fprintf(stderr, "reinit: merged %zu shards into %s\n", inputs.size(), out.c_str());
     return 0;
   });

@@ -54,6 +54,23 @@ int run_selected(CLI::App& app) {
   return 2;
 }
 
+Shard parse_shard(const std::string& s) {
+  const size_t slash = s.find('/');
+  int i = -1, n = -1;
+  try {
+    if (slash != std::string::npos) {
+      size_t p1 = 0, p2 = 0;
+      i = std::stoi(s.substr(0, slash), &p1);
+      n = std::stoi(s.substr(slash + 1), &p2);
+      if (p1 != slash || p2 != s.size() - slash - 1) i = -1;
+    }
+  } catch (const std::exception&) {
+    i = -1;
+  }
+  if (i < 0 || n < 1 || i >= n) throw ConfigError("--shard", "expected I/N with 0 <= I < N, got '" + s + "'");
+  return Shard{i, n};
+}
+
 Scenario load_scenario_file(const std::string& path) {
   return scenario_from_json(read_json_file(path));
 }

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/report.h"
+#include "sweep/survival_map.h"
 
 namespace reinit::cli {
 
@@ -19,6 +20,7 @@ void add_snapshot(CLI::App& app);
 void add_defaults(CLI::App& app);
 void add_sweep(CLI::App& app);     // cli/cmd_sweep.cpp
 void add_merge(CLI::App& app);     // cli/cmd_sweep.cpp
+void add_critical(CLI::App& app);  // cli/cmd_critical.cpp
 void add_optimize(CLI::App& app);  // cli/cmd_optimize.cpp
 
 // while alive, SIGINT and SIGTERM (Ctrl-C, scancel, Slurm preemption) set flag() so a long
@@ -38,6 +40,7 @@ class StopSignals {
 };
 
 // shared helpers
+Shard parse_shard(const std::string& s);  // "I/N" (--shard); ConfigError naming --shard
 Scenario load_scenario_file(const std::string& path);
 void write_output(const std::string& path, const std::string& text);  // "-" = stdout
 // before a long run: a file can be created beside `path` (ConfigError naming the option if

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   reinit::cli::add_defaults(app);
   reinit::cli::add_sweep(app);
   reinit::cli::add_merge(app);
+  reinit::cli::add_critical(app);
   reinit::cli::add_optimize(app);
   try {
     app.parse(argc, argv);

@@ -1,11 +1,16 @@
 // Shared helpers of the test suite.
 #pragma once
 
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -89,6 +94,33 @@ inline Ran run_reinit(const std::string& args, const std::string& env = "") {
   std::stringstream ss;
   ss << in.rdbuf();
   return Ran{WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
+}
+
+inline size_t count_lines(const std::string& path) {
+  std::ifstream in(path);
+  size_t n = 0;
+  for (std::string l; std::getline(in, l);) ++n;
+  return n;
+}
+
+// run the built reinit with args (stderr discarded) and kill it with SIGKILL once `journal`
+// holds `lines` lines (or after 4 s); true if it died by the signal
+inline bool kill_when_journalled(std::vector<std::string> args, const std::string& journal, size_t lines) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>(REINIT_BINARY)};
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    ::dup2(null_fd, 2);
+    ::execv(REINIT_BINARY, argv.data());
+    _exit(127);
+  }
+  for (int k = 0; k < 400 && count_lines(journal) < lines; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ::kill(pid, SIGKILL);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  return WIFSIGNALED(st);
 }
 
 }  // namespace reinit::test

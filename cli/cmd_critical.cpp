@@ -1,0 +1,128 @@
+// reinit critical: the boundary along one axis at every point of the others (docs/critical.md)
+#include <algorithm>
+#include <cstdio>
+
+#include <omp.h>
+#include <unistd.h>
+
+#include "cli/commands.h"
+#include "cli/progress.h"
+#include "sweep/critical_curve.h"
+#include "sweep/estimate.h"
+
+namespace reinit::cli {
+
+namespace {
+
+struct CriticalArgs {
+  std::string config, out, csv, shard;
+  int threads = 0;
+  bool dry_run = false, no_prefix = false;
+};
+
+int ceil_log2(size_t n) {
+  int k = 0;
+  while ((size_t{1} << k) < n) ++k;
+  return k;
+}
+
+// the scan and the bisections bound a point's runs; the cost per run is measured
+int dry_run(const CriticalConfig& cfg, size_t mine, int threads) {
+  const CriticalSpec& s = cfg.spec;
+  const Axis& ca = cfg.lattice.axes[s.axis];
+  const std::vector<long> scan = scan_indices(s);
+  long widest = 1;
+  for (size_t i = 0; i + 1 < scan.size(); ++i) widest = std::max(widest, scan[i + 1] - scan[i]);
+  const int per_bracket = ceil_log2(static_cast<size_t>(widest));
+  const size_t brackets = s.bands ? scan.size() - 1 : 1;
+  const size_t most = scan.size() + brackets * static_cast<size_t>(per_bracket);
+  std::printf("points: %zu (this shard: %zu); %s searched on [%g, %g] %s: %zu values, step %g (tolerance %g)\n", cfg.points(),
+              mine, ca.path.c_str(), s.start, s.stop, ca.unit.c_str(), s.intervals + 1,
+              (s.stop - s.start) / static_cast<double>(s.intervals), s.tolerance);
+  std::printf("runs per point: %zu scan values (%d probes) + at most %d per bisected bracket (%s): at most %zu\n", scan.size(),
+              s.probes, per_bracket, s.bands ? "bands: every scan interval may hold one" : "one bracket", most);
+  const CostEstimate e = estimate_cost(cfg.lattice, threads);
+  std::printf("calibration: %.1f ms per run over %zu runs, snapshots (%zu) %.2f s\n", e.per_cell_s * 1e3, e.calibration_cells,
+              e.snapshots, e.snapshot_s);
+  const double est = e.snapshot_s + e.per_cell_s * static_cast<double>(mine * most) / threads;
+  std::printf("estimated wall time with %d thread(s): at most %s\n", threads, fmt_duration(est).c_str());
+  return 0;
+}
+
+void print_summary(const CriticalRun& r, const std::string& out) {
+  size_t counts[4] = {0, 0, 0, 0}, points = 0, islands = 0, bands = 0;
+  long runs = 0;
+  for (const CriticalPoint& p : r.points) {
+    if (!p.done) continue;
+    ++points;
+    ++counts[static_cast<int>(p.status)];
+    islands += p.islands.empty() ? 0 : 1;
+    bands += p.bands.size();
+    runs += p.runs;
+  }
+  std::fprintf(stderr, "reinit: %zu points in %.1f s with %d thread(s), %.1f runs per point: ", points, r.run.wall_time_s,
+               r.run.threads, points ? static_cast<double>(runs) / static_cast<double>(points) : 0.0);
+  if (counts[static_cast<int>(PointStatus::bands)])
+    std::fprintf(stderr, "%zu walking bands", bands);
+  else
+    std::fprintf(stderr, "%zu with a boundary, %zu walk throughout, %zu fail at the start, %zu with islands above it",
+                 counts[static_cast<int>(PointStatus::boundary)], counts[static_cast<int>(PointStatus::all_walk)],
+                 counts[static_cast<int>(PointStatus::fails_at_start)], islands);
+  std::fprintf(stderr, "; curve %s\n", out.c_str());
+}
+
+int run(const CriticalArgs& a) {
+  const CriticalConfig cfg = critical_from_json(read_json_file(a.config));
+  Shard shard;
+  const bool sharded = !a.shard.empty();
+  if (sharded) shard = parse_shard(a.shard);
+  if (a.threads < 0 || a.threads > 1024)
+    throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(a.threads));
+  const int threads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  size_t mine = 0;
+  for (size_t p = 0; p < cfg.points(); ++p) mine += shard.owns(p) ? 1 : 0;
+  if (a.dry_run) return dry_run(cfg, mine, threads);
+  if (a.out.empty()) throw ConfigError("--output", "a curve path is required (or use --dry-run)");
+  check_writable(a.out, "--output");
+  check_writable(a.csv, "--csv");
+  const StopSignals signals;
+  SweepOptions opt;
+  opt.journal_path = a.out + ".journal";
+  opt.shard = shard;
+  opt.sharded = sharded;
+  opt.threads = threads;
+  opt.share_prefixes = !a.no_prefix;
+  opt.stop = signals.flag();
+  Progress bar("points", "critical");
+  opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
+  const CriticalRun r = run_critical(cfg, opt);
+  if (r.interrupted) {
+    std::fprintf(stderr, "reinit: search stopped; %s keeps the finished runs: rerun the same command to resume\n",
+                 opt.journal_path.c_str());
+    return 130;
+  }
+  Json curve = curve_to_json(cfg, r);
+  curve["run"]["config_file"] = a.config;
+  write_file_atomic(a.out, curve.dump() + "\n");
+  if (!a.csv.empty()) write_file_atomic(a.csv, curve_json_to_csv(curve));
+  ::unlink(opt.journal_path.c_str());  // the curve now holds every point
+  print_summary(r, a.out);
+  return 0;
+}
+
+}  // namespace
+
+void add_critical(CLI::App& app) {
+  auto* sub = app.add_subcommand("critical", "Find the boundary of walking along one axis at every point of the others");
+  static CriticalArgs a;
+  sub->add_option("config", a.config, "sweep JSON with one axis marked \"critical\": true (docs/critical.md)")->required();
+  sub->add_option("-o,--output", a.out, "curve path (JSON); its journal is OUTPUT.journal");
+  sub->add_option("--csv", a.csv, "also write one CSV row per point (per band with bands) here");
+  sub->add_option("--shard", a.shard, "search only shard I of N (points with index % N == I), e.g. 0/4");
+  sub->add_option("-j,--threads", a.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
+  sub->add_flag("--dry-run", a.dry_run, "print the points, the runs per point and an estimated wall time, run nothing");
+  sub->add_flag("--no-prefix", a.no_prefix, "run every value from its start instead of resuming the shared run prefix (same results)");
+  register_command(sub, [] { return run(a); });
+}
+
+}  // namespace reinit::cli
