@@ -77,45 +77,24 @@ long snapshot_steps(const SnapshotSet& snaps) {
   return n;
 }
 
-}  // namespace
-
-CriticalRun run_critical(const CriticalConfig& cfg, const SweepOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-  const SweepConfig& lat = cfg.lattice;
-  CriticalRun out;
-  out.points.assign(cfg.points(), CriticalPoint{});
-  out.shard = opt.shard;
-  out.sharded = opt.sharded;
-  std::vector<size_t> mine;
-  for (size_t p = 0; p < cfg.points(); ++p)
-    if (opt.shard.owns(p)) mine.push_back(p);
-  validate_points(cfg, mine, threads);  // nothing is written for a config that cannot run
-
-  const SnapshotSet snaps = make_snapshots(lat, threads, Shard{}, opt.stop);
-  for (size_t k = 0; k < snaps.snaps.size(); ++k)
-    out.snapshots.push_back(snaps.computed[k] ? snapshot_summary(snaps.snaps[k]) : Json(nullptr));
-  const size_t values = cfg.spec.intervals + 1;
+// points of one prefix group one after another, so that few prefixes are kept at a time
+std::unique_ptr<PrefixCache> plan_prefixes(const CriticalConfig& cfg, std::vector<size_t>& mine) {
   std::vector<size_t> planned;  // every lattice cell of this run's points
   for (size_t p : mine)
-    for (size_t k = 0; k < values; ++k) planned.push_back(cfg.cell(p, k));
-  std::unique_ptr<PrefixCache> prefixes;
-  if (opt.share_prefixes) {
-    prefixes = std::make_unique<PrefixCache>(lat, planned);
-    // points of one prefix group one after another, so that few prefixes are kept at a time
-    std::stable_sort(mine.begin(), mine.end(), [&](size_t a, size_t b) {
-      return prefixes->group_of(cfg.cell(a, 0)) < prefixes->group_of(cfg.cell(b, 0));
-    });
-  }
-  planned = {};
-  Shared sh{cfg, snaps, prefixes.get(), std::vector<CellResult>(lat.cells()), nullptr, opt.stop, {}, 0, 0};
-  size_t loaded = 0;
-  // cells are cells of the lattice whatever the shard, so the journal is not tied to one
-  if (!opt.journal_path.empty()) sh.journal = std::make_unique<Journal>(opt.journal_path, lat, Shard{}, false, sh.cells, loaded);
+    for (size_t k = 0; k <= cfg.spec.intervals; ++k) planned.push_back(cfg.cell(p, k));
+  auto prefixes = std::make_unique<PrefixCache>(cfg.lattice, planned);
+  std::stable_sort(mine.begin(), mine.end(), [&](size_t a, size_t b) {
+    return prefixes->group_of(cfg.cell(a, 0)) < prefixes->group_of(cfg.cell(b, 0));
+  });
+  return prefixes;
+}
 
-  size_t done = 0;
+// every point's search, OpenMP over points; the points finished
+size_t search_points(Shared& sh, const std::vector<size_t>& mine, const SweepOptions& opt, int threads,
+                     std::vector<CriticalPoint>& out) {
+  const CriticalConfig& cfg = sh.cfg;
+  size_t done = 0, first_error_point = cfg.points();
   std::string first_error, io_error;
-  size_t first_error_point = cfg.points();
   std::atomic<bool> failed{false};
   if (opt.progress) opt.progress(0, mine.size());
   #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
@@ -134,8 +113,8 @@ CriticalRun run_critical(const CriticalConfig& cfg, const SweepOptions& opt) {
     } catch (const std::exception& e) {
       err = e.what();
     }
-    if (prefixes)
-      for (size_t k = 0; k < values; ++k) prefixes->done(cfg.cell(p, k));
+    if (sh.prefixes)
+      for (size_t k = 0; k <= cfg.spec.intervals; ++k) sh.prefixes->done(cfg.cell(p, k));
     std::lock_guard<std::mutex> lock(sh.mu);
     if (io) {
       if (io_error.empty()) io_error = err;
@@ -143,7 +122,7 @@ CriticalRun run_critical(const CriticalConfig& cfg, const SweepOptions& opt) {
     } else if (!err.empty()) {
       if (p < first_error_point) first_error_point = p, first_error = err;
     } else if (r.done) {
-      out.points[p] = std::move(r);
+      out[p] = std::move(r);
       ++done;
       if (opt.progress) opt.progress(done, mine.size());
     }
@@ -152,6 +131,33 @@ CriticalRun run_critical(const CriticalConfig& cfg, const SweepOptions& opt) {
     throw std::runtime_error(io_error + " (the journal keeps the cells written before; free the space and rerun to resume)");
   if (sh.journal) sh.journal->sync();
   if (!first_error.empty()) throw ConfigError("point " + std::to_string(first_error_point), first_error);
+  return done;
+}
+
+}  // namespace
+
+CriticalRun run_critical(const CriticalConfig& cfg, const SweepOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  CriticalRun out;
+  out.points.assign(cfg.points(), CriticalPoint{});
+  out.shard = opt.shard;
+  out.sharded = opt.sharded;
+  std::vector<size_t> mine;
+  for (size_t p = 0; p < cfg.points(); ++p)
+    if (opt.shard.owns(p)) mine.push_back(p);
+  validate_points(cfg, mine, threads);  // nothing is written for a config that cannot run
+
+  const SnapshotSet snaps = make_snapshots(cfg.lattice, threads, Shard{}, opt.stop);
+  for (size_t k = 0; k < snaps.snaps.size(); ++k)
+    out.snapshots.push_back(snaps.computed[k] ? snapshot_summary(snaps.snaps[k]) : Json(nullptr));
+  const std::unique_ptr<PrefixCache> prefixes = opt.share_prefixes ? plan_prefixes(cfg, mine) : nullptr;
+  Shared sh{cfg, snaps, prefixes.get(), std::vector<CellResult>(cfg.lattice.cells()), nullptr, opt.stop, {}, 0, 0};
+  size_t loaded = 0;
+  // cells are cells of the lattice whatever the shard, so the journal is not tied to one
+  if (!opt.journal_path.empty())
+    sh.journal = std::make_unique<Journal>(opt.journal_path, cfg.lattice, Shard{}, false, sh.cells, loaded);
+  const size_t done = search_points(sh, mine, opt, threads, out.points);
   out.interrupted = done < mine.size();
   out.run.threads = threads;
   out.run.cells_resumed = loaded;
