@@ -6,18 +6,17 @@
 
 #include "core/drive.h"
 #include "core/error.h"
+#include "core/outcome.h"
 
 namespace reinit {
 
-const char* outcome_name(Outcome o) {
-  switch (o) {
-    case Outcome::walking: return "walking";
-    case Outcome::fell_forward: return "fell_forward";
-    case Outcome::fell_backward: return "fell_backward";
-    case Outcome::diverged: return "diverged";
-  }
-  return "?";
-}
+// a run's outcomes are the first classes of the outcome table, with the same codes
+static_assert(static_cast<int>(Outcome::walking) == static_cast<int>(OutcomeClass::walking) &&
+                  static_cast<int>(Outcome::fell_forward) == static_cast<int>(OutcomeClass::fell_forward) &&
+                  static_cast<int>(Outcome::fell_backward) == static_cast<int>(OutcomeClass::fell_backward) &&
+                  static_cast<int>(Outcome::diverged) == static_cast<int>(OutcomeClass::diverged),
+              "Outcome codes are OutcomeClass codes");
+const char* outcome_name(Outcome o) { return outcome_class_name(static_cast<OutcomeClass>(o)); }
 
 namespace {
 
@@ -51,7 +50,8 @@ void accumulate_peaks(const Terms& tm, const Discrete& d_step, double bw, RunRes
 class Run {
  public:
   Run(const Model& m, const Scenario& sc, const Snapshot* start, Trajectory* traj)
-      : m_(&m), sc_(&sc), start_(start), traj_(traj), w_(m, sc.dt), drv_(init_walker(w_, sc, start), w_) {
+      : m_(&m), sc_(&sc), start_(start), traj_(traj), w_(m, sc.dt),
+        drv_(init_walker(w_, sc, start), w_, start ? 0.5 * start->period : NAN) {
     if (traj_) traj_->reset();
     min_h_ = w_.state()[ix::x2];
     limits();
