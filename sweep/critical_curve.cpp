@@ -18,8 +18,8 @@ Json band_json(const Axis& a, const Band& b) {
               {"to", value_at(a, b.to)},
               {"below", value_at(a, b.below)},
               {"above", value_at(a, b.above)},
-              {"outcome_below", b.below >= 0 ? Json(cell_outcome_name(b.outcome_below)) : Json(nullptr)},
-              {"outcome_above", b.above >= 0 ? Json(cell_outcome_name(b.outcome_above)) : Json(nullptr)}};
+              {"outcome_below", b.below >= 0 ? Json(outcome_class_name(b.outcome_below)) : Json(nullptr)},
+              {"outcome_above", b.above >= 0 ? Json(outcome_class_name(b.outcome_above)) : Json(nullptr)}};
 }
 
 // one point: the other axes' values keyed by their paths, then what the search found
@@ -36,26 +36,13 @@ Json point_json(const CriticalConfig& cfg, size_t p, const CriticalPoint& r) {
   } else {
     j["survived"] = value_at(ca, r.survived);
     j["fell"] = value_at(ca, r.fell);
-    j["outcome"] = r.fell >= 0 ? Json(cell_outcome_name(r.outcome)) : Json(nullptr);
+    j["outcome"] = r.fell >= 0 ? Json(outcome_class_name(r.outcome)) : Json(nullptr);
     j["islands"] = Json::array();
     for (long k : r.islands) j["islands"].push_back(value_at(ca, k));
   }
   j["runs"] = r.runs;
   j["probe_runs"] = r.probe_runs;
   return j;
-}
-
-Json run_json(const CriticalConfig& cfg, const CriticalRun& r) {
-  Json run = {{"dt", cfg.lattice.base["dt"]},
-              {"threads", r.run.threads},
-              {"wall_time_s", r.run.wall_time_s},
-              {"cells_run", r.run.cells_run},
-              {"cells_resumed", r.run.cells_resumed},
-              {"cells_per_s", r.run.wall_time_s > 0 ? static_cast<double>(r.run.cells_run) / r.run.wall_time_s : 0.0},
-              {"peak_rss_mb", r.run.peak_rss_mb},
-              {"rk4_steps", r.run.rk4_steps}};
-  run["shard"] = r.sharded ? Json{{"index", r.shard.index}, {"count", r.shard.count}} : Json(nullptr);
-  return run;
 }
 
 std::string csv_field(const Json& v) {
@@ -95,13 +82,13 @@ Json curve_to_json(const CriticalConfig& cfg, const CriticalRun& r) {
   j["shape"] = shape;
   j["points"] = cfg.points();
   j["outcome_classes"] = Json::array();
-  for (int c = 0; c < kCellOutcomes; ++c) j["outcome_classes"].push_back(cell_outcome_name(static_cast<CellOutcome>(c)));
+  for (const OutcomeInfo& o : kOutcomes) j["outcome_classes"].push_back(o.name);
   j["results"] = Json::array();
   for (size_t p = 0; p < r.points.size(); ++p)
     j["results"].push_back(r.points[p].done ? point_json(cfg, p, r.points[p]) : Json(nullptr));
-  j["markers"] = {{"phi_c_normal", lat.base["model"]["posture"]["phi_c_normal"]}, {"horizon", lat.horizon}};
+  j["markers"] = {{"phi_c_normal", lat.base.model.posture.phi_c_normal}, {"horizon", lat.horizon}};
   j["snapshots"] = r.snapshots;
-  j["run"] = run_json(cfg, r);
+  j["run"] = run_info_json(r.run, lat.base.dt, r.sharded ? &r.shard : nullptr);
   j["config"] = cfg.echo;
   return j;
 }

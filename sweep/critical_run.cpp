@@ -69,13 +69,6 @@ CellOutcome run_value(Shared& sh, size_t point, long k) {
   return c.outcome;
 }
 
-long snapshot_steps(const SnapshotSet& snaps) {
-  long n = 0;
-  for (size_t k = 0; k < snaps.snaps.size(); ++k)  // a snapshot's time is its walk from the start
-    if (snaps.computed[k] && std::isfinite(snaps.snaps[k].time) && snaps.snaps[k].dt > 0)
-      n += std::lround(snaps.snaps[k].time / snaps.snaps[k].dt);
-  return n;
-}
 
 // points of one prefix group one after another, so that few prefixes are kept at a time
 std::unique_ptr<PrefixCache> plan_prefixes(const CriticalConfig& cfg, std::vector<size_t>& mine) {

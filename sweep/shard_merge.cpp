@@ -4,9 +4,6 @@
 
 namespace reinit {
 
-namespace {
-
-// the fields every shard document has, with their types
 void check_shard_fields(const Json& j, const std::string& nm, const char* size_field) {
   auto need = [&](bool ok, const std::string& field, const std::string& what) {
     if (!ok) throw ConfigError(nm, field + ": " + what);
@@ -28,8 +25,6 @@ void check_shard_fields(const Json& j, const std::string& nm, const char* size_f
   for (const char* k : {"reinit_version", "git_commit"})
     need(j.contains(k) && j[k].is_string(), k, "missing or not a string");
 }
-
-}  // namespace
 
 ShardSet check_shard_set(const std::vector<Json>& docs, const std::vector<std::string>& names,
                          const char* size_field, bool mixed_builds) {

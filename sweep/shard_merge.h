@@ -14,6 +14,10 @@ struct ShardSet {
   std::vector<size_t> doc_of;  // the document holding each shard index
 };
 
+// the fields every shard document has, with their types: config_hash, the size field (cells
+// or points), run.shard, the run counters, the build; ConfigError naming the file and field
+void check_shard_fields(const Json& j, const std::string& name, const char* size_field);
+
 // checks config_hash, the size field (cells or points), run.shard, the run counters and the
 // build of every document, then that they are all shards of one run, each once; ConfigError
 // naming the file and the field

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/report.h"
+#include "sweep/shard_merge.h"
 
 namespace reinit {
 
@@ -108,6 +109,19 @@ bool same_bits(const CellResult& a, const CellResult& b) {
   return true;
 }
 
+Json run_info_json(const RunInfo& run, double dt, const Shard* shard) {
+  Json j = {{"dt", dt},
+            {"threads", run.threads},
+            {"wall_time_s", run.wall_time_s},
+            {"cells_run", run.cells_run},
+            {"cells_resumed", run.cells_resumed},
+            {"cells_per_s", run.wall_time_s > 0 ? static_cast<double>(run.cells_run) / run.wall_time_s : 0.0},
+            {"peak_rss_mb", run.peak_rss_mb},
+            {"rk4_steps", run.rk4_steps}};
+  j["shard"] = shard ? Json{{"index", shard->index}, {"count", shard->count}} : Json(nullptr);
+  return j;
+}
+
 Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
   Json j;
   j["format"] = "reinit-survival-map";
@@ -128,16 +142,7 @@ Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
   j["results"] = std::move(results);
   j["markers"] = {{"phi_c_normal", cfg.base.model.posture.phi_c_normal}, {"horizon", cfg.horizon}};
   j["snapshots"] = m.snapshots;
-  Json run = {{"dt", cfg.base.dt},
-              {"threads", m.run.threads},
-              {"wall_time_s", m.run.wall_time_s},
-              {"cells_run", m.run.cells_run},
-              {"cells_resumed", m.run.cells_resumed},
-              {"cells_per_s", m.run.wall_time_s > 0 ? static_cast<double>(m.run.cells_run) / m.run.wall_time_s : 0.0},
-              {"peak_rss_mb", m.run.peak_rss_mb},
-              {"rk4_steps", m.run.rk4_steps}};
-  run["shard"] = m.sharded ? Json{{"index", m.shard.index}, {"count", m.shard.count}} : Json(nullptr);
-  j["run"] = run;
+  j["run"] = run_info_json(m.run, cfg.base.dt, m.sharded ? &m.shard : nullptr);
   j["config"] = cfg.echo;
   return j;
 }
@@ -173,22 +178,7 @@ void check_shard_map(const Json& j, const std::string& nm) {
   need(j.is_object(), "(top level)", "not a JSON object");
   need(j.contains("format") && j["format"].is_string() && j["format"] == "reinit-survival-map",
        "format", "not a reinit survival map");
-  need(j.contains("config_hash") && j["config_hash"].is_string(), "config_hash", "missing or not a string");
-  need(j.contains("cells") && j["cells"].is_number_unsigned(), "cells", "missing or not a cell count");
-  need(j.contains("run") && j["run"].is_object(), "run", "missing");
-  const Json& run = j["run"];
-  need(run.contains("shard") && run["shard"].is_object(), "run.shard",
-       "not a shard map (made without --shard I/N)");
-  for (const char* k : {"index", "count"}) {
-    const Json& v = run["shard"].contains(k) ? run["shard"][k] : Json();
-    need(v.is_number_integer() && v.get<long long>() >= 0 && v.get<long long>() <= 1000000,
-         std::string("run.shard.") + k, "missing or not an integer in [0, 1000000], got " + v.dump());
-  }
-  for (const char* k : {"wall_time_s", "peak_rss_mb"})
-    need(run.contains(k) && run[k].is_number() && run[k].get<double>() >= 0, std::string("run.") + k,
-         "missing or not a number >= 0");
-  for (const char* k : {"cells_run", "cells_resumed"})
-    need(run.contains(k) && run[k].is_number_unsigned(), std::string("run.") + k, "missing or not a count >= 0");
+  check_shard_fields(j, nm, "cells");
   need(j.contains("results") && j["results"].is_object(), "results", "missing");
   const size_t n = j["cells"].get<size_t>();
   for (const Column& col : kColumns)
@@ -201,87 +191,24 @@ void check_shard_map(const Json& j, const std::string& nm) {
     const bool known = o.is_null() || (o.is_string() && outcome_from_name(o.get<std::string>(), c));
     need(known, "results.outcome[" + std::to_string(i) + "]", "not an outcome class: " + o.dump());
   }
-  for (const char* k : {"reinit_version", "git_commit"})
-    need(j.contains(k) && j[k].is_string(), k, "missing or not a string");
 }
 
 }  // namespace
 
 Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string>& names, bool mixed_builds) {
   if (shards.empty()) throw ConfigError("merge", "no shard maps given");
-  int count = -1;
-  std::string hash;
-  std::vector<int> owner;
-  Json out;
-  double wall = 0, rss = 0;
-  size_t run = 0, resumed = 0;
-  long steps = 0;
-  for (size_t s = 0; s < shards.size(); ++s) {
-    const Json& j = shards[s];
-    const std::string& nm = names[s];
-    check_shard_map(j, nm);
-    const int idx = j["run"]["shard"]["index"].get<int>(), cnt = j["run"]["shard"]["count"].get<int>();
-    if (cnt < 1 || cnt > 1000000) throw ConfigError(nm, "run.shard.count: " + std::to_string(cnt) + " is not a shard count");
-    if (s == 0) {
-      count = cnt;
-      hash = j["config_hash"].get<std::string>();
-      owner.assign(static_cast<size_t>(count), -1);
-      out = j;
-    }
-    if (cnt != count)
-      throw ConfigError(nm, "shard of " + std::to_string(cnt) + " where " + names[0] + " is one of " + std::to_string(count));
-    if (!mixed_builds && (j["git_commit"] != out["git_commit"] || j["reinit_version"] != out["reinit_version"]))
-      throw ConfigError(nm, "made by reinit " + j["reinit_version"].get<std::string>() + " (commit " +
-                                j["git_commit"].get<std::string>() + ") where " + names[0] + " was made by " +
-                                out["reinit_version"].get<std::string>() + " (commit " + out["git_commit"].get<std::string>() +
-                                "): rerun the shard with the same build (or merge with --allow-mixed-builds)");
-    if (j["config_hash"].get<std::string>() != hash)
-      throw ConfigError(nm, "config hash " + j["config_hash"].get<std::string>() + " differs from " + names[0] + "'s " + hash + ": shards of different sweeps");
-    if (j["cells"] != out["cells"])
-      throw ConfigError(nm, "has " + j["cells"].dump() + " cells where " + names[0] + " has " + out["cells"].dump());
-    if (idx < 0 || idx >= count) throw ConfigError(nm, "shard index " + std::to_string(idx) + " out of range");
-    if (owner[static_cast<size_t>(idx)] >= 0)
-      throw ConfigError(nm, "shard " + std::to_string(idx) + "/" + std::to_string(count) + " given twice (also " + names[static_cast<size_t>(owner[static_cast<size_t>(idx)])] + ")");
-    owner[static_cast<size_t>(idx)] = static_cast<int>(s);
-    wall += j["run"]["wall_time_s"].get<double>();
-    rss = std::max(rss, j["run"]["peak_rss_mb"].get<double>());
-    run += j["run"]["cells_run"].get<size_t>();
-    resumed += j["run"]["cells_resumed"].get<size_t>();
-    if (steps >= 0 && j["run"].contains("rk4_steps") && j["run"]["rk4_steps"].is_number_integer())
-      steps += j["run"]["rk4_steps"].get<long>();
-    else
-      steps = -1;  // a shard without the count: the sum is unknown
-  }
-  std::string missing;
-  for (int i = 0; i < count; ++i)
-    if (owner[static_cast<size_t>(i)] < 0) missing += (missing.empty() ? "" : ", ") + std::to_string(i) + "/" + std::to_string(count);
-  if (!missing.empty()) throw ConfigError("merge", "missing shard(s) " + missing);
+  for (size_t s = 0; s < shards.size(); ++s) check_shard_map(shards[s], names[s]);
+  const ShardSet set = check_shard_set(shards, names, "cells", mixed_builds);
+  Json out = shards[0];
   const size_t n = out["cells"].get<size_t>();
-  for (auto& [key, arr] : out["results"].items()) {
-    for (size_t i = 0; i < n; ++i) {
-      const Json& src = shards[static_cast<size_t>(owner[i % static_cast<size_t>(count)])];
-      arr[i] = src["results"][key][i];
-    }
-  }
+  const auto owner = [&](size_t i) { return set.doc_of[i % static_cast<size_t>(set.count)]; };
+  for (auto& [key, arr] : out["results"].items())
+    for (size_t i = 0; i < n; ++i) arr[i] = shards[owner(i)]["results"][key][i];
   for (size_t i = 0; i < n; ++i)
     if (out["results"]["outcome"][i].is_null())
-      throw ConfigError(names[static_cast<size_t>(owner[i % static_cast<size_t>(count)])],
-                        "cell " + std::to_string(i) + " has no result: the shard did not finish");
-  // each shard computed the snapshots its cells use: take every one from whichever has it
-  if (out.contains("snapshots") && out["snapshots"].is_array())
-    for (size_t k = 0; k < out["snapshots"].size(); ++k)
-      for (const Json& sh : shards)
-        if (out["snapshots"][k].is_null() && sh.contains("snapshots") && sh["snapshots"].is_array() &&
-            k < sh["snapshots"].size() && !sh["snapshots"][k].is_null())
-          out["snapshots"][k] = sh["snapshots"][k];
-  out["run"]["shard"] = nullptr;
-  out["run"]["merged_from"] = count;
-  out["run"]["wall_time_s"] = wall;
-  out["run"]["cells_run"] = run;
-  out["run"]["cells_resumed"] = resumed;
-  out["run"]["cells_per_s"] = wall > 0 ? static_cast<double>(run) / wall : 0.0;
-  out["run"]["peak_rss_mb"] = rss;
-  out["run"]["rk4_steps"] = steps >= 0 ? Json(steps) : Json(nullptr);
+      throw ConfigError(names[owner(i)], "cell " + std::to_string(i) + " has no result: the shard did not finish");
+  merge_snapshots(out, shards);  // each shard computed the snapshots its cells use
+  out["run"] = merged_run(shards, set.count);
   return out;
 }
 

@@ -55,6 +55,9 @@ struct SurvivalMap {
   RunInfo run;
 };
 
+// a document's `run` block: what differs between runs (timing, threads, shard: null unsharded)
+Json run_info_json(const RunInfo& run, double dt, const Shard* shard);
+
 // the map document; `run` holds what differs between runs (timing, threads, shard)
 Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m);
 
