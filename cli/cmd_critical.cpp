@@ -1,6 +1,7 @@
 // reinit critical: the boundary along one axis at every point of the others (docs/critical.md)
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 
 #include <omp.h>
 #include <unistd.h>
@@ -112,17 +113,17 @@ int run(const CriticalArgs& a) {
 
 }  // namespace
 
-void add_critical(CLI::App& app) {
+Subcommand add_critical(CLI::App& app) {
+  auto a = std::make_shared<CriticalArgs>();
   auto* sub = app.add_subcommand("critical", "Find the boundary of walking along one axis at every point of the others");
-  static CriticalArgs a;
-  sub->add_option("config", a.config, "sweep JSON with one axis marked \"critical\": true (docs/critical.md)")->required();
-  sub->add_option("-o,--output", a.out, "curve path (JSON); its journal is OUTPUT.journal");
-  sub->add_option("--csv", a.csv, "also write one CSV row per point (per band with bands) here");
-  sub->add_option("--shard", a.shard, "search only shard I of N (points with index % N == I), e.g. 0/4");
-  sub->add_option("-j,--threads", a.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
-  sub->add_flag("--dry-run", a.dry_run, "print the points, the runs per point and an estimated wall time, run nothing");
-  sub->add_flag("--no-prefix", a.no_prefix, "run every value from its start instead of resuming the shared run prefix (same results)");
-  register_command(sub, [] { return run(a); });
+  sub->add_option("config", a->config, "sweep JSON with one axis marked \"critical\": true (docs/critical.md)")->required();
+  sub->add_option("-o,--output", a->out, "curve path (JSON); its journal is OUTPUT.journal");
+  sub->add_option("--csv", a->csv, "also write one CSV row per point (per band with bands) here");
+  sub->add_option("--shard", a->shard, "search only shard I of N (points with index % N == I), e.g. 0/4");
+  sub->add_option("-j,--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
+  sub->add_flag("--dry-run", a->dry_run, "print the points, the runs per point and an estimated wall time, run nothing");
+  sub->add_flag("--no-prefix", a->no_prefix, "run every value from its start instead of resuming the shared run prefix (same results)");
+  return {sub, [a] { return run(*a); }};
 }
 
 }  // namespace reinit::cli
