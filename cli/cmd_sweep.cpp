@@ -11,75 +11,14 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "cli/progress.h"
+#include "sweep/critical_curve.h"
+#include "sweep/estimate.h"
 #include "sweep/runner.h"
 
 namespace reinit::cli {
 
 namespace {
-
-Shard parse_shard(const std::string& s) {
-  const size_t slash = s.find('/');
-  int i = -1, n = -1;
-  try {
-    if (slash != std::string::npos) {
-      size_t p1 = 0, p2 = 0;
-      i = std::stoi(s.substr(0, slash), &p1);
-      n = std::stoi(s.substr(slash + 1), &p2);
-      if (p1 != slash || p2 != s.size() - slash - 1) i = -1;
-    }
-  } catch (const std::exception&) {
-    i = -1;
-  }
-  if (i < 0 || n < 1 || i >= n)
-    throw ConfigError("--shard", "expected I/N with 0 <= I < N, got '" + s + "'");
-  return Shard{i, n};
-}
-
-std::string fmt_duration(double s) {
-  char b[32];
-  if (!(s >= 0) || s > 1e7) return "?";
-  if (s < 90) std::snprintf(b, sizeof b, "%.0fs", s);
-  else if (s < 5400) std::snprintf(b, sizeof b, "%.0fm%02.0fs", std::floor(s / 60), std::fmod(s, 60));
-  else std::snprintf(b, sizeof b, "%.0fh%02.0fm", std::floor(s / 3600), std::floor(std::fmod(s, 3600) / 60));
-  return b;
-}
-
-// a bar on a terminal, a plain line every 10 s otherwise
-class Progress {
- public:
-  Progress() : tty_(::isatty(2) != 0), t0_(now()) {}
-  void operator()(size_t done, size_t total) {
-    const double t = now() - t0_;
-    if (first_) {
-      first_ = false;
-      start_done_ = done;
-    }
-    const bool end = done == total;
-    if (!end && t - last_ < (tty_ ? 0.2 : 10.0)) return;
-    last_ = t;
-    const double rate = t > 0 ? static_cast<double>(done - start_done_) / t : 0;
-    const double eta = rate > 0 ? static_cast<double>(total - done) / rate : -1;
-    if (tty_) {
-      const int width = 30;
-      const int fill = total ? static_cast<int>(width * done / total) : width;
-      std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu cells  %.1f cells/s  ETA %s   ", fill,
-                   "##############################", width - fill, "", done, total, rate,
-                   fmt_duration(eta).c_str());
-      if (end) std::fprintf(stderr, "\n");
-    } else {
-      std::fprintf(stderr, "sweep: %zu/%zu cells, %.1f cells/s, ETA %s\n", done, total, rate,
-                   fmt_duration(eta).c_str());
-    }
-  }
-
- private:
-  static double now() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  }
-  bool tty_, first_ = true;
-  double t0_, last_ = -1e9;
-  size_t start_done_ = 0;
-};
 
 struct SweepArgs {
   std::string config, out, csv, shard, cell;
@@ -103,20 +42,12 @@ int print_cell(const SweepConfig& cfg, const std::string& cell) {
 int dry_run(const SweepConfig& cfg, const Shard& shard, int nthreads) {
   size_t mine = 0;
   for (size_t i = 0; i < cfg.cells(); ++i) mine += shard.owns(i) ? 1 : 0;
-  const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-  };
-  const auto t0 = std::chrono::steady_clock::now();
-  const SnapshotSet snaps = make_snapshots(cfg, nthreads);
-  const double t_snap = seconds_since(t0);
-  const size_t probes = std::min<size_t>(8, cfg.cells());
-  const auto t1 = std::chrono::steady_clock::now();
-  for (size_t p = 0; p < probes; ++p) run_cell(cfg, snaps, (p * cfg.cells()) / probes);
-  const double per = seconds_since(t1) / static_cast<double>(probes);
-  const double est = t_snap + per * static_cast<double>(mine) / nthreads;
+  const CostEstimate e = estimate_cost(cfg, nthreads);
+  const double est = e.snapshot_s + e.per_cell_s * static_cast<double>(mine) / nthreads;
   std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", cfg.cells(), mine, cfg.axes.size(),
-              snaps.snaps.size());
-  std::printf("calibration: %.1f ms per cell over %zu cells, snapshots %.2f s\n", per * 1e3, probes, t_snap);
+              e.snapshots);
+  std::printf("calibration: %.1f ms per cell over %zu cells, snapshots %.2f s\n", e.per_cell_s * 1e3,
+              e.calibration_cells, e.snapshot_s);
   std::printf("estimated wall time with %d thread(s): %s\n", nthreads, fmt_duration(est).c_str());
   return 0;
 }
@@ -183,9 +114,10 @@ int merge_command(const MergeArgs& a) {
   check_writable(a.csv, "--csv");
   std::vector<Json> docs;
   for (const std::string& p : a.inputs) docs.push_back(read_json_file(p));
-  const Json map = merge_shards(docs, a.inputs, a.mixed);
+  const bool curves = !docs.empty() && is_curve(docs[0]);  // shards of `reinit critical`
+  const Json map = curves ? merge_curves(docs, a.inputs, a.mixed) : merge_shards(docs, a.inputs, a.mixed);
   write_file_atomic(a.out, map.dump() + "\n");
-  if (!a.csv.empty()) write_file_atomic(a.csv, map_json_to_csv(map));
+  if (!a.csv.empty()) write_file_atomic(a.csv, curves ? curve_json_to_csv(map) : map_json_to_csv(map));
   std::fprintf(stderr, "reinit: merged %zu shards into %s\n", a.inputs.size(), a.out.c_str());
   return 0;
 }
@@ -209,8 +141,8 @@ Subcommand add_sweep(CLI::App& app) {
 
 Subcommand add_merge(CLI::App& app) {
   auto a = std::make_shared<MergeArgs>();
-  auto* sub = app.add_subcommand("merge", "Merge the shard maps of one sweep into its full map");
-  sub->add_option("shards", a->inputs, "shard maps written by 'reinit sweep --shard I/N'")->required();
+  auto* sub = app.add_subcommand("merge", "Merge the shard maps of one sweep (or the shard curves of one critical search) into the whole");
+  sub->add_option("shards", a->inputs, "shard maps written by 'reinit sweep --shard I/N' (or curves by 'reinit critical --shard I/N')")->required();
   sub->add_option("-o,--output", a->out, "merged map path")->required();
   sub->add_option("--csv", a->csv, "also write one CSV row per cell here");
   sub->add_flag("--allow-mixed-builds", a->mixed, "merge shards made by different reinit builds (git commits)");
