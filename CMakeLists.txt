@@ -70,6 +70,13 @@ if(REINIT_BUILD_TESTS)
     REINIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     REINIT_BINARY="$<TARGET_FILE:reinit>")
   add_dependencies(reinit_tests reinit)
+  # CTest splits names at ';': a test named with one would never run
+  foreach(src ${REINIT_TEST_SOURCES})
+    file(STRINGS ${src} bad REGEX "TEST_CASE\\(\"[^\"]*;")
+    if(bad)
+      message(FATAL_ERROR "${src}: a test name holds ';', which CTest splits (use ','): ${bad}")
+    endif()
+  endforeach()
   catch_discover_tests(reinit_tests PROPERTIES TIMEOUT 600)
 
   # plotting scripts, run headless on outputs the tests make with the reinit binary

@@ -1,5 +1,6 @@
 #include "core/config_io.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -23,6 +24,10 @@ std::string format_number(double v) {
   if (v == kInf) return "inf";
   if (v == -kInf) return "-inf";
   char buf[64];
+  if (v == std::floor(v) && std::fabs(v) < 1e6) {  // whole numbers in full: 10, not 1e+01
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+    return buf;
+  }
   std::snprintf(buf, sizeof buf, "%.17g", v);
   // prefer the shortest form that round-trips
   for (int p = 1; p <= 17; ++p) {

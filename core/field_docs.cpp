@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <initializer_list>
 #include <utility>
 
@@ -13,22 +12,24 @@ namespace reinit {
 
 namespace {
 
-// for reading: whole numbers below 1e6 in full, simple multiples of pi as such ("0.11π"),
-// the rest in the shortest form that round-trips, exponents without "+0" ("1e9")
+// exponents without "+" and leading zeros: 1e9, 1e-7
+std::string short_exponent(std::string s) {
+  const size_t e = s.find('e');
+  if (e == std::string::npos) return s;
+  size_t k = e + 1;
+  const bool minus = k < s.size() && s[k] == '-';
+  if (k < s.size() && (s[k] == '+' || s[k] == '-')) ++k;
+  while (k + 1 < s.size() && s[k] == '0') ++k;
+  return s.substr(0, e + 1) + (minus ? "-" : "") + s.substr(k);
+}
+
+// for reading: simple multiples of pi as such ("0.11π"), the rest as format_number gives it
 std::string doc_number(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  if (v == std::floor(v) && std::fabs(v) < 1e6) return std::to_string(static_cast<long long>(v));
-  const std::string pi = format_number(v / kPi);
-  if (pi.size() <= 4 && std::strtod(pi.c_str(), nullptr) * kPi == v) return (pi == "1" ? "" : pi == "-1" ? "-" : pi) + "π";
-  std::string s = format_number(v);
-  for (const char* from : {"e+0", "e+", "e-0"}) {
-    const size_t at = s.find(from);
-    if (at != std::string::npos) {
-      s.replace(at, std::strlen(from), std::strcmp(from, "e-0") == 0 ? "e-" : "e");
-      break;
-    }
+  if (std::isfinite(v) && v != std::floor(v)) {
+    const std::string pi = format_number(v / kPi);
+    if (pi.size() <= 4 && std::strtod(pi.c_str(), nullptr) * kPi == v) return (pi == "1" ? "" : pi == "-1" ? "-" : pi) + "π";
   }
-  return s;
+  return short_exponent(format_number(v));
 }
 
 // an infinite end is open: every value is finite

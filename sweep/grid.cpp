@@ -1,9 +1,12 @@
 #include "sweep/grid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
 #include <set>
+
+#include "sweep/axis_values.h"
 
 namespace reinit {
 
@@ -89,39 +92,44 @@ void check_grid_size(const std::vector<AxisSpec>& axes) {
   }
 }
 
-// an axis's listed values, or its linspace's
-std::vector<double> axis_values(const AxisSpec& a, const std::string& where) {
+// an axis's listed values, or its linspace's, in increasing order; each value once
+AxisValues axis_values(const AxisSpec& a, const std::string& where) {
   const bool has_v = !a.values.empty(), has_l = a.linspace.given();
   if (has_v && has_l) throw ConfigError(where, "give exactly one of values or linspace");
-  if (has_v) return a.values;
-  if (!has_l) throw ConfigError(where + ".values", "expected a non-empty array of numbers (or a linspace)");
+  if (!has_v && !has_l) throw ConfigError(where + ".values", "expected a non-empty array of numbers (or a linspace)");
   const LinspaceSpec& l = a.linspace;
-  if (std::isnan(l.start)) throw ConfigError(where + ".linspace.start", "expected a number");
-  if (std::isnan(l.stop)) throw ConfigError(where + ".linspace.stop", "expected a number");
-  if (l.count == 0) throw ConfigError(where + ".linspace.count", "expected an integer >= 1, got nothing");
-  std::vector<double> v;
-  const double n = static_cast<double>(l.count);
-  // weighted form: both ends exact, and round values (-0.1 on -0.4..0.1) come out exact
-  for (int i = 0; i < l.count; ++i)
-    v.push_back(l.count == 1 ? l.start : (l.start * (n - 1 - i) + l.stop * static_cast<double>(i)) / (n - 1));
+  if (has_l && std::isnan(l.start)) throw ConfigError(where + ".linspace.start", "expected a number");
+  if (has_l && std::isnan(l.stop)) throw ConfigError(where + ".linspace.stop", "expected a number");
+  if (has_l && l.count == 0) throw ConfigError(where + ".linspace.count", "expected an integer >= 1, got nothing");
+  const AxisValues v = has_v ? AxisValues::listed(a.values)
+                             : AxisValues::linspace(l.start, l.stop, static_cast<size_t>(l.count));
+  const size_t rep = v.first_repeat();
+  if (rep < v.size())
+    throw ConfigError(where + (has_v ? ".values" : ".linspace"),
+                      "value " + format_number(v.at(rep)) + (has_v ? " is given twice" : " comes twice (the steps are below the resolution of a double)") +
+                          ": an axis takes each value once (its values are sorted in increasing order)");
   return v;
 }
 
 // each value must be valid where it goes: the base with it set, as the reader and validate see it
-void check_axis_values(const Scenario& base, const Axis& ax, bool listed, const std::string& where) {
-  for (size_t i = 0; i < ax.values.size(); ++i) {
+// (listed: the values as the document gives them, to name a bad one by its place there)
+void check_axis_values(const Scenario& base, const Axis& ax, const std::vector<double>& listed, const std::string& where) {
+  for (const double v : ax.values) {
     Scenario sc = base;
     try {
-      set_field(sc, ax.field, ax.values[i], Check::as_reader);
+      set_field(sc, ax.field, v, Check::as_reader);
       validate(sc);
     } catch (const ConfigError& e) {
-      throw ConfigError(where + (listed ? ".values[" + std::to_string(i) + "]" : ".linspace"),
-                        "value " + format_number(ax.values[i]) + " is invalid for " + e.what());
+      const size_t at = static_cast<size_t>(std::find(listed.begin(), listed.end(), v) - listed.begin());
+      throw ConfigError(where + (listed.empty() ? ".linspace" : ".values[" + std::to_string(at) + "]"),
+                        "value " + format_number(v) + " is invalid for " + e.what());
     }
   }
 }
 
-Axis make_axis(const AxisSpec& a, const Scenario& base, size_t k, std::set<std::string>& seen) {
+// keep: the value indices to make (a probe of the sweep; nullptr: all of them)
+Axis make_axis(const AxisSpec& a, const Scenario& base, size_t k, std::set<std::string>& seen,
+               const std::vector<size_t>* keep) {
   const std::string where = "axes[" + std::to_string(k) + "]";
   if (a.path.empty()) throw ConfigError(where + ".path", "expected a field path string");
   Axis ax;
@@ -136,8 +144,12 @@ Axis make_axis(const AxisSpec& a, const Scenario& base, size_t k, std::set<std::
   if (!f.numeric)
     throw ConfigError(where + ".path", "no numeric field '" + ax.path + "' in the scenario ('reinit defaults' lists them)");
   ax.unit = f.unit;
-  ax.values = axis_values(a, where);
-  check_axis_values(base, ax, !a.values.empty(), where);
+  const AxisValues vals = axis_values(a, where);
+  if (keep)
+    for (size_t i : *keep) ax.values.push_back(vals.at(i));
+  else
+    ax.values = vals.all();
+  check_axis_values(base, ax, a.values, where);
   return ax;
 }
 
@@ -213,7 +225,9 @@ std::vector<int> SweepConfig::snapshot_axes() const {
   return out;
 }
 
-SweepConfig sweep_from_json(const Json& j) {
+namespace {
+
+SweepSpec read_spec(const Json& j) {
   SweepSpec d;
   JsonReader in(j, "");
   visit_fields(d, in);
@@ -222,12 +236,27 @@ SweepConfig sweep_from_json(const Json& j) {
   check_base_stop(j, d);
   if (d.axes.empty()) throw ConfigError("axes", "expected a non-empty array of axes");
   check_grid_size(d.axes);
+  return d;
+}
+
+}  // namespace
+
+std::vector<size_t> sweep_shape(const Json& j) {
+  const SweepSpec d = read_spec(j);
+  std::vector<size_t> shape;
+  for (size_t k = 0; k < d.axes.size(); ++k) shape.push_back(axis_values(d.axes[k], "axes[" + std::to_string(k) + "]").size());
+  return shape;
+}
+
+SweepConfig sweep_from_json(const Json& j, const std::vector<std::vector<size_t>>* keep) {
+  const SweepSpec d = read_spec(j);
   SweepConfig s;
   s.base = d.base;
   s.horizon = d.horizon;
   s.early_exit = d.early_exit;
   std::set<std::string> seen;
-  for (size_t k = 0; k < d.axes.size(); ++k) s.axes.push_back(make_axis(d.axes[k], s.base, k, seen));
+  for (size_t k = 0; k < d.axes.size(); ++k)
+    s.axes.push_back(make_axis(d.axes[k], s.base, k, seen, keep ? &(*keep)[k] : nullptr));
   s.echo = echo_of(s);
   s.hash = fnv1a_hex(s.echo.dump());
   return s;

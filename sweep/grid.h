@@ -48,8 +48,13 @@ struct SweepConfig {
 };
 
 // parse, validate every axis value against the field it sets, and hash; ConfigError names
-// the field ("axes[1].linspace.count")
-SweepConfig sweep_from_json(const Json& j);
+// the field ("axes[1].linspace.count"). An axis's values are sorted in increasing order, each
+// once (a value given twice is an error naming the axis). keep (a probe of the sweep, e.g. for
+// --dry-run): per axis the indices of the values to make, in that order; the others are
+// counted, not made.
+SweepConfig sweep_from_json(const Json& j, const std::vector<std::vector<size_t>>* keep = nullptr);
+// the axes' sizes, from the document alone (no value made beyond what the file lists)
+std::vector<size_t> sweep_shape(const Json& j);
 
 std::string fnv1a_hex(const std::string& text);
 
