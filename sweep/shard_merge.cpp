@@ -22,8 +22,6 @@ void check_shard_fields(const Json& j, const std::string& nm, const char* size_f
     need(run.contains(k) && run[k].is_number() && run[k].get<double>() >= 0, std::string("run.") + k, "missing or not a number >= 0");
   for (const char* k : {"cells_run", "cells_resumed"})
     need(run.contains(k) && run[k].is_number_unsigned(), std::string("run.") + k, "missing or not a count >= 0");
-  for (const char* k : {"reinit_version", "git_commit"})
-    need(j.contains(k) && j[k].is_string(), k, "missing or not a string");
 }
 
 ShardSet check_shard_set(const std::vector<Json>& docs, const std::vector<std::string>& names,
@@ -36,6 +34,8 @@ ShardSet check_shard_set(const std::vector<Json>& docs, const std::vector<std::s
     const Json& j = docs[s];
     const std::string& nm = names[s];
     check_shard_fields(j, nm, size_field);
+    for (const char* k : {"reinit_version", "git_commit"})
+      if (!j.contains(k) || !j[k].is_string()) throw ConfigError(nm, std::string(k) + ": missing or not a string");
     const int idx = j["run"]["shard"]["index"].get<int>(), cnt = j["run"]["shard"]["count"].get<int>();
     if (cnt < 1) throw ConfigError(nm, "run.shard.count: " + std::to_string(cnt) + " is not a shard count");
     if (s == 0) {

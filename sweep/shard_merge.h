@@ -15,12 +15,11 @@ struct ShardSet {
 };
 
 // the fields every shard document has, with their types: config_hash, the size field (cells
-// or points), run.shard, the run counters, the build; ConfigError naming the file and field
+// or points), run.shard, the run counters; ConfigError naming the file and field
 void check_shard_fields(const Json& j, const std::string& name, const char* size_field);
 
-// checks config_hash, the size field (cells or points), run.shard, the run counters and the
-// build of every document, then that they are all shards of one run, each once; ConfigError
-// naming the file and the field
+// checks those fields and the build (reinit_version, git_commit) of every document, then that
+// they are all shards of one run, each once; ConfigError naming the file and the field
 ShardSet check_shard_set(const std::vector<Json>& docs, const std::vector<std::string>& names,
                          const char* size_field, bool mixed_builds);
 

@@ -101,7 +101,7 @@ TEST_CASE("bisection finds every boundary of a step in 2 + ceil(log2 intervals) 
   CHECK(p.runs == 9 + 7);
 }
 
-TEST_CASE("walking above the boundary is reported as islands; an island between probes is missed",
+TEST_CASE("walking above the boundary is reported as islands, and an island between probes is missed",
           "[critical]") {
   const CriticalSpec s = spec(800, 7);  // scan every 100
   Line line{{{0, 150}, {480, 520}, {640, 660}}};
@@ -134,7 +134,7 @@ TEST_CASE("bands: every walking interval that holds a scan value, to the lattice
   CHECK(search(s, none).bands.empty());
 }
 
-TEST_CASE("critical points equal the boundary of the full lattice grid; threads and prefixes change no bit",
+TEST_CASE("critical points equal the boundary of the full lattice grid, whatever the threads and prefixes",
           "[critical]") {
   const CriticalConfig cfg = critical_from_json(small_critical());
   REQUIRE(cfg.spec.intervals == 32);
@@ -232,7 +232,7 @@ TEST_CASE("bands of phi_c equal the walking intervals of the full lattice grid",
   }
 }
 
-TEST_CASE("a critical search killed with SIGKILL resumes to the same curve; shards merge to it",
+TEST_CASE("a critical search killed with SIGKILL resumes to the same curve, and shards merge to it",
           "[critical][resume][shard]") {
   const std::string d = test::temp_dir();
   Json j = small_critical(3);

@@ -149,7 +149,7 @@ TEST_CASE("an axis sets its field on the cell's scenario: list entries, integers
   CHECK_THAT(err, Catch::Matchers::Contains("axes[0].path") && Catch::Matchers::Contains("no numeric field"));
 }
 
-TEST_CASE("integer fields are axes; schedule entries grow with the cell's phi_c_normal; a short "
+TEST_CASE("integer fields are axes, schedule entries grow with the cell's phi_c_normal, a short "
           "duration gives undecided cells", "[sweep]") {
   const SweepConfig cfg = sweep_from_json(Json::parse(R"({
     "base": {"pushes": [{"force": 30, "onset": {"after": "left_bsp", "index": 0, "delay": 0.2}}],
@@ -174,7 +174,7 @@ TEST_CASE("integer fields are axes; schedule entries grow with the cell's phi_c_
   CHECK_THAT(err, Catch::Matchers::Contains("axes[0]") && Catch::Matchers::Contains("integer"));
 }
 
-TEST_CASE("cross-field errors are found before anything runs; journals have one writer; bad "
+TEST_CASE("cross-field errors are found before anything runs, journals have one writer, bad "
           "shard maps are refused", "[sweep][config]") {
   using Catch::Matchers::Contains;
   const std::string d = tmpdir();
@@ -280,7 +280,7 @@ TEST_CASE("which cells share a prefix is planned, not raced: many groups, exact 
   CHECK(a.map.run.rk4_steps == c.map.run.rk4_steps - saved);
 }
 
-TEST_CASE("shards merged equal the unsplit map; missing and mismatched shards are refused",
+TEST_CASE("shards merged equal the unsplit map, missing and mismatched shards are refused",
           "[sweep][shard]") {
   const std::string cfg = put("shard.json", small_sweep(4, 3));
   const std::string d = tmpdir();
@@ -506,7 +506,7 @@ TEST_CASE("early exit on recovery agrees with running to the full horizon", "[sw
   WARN(exited << " of " << with.cells() << " cells stopped early on recovery");
 }
 
-TEST_CASE("the default recovery rule does not call the knee-stop near miss recovered; a looser one does",
+TEST_CASE("the default recovery rule does not call the knee-stop near miss recovered, a looser one does",
           "[sweep][early_exit]") {
   // configs/sweep_knee_stop.json, k_r = 4000 and 20 N (cell 184): two successive left-BSP
   // sections at 0.501 and 0.288 of the snapshot, then a forward fall (docs/performance.md)
