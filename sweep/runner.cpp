@@ -9,6 +9,7 @@
 #include <omp.h>
 #include <sys/resource.h>
 
+#include "sweep/cell_loop.h"
 #include "sweep/journal.h"
 
 namespace reinit {
@@ -80,82 +81,6 @@ Plan plan(const Shard& shard, const std::vector<CellResult>& cells) {
     if (!cells[i].done) p.todo.push_back(i);
   }
   return p;
-}
-
-// the parallel loop over the cells to run: results into their slots, journal lines, progress
-struct CellLoop {
-  CellLoop(const SweepConfig& c, const SnapshotSet& s, const SweepOptions& o, SurvivalMap& m, Journal* j,
-           PrefixCache* p, size_t n)
-      : cfg(c), snaps(s), opt(o), map(m), journal(j), prefixes(p), mine(n) {}
-
-  const SweepConfig& cfg;
-  const SnapshotSet& snaps;
-  const SweepOptions& opt;
-  SurvivalMap& map;
-  Journal* journal;
-  PrefixCache* prefixes;
-  size_t mine;
-
-  std::mutex mu;          // serialises the rest
-  size_t done = 0;        // cells of the shard finished, resumed ones included
-  long cell_steps = 0;
-  size_t first_error_cell = std::numeric_limits<size_t>::max();
-  std::string first_error, io_error;
-  std::atomic<bool> failed{false};  // the journal cannot be written: stop taking cells
-
-  void run(const std::vector<size_t>& todo, int threads) {
-    if (opt.progress) opt.progress(done, mine);
-    // dynamic schedule: cells end early when the walker falls or recovers, so their costs
-    // differ by 10x; each cell builds its own walker (the per-thread Data) from the const Model
-    #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (long k = 0; k < static_cast<long>(todo.size()); ++k) {
-      if ((opt.stop && opt.stop->load()) || failed.load()) continue;
-      const size_t cell = todo[static_cast<size_t>(k)];
-      CellResult c;
-      std::string err;
-      long steps = 0;
-      try {
-        c = run_cell(cfg, snaps, cell, prefixes, &steps);
-      } catch (const std::exception& e) {
-        err = e.what();
-      }
-      if (prefixes) prefixes->done(cell);
-      record(cell, c, steps, err);
-    }
-  }
-
-  void record(size_t cell, const CellResult& c, long steps, const std::string& err) {
-    std::lock_guard<std::mutex> lock(mu);
-    if (!err.empty()) {
-      if (cell < first_error_cell) first_error_cell = cell, first_error = err;
-      return;
-    }
-    map.cells[cell] = c;
-    cell_steps += steps;
-    try {  // nothing may leave the parallel region
-      if (journal) journal->append(cell, c);
-      ++done;
-      if (opt.progress) opt.progress(done, mine);
-    } catch (const std::exception& e) {
-      if (io_error.empty()) io_error = e.what();
-      failed = true;
-    }
-  }
-
-  void finish() const {
-    if (!io_error.empty())
-      throw std::runtime_error(io_error + " (the journal keeps the cells written before; free the space and rerun to resume)");
-    if (journal) journal->sync();
-    if (!first_error.empty()) throw ConfigError("cell " + std::to_string(first_error_cell), first_error);
-  }
-};
-
-// a group's cells one after another, so that few prefixes are kept at a time
-std::unique_ptr<PrefixCache> plan_prefixes(const SweepConfig& cfg, std::vector<size_t>& todo) {
-  auto prefixes = std::make_unique<PrefixCache>(cfg, todo);
-  std::stable_sort(todo.begin(), todo.end(),
-                   [&](size_t a, size_t b) { return prefixes->group_of(a) < prefixes->group_of(b); });
-  return prefixes;
 }
 
 }  // namespace
