@@ -26,8 +26,14 @@ add_custom_target(reinit_version
   BYPRODUCTS ${REINIT_VERSION_HEADER}
   COMMENT "version stamp")
 
-# warnings on; results must not depend on the machine: no fast-math, no FMA contraction
+option(REINIT_WERROR "treat warnings as errors (scripts/test.sh turns it on when CI=true)" OFF)
+
+# warnings on for every target (tests and benchmarks too); results must not depend on the
+# machine: no fast-math, no FMA contraction
 set(REINIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(REINIT_WERROR)
+  list(APPEND REINIT_WARNINGS -Werror)
+endif()
 add_compile_options(-ffp-contract=off)
 
 # ---- core: the model, events, scenarios, snapshot
@@ -65,6 +71,7 @@ if(REINIT_BUILD_TESTS)
   file(GLOB REINIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
   add_executable(reinit_tests ${REINIT_TEST_SOURCES})
   target_link_libraries(reinit_tests PRIVATE reinit_sweep reinit_optimizer Catch2::Catch2WithMain)
+  target_compile_options(reinit_tests PRIVATE ${REINIT_WARNINGS})
   target_compile_definitions(reinit_tests PRIVATE
     REINIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     REINIT_BINARY="$<TARGET_FILE:reinit>")
@@ -91,6 +98,7 @@ if(REINIT_BUILD_BENCH)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE reinit_sweep reinit_optimizer)
+    target_compile_options(${name} PRIVATE ${REINIT_WARNINGS})
   endforeach()
   if(REINIT_BUILD_TESTS)
     # bench/check_recovery.py runs bench_recovery and tests the numbers of its JSON output

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Install what reinit needs from Debian's archive (skipped when present), configure and build.
-#   scripts/setup.sh [build-dir]      (default build/release)
+#   scripts/setup.sh [build-dir]      (default build/release; REINIT_WERROR=ON: warnings are errors)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$here/build/release}"
@@ -19,7 +19,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 
-cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >&2
+# REINIT_WERROR=ON (scripts/test.sh sets it when CI=true) makes every warning an error
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DREINIT_WERROR="${REINIT_WERROR:-OFF}" >&2
 # two cores: one compile job per core
 cmake --build "$build" -j "$(nproc)" >&2
 echo "$build"

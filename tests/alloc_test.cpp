@@ -11,15 +11,36 @@
 namespace {
 std::atomic<long> g_allocs{0};
 std::atomic<bool> g_counting{false};
-}  // namespace
 
-void* operator new(std::size_t n) {
+// every form of new and delete is replaced, so that each pair goes through malloc and free
+// (AddressSanitizer checks that they match) and every allocation is counted
+void* counted_malloc(std::size_t n, std::size_t align = 0) noexcept {
   if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
+  if (n == 0) n = 1;
+  return align ? std::aligned_alloc(align, (n + align - 1) / align * align) : std::malloc(n);
+}
+void* throwing_malloc(std::size_t n, std::size_t align = 0) {
+  if (void* p = counted_malloc(n, align)) return p;
   throw std::bad_alloc();
 }
+}  // namespace
+
+void* operator new(std::size_t n) { return throwing_malloc(n); }
+void* operator new[](std::size_t n) { return throwing_malloc(n); }
+void* operator new(std::size_t n, std::align_val_t a) { return throwing_malloc(n, static_cast<std::size_t>(a)); }
+void* operator new[](std::size_t n, std::align_val_t a) { return throwing_malloc(n, static_cast<std::size_t>(a)); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted_malloc(n); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted_malloc(n); }
 void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace reinit;
 
