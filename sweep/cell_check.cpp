@@ -21,6 +21,8 @@ std::string cell_value_problem(const CellResult& c) {
   if (!fell && !std::isnan(t)) return std::string("a time_to_fall on a ") + outcome_class_name(c.outcome) + " cell";
   if (c.outcome == CellOutcome::no_gait && (!std::isnan(c.distance) || c.bsps_survived != 0))
     return "a no_gait cell with a run's values";
+  if ((c.outcome == CellOutcome::no_gait) != (c.no_gait_reason != NoGaitReason::none))
+    return std::string("a no_gait reason on a ") + outcome_class_name(c.outcome) + " cell, or none on a no_gait cell";
   return "";
 }
 

@@ -48,6 +48,7 @@ CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cel
       CellResult c;
       c.done = true;
       c.outcome = CellOutcome::no_gait;
+      c.no_gait_reason = no_gait_reason_of(*start, sc.snapshot);
       return c;
     }
   }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/report.h"
+#include "sweep/shard_check.h"
 
 namespace reinit {
 
@@ -14,7 +15,8 @@ namespace {
 struct Column {
   const char* name;  // results key and CSV column
   const char* key;   // journal key
-  enum Kind { outcome, count, real, count_or_none } kind;  // count_or_none: -1 is null in the map
+  // count_or_none: -1 is null in the map; reason: text in the map, a code in a journal line
+  enum Kind { outcome, count, real, count_or_none, reason } kind;
   int CellResult::*count_field;
   double CellResult::*real_field;
 };
@@ -26,7 +28,12 @@ const Column kColumns[] = {
     {"distance", "d", Column::real, nullptr, &CellResult::distance},
     {"min_hip_height", "h", Column::real, nullptr, &CellResult::min_hip_height},
     {"steps_to_recover", "r", Column::count_or_none, &CellResult::steps_to_recover, nullptr},
+    {"no_gait_reason", "n", Column::reason, nullptr, nullptr},
 };
+
+const char* const kReasonTexts[] = {"", "the walk to the steady gait fell or diverged",
+                                    "no steady gait within snapshot.max_strides"};
+static_assert(sizeof kReasonTexts / sizeof kReasonTexts[0] == kNoGaitReasons, "one text per reason");
 
 // the value in the map (outcome by name) or in a journal line (outcome by code, -1 as is)
 Json column_value(const Column& col, const CellResult& c, bool journal) {
@@ -37,6 +44,9 @@ Json column_value(const Column& col, const CellResult& c, bool journal) {
     case Column::real: return num_or_null(c.*col.real_field);
     case Column::count_or_none:
       return journal || c.*col.count_field >= 0 ? Json(c.*col.count_field) : Json(nullptr);
+    case Column::reason:
+      if (journal) return static_cast<int>(c.no_gait_reason);
+      return c.no_gait_reason == NoGaitReason::none ? Json(nullptr) : Json(no_gait_reason_text(c.no_gait_reason));
   }
   return nullptr;
 }
@@ -50,12 +60,37 @@ void read_column(const Column& col, const Json& v, CellResult& c) {
     case Column::count:
     case Column::count_or_none: c.*col.count_field = v.get<int>(); return;
     case Column::real: c.*col.real_field = v.is_null() ? NAN : v.get<double>(); return;
+    case Column::reason: {
+      const long long r = v.get<long long>();
+      if (r < 0 || r >= kNoGaitReasons) throw std::runtime_error("bad no_gait reason code");
+      c.no_gait_reason = static_cast<NoGaitReason>(r);
+      return;
+    }
+  }
+}
+
+// a map's value back; throws on a bad one
+void read_map_column(const Column& col, const Json& v, CellResult& c) {
+  switch (col.kind) {
+    case Column::outcome:
+      if (!v.is_string() || !outcome_from_name(v.get<std::string>(), c.outcome)) throw std::runtime_error("not an outcome class");
+      return;
+    case Column::count_or_none: c.*col.count_field = v.is_null() ? -1 : v.get<int>(); return;
+    case Column::reason:
+      for (int r = 0; r < kNoGaitReasons; ++r)
+        if (v.is_null() ? r == 0 : v.is_string() && v.get<std::string>() == kReasonTexts[r]) {
+          c.no_gait_reason = static_cast<NoGaitReason>(r);
+          return;
+        }
+      throw std::runtime_error("not a no_gait reason");
+    default: read_column(col, v, c);
   }
 }
 
 bool same_column(const Column& col, const CellResult& a, const CellResult& b) {
   switch (col.kind) {
     case Column::outcome: return a.outcome == b.outcome;
+    case Column::reason: return a.no_gait_reason == b.no_gait_reason;
     case Column::count:
     case Column::count_or_none: return a.*col.count_field == b.*col.count_field;
     case Column::real: {
@@ -72,6 +107,13 @@ std::string csv_value(const Json& v) {
 }
 
 }  // namespace
+
+const char* no_gait_reason_text(NoGaitReason r) { return kReasonTexts[static_cast<int>(r)]; }
+
+NoGaitReason no_gait_reason_of(const Snapshot& s, const SnapshotParams& sp) {
+  if (s.converged) return NoGaitReason::none;
+  return s.strides >= sp.max_strides ? NoGaitReason::not_converged : NoGaitReason::lost;
+}
 
 CellResult cell_result_from(const RunResult& r, int horizon) {
   CellResult c;
@@ -101,6 +143,23 @@ CellResult cell_from_json(const Json& j, size_t& index) {
   return c;
 }
 
+std::string cell_from_map(const Json& results, size_t i, CellResult& c) {
+  c = CellResult{};
+  c.done = true;
+  for (const Column& col : kColumns) {
+    const Json& v = results.at(col.name).at(i);
+    try {
+      read_map_column(col, v, c);
+    } catch (const std::exception& e) {
+      return std::string(col.name) + ": " + v.dump() + " (" + e.what() + ")";
+    }
+  }
+  for (const Column& col : kColumns)  // the types as a map holds them (2.5 read as 2 is not)
+    if (column_value(col, c, false) != results[col.name][i])
+      return std::string(col.name) + ": " + results[col.name][i].dump() + " is not a value of its type";
+  return "";
+}
+
 bool same_bits(const CellResult& a, const CellResult& b) {
   if (a.done != b.done) return false;
   for (const Column& col : kColumns)
@@ -126,6 +185,7 @@ Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
     for (const CellResult& c : m.cells) a.push_back(c.done ? column_value(col, c, false) : Json(nullptr));
   }
   j["results"] = std::move(results);
+  j["cell_checksums"] = cell_checksums(j["results"], cfg.cells());
   j["markers"] = {{"phi_c_normal", cfg.base.model.posture.phi_c_normal}, {"horizon", cfg.horizon}};
   j["snapshots"] = m.snapshots;
   Json run = {{"dt", cfg.base.dt},
@@ -222,6 +282,8 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
     check_shard_map(j, nm);
     const int idx = j["run"]["shard"]["index"].get<int>(), cnt = j["run"]["shard"]["count"].get<int>();
     if (cnt < 1 || cnt > 1000000) throw ConfigError(nm, "run.shard.count: " + std::to_string(cnt) + " is not a shard count");
+    if (idx >= cnt) throw ConfigError(nm, "shard index " + std::to_string(idx) + " out of range");
+    check_shard_content(j, nm, idx, cnt);
     if (s == 0) {
       count = cnt;
       hash = j["config_hash"].get<std::string>();
@@ -263,6 +325,7 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
       arr[i] = src["results"][key][i];
     }
   }
+  out["cell_checksums"] = cell_checksums(out["results"], n);
   for (size_t i = 0; i < n; ++i)
     if (out["results"]["outcome"][i].is_null())
       throw ConfigError(names[static_cast<size_t>(owner[i % static_cast<size_t>(count)])],

@@ -1,6 +1,7 @@
 // Per-cell results of a sweep and the survival map they form (docs/sweep.md has the format).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,9 +15,16 @@ namespace reinit {
 // a run's outcome, or no_gait or undecided (core/outcome.h)
 using CellOutcome = OutcomeClass;
 
+// why a cell has no steady gait to start from (none: it has one)
+enum class NoGaitReason : std::uint8_t { none, lost, not_converged };
+constexpr int kNoGaitReasons = 3;
+const char* no_gait_reason_text(NoGaitReason r);  // the map's words; "" for none
+NoGaitReason no_gait_reason_of(const Snapshot& s, const SnapshotParams& sp);
+
 struct CellResult {
   bool done = false;
   CellOutcome outcome = CellOutcome::walking;
+  NoGaitReason no_gait_reason = NoGaitReason::none;  // set for no_gait cells only
   int bsps_survived = 0;        // BSPs after the last push ended [1]
   double time_to_fall = NAN;    // fall time after the first push onset, > 0 (NaN: walking, or no push
                                 // began before the run fell or diverged) [s]
@@ -29,6 +37,8 @@ struct CellResult {
 CellResult cell_result_from(const RunResult& r, int horizon);
 Json cell_to_json(size_t index, const CellResult& c);           // one journal line
 CellResult cell_from_json(const Json& j, size_t& index);         // throws on a bad line
+// cell i of a map's results, read back; "" or why the values are not what a map holds
+std::string cell_from_map(const Json& results, size_t i, CellResult& c);
 bool same_bits(const CellResult& a, const CellResult& b);
 
 struct Shard {

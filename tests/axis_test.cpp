@@ -44,7 +44,7 @@ TEST_CASE("linspace ends are exactly start and stop", "[sweep][axis]") {
   CHECK(AxisValues::linspace(3.0, 1.0, 1).at(0) == 3.0);
   // a stop at its field's bound (phi_c up to pi/2) was refused as out of range
   const SweepConfig s = sweep_from_json(one_axis(
-      R"({"path": "phi_c_schedule.values[0]", "linspace": {"start": 0, "stop": 1.5707963267948966, "count": 12}})"));
+      R"({"path": "phi_c_schedule.values[0]", "linspace": {"start": 0, "stop": 1.5707963267948966, "count": 14}})"));
   CHECK(s.axes[0].values.back() == kPi / 2);
 }
 

@@ -1,0 +1,71 @@
+#include "sweep/shard_check.h"
+
+#include "sweep/cell_check.h"
+#include "sweep/grid.h"
+#include "sweep/survival_map.h"
+
+namespace reinit {
+
+namespace {
+
+std::string checksum_of(const Json& results, size_t i) {
+  Json row = Json::array({i});
+  for (auto it = results.begin(); it != results.end(); ++it) row.push_back(it.value()[i]);
+  return fnv1a_hex(row.dump());
+}
+
+// config_hash names the config; axes, shape and cells follow from it
+void check_config(const Json& j, const std::string& nm) {
+  const auto need = [&](bool ok, const std::string& field, const std::string& what) {
+    if (!ok) throw ConfigError(nm, field + ": " + what);
+  };
+  need(j.contains("config") && j["config"].is_object(), "config", "missing");
+  const Json& cfg = j["config"];
+  need(fnv1a_hex(cfg.dump()) == j["config_hash"].get<std::string>(), "config",
+       "does not match config_hash " + j["config_hash"].get<std::string>() + " (the map was edited)");
+  need(cfg.contains("axes") && cfg["axes"].is_array() && j.contains("axes") && j["axes"] == cfg["axes"], "axes",
+       "differ from config.axes (the map was edited)");
+  Json shape = Json::array();
+  size_t cells = 1;
+  for (const Json& a : cfg["axes"]) {
+    need(a.is_object() && a.contains("values") && a["values"].is_array(), "config.axes", "an axis without values");
+    shape.push_back(a["values"].size());
+    cells *= a["values"].size();
+  }
+  need(j.contains("shape") && j["shape"] == shape, "shape", "is not the axes' sizes " + shape.dump());
+  need(j["cells"] == Json(cells), "cells", "is not the product of the axes' sizes (" + std::to_string(cells) + ")");
+}
+
+}  // namespace
+
+Json cell_checksums(const Json& results, size_t cells) {
+  Json out = Json::array();
+  for (size_t i = 0; i < cells; ++i)
+    out.push_back(results["outcome"][i].is_null() ? Json(nullptr) : Json(checksum_of(results, i)));
+  return out;
+}
+
+void check_shard_content(const Json& j, const std::string& nm, int index, int count) {
+  check_config(j, nm);
+  const size_t n = j["cells"].get<size_t>();
+  const Json& res = j["results"];
+  if (!j.contains("cell_checksums") || !j["cell_checksums"].is_array() || j["cell_checksums"].size() != n)
+    throw ConfigError(nm, "cell_checksums: missing or not an array of " + std::to_string(n) + " cells");
+  const Shard shard{index, count};
+  for (size_t i = 0; i < n; ++i) {
+    const std::string cell = "cell " + std::to_string(i) + ": ";
+    if (!shard.owns(i)) {
+      if (!res["outcome"][i].is_null()) throw ConfigError(nm, cell + "a result in another shard's cell (the map was edited)");
+      continue;
+    }
+    if (res["outcome"][i].is_null()) continue;  // not run: merge names it
+    if (j["cell_checksums"][i] != Json(checksum_of(res, i)))
+      throw ConfigError(nm, cell + "checksum mismatch (the cell was edited or damaged)");
+    CellResult c;
+    std::string problem = cell_from_map(res, i, c);
+    if (problem.empty()) problem = cell_value_problem(c);
+    if (!problem.empty()) throw ConfigError(nm, cell + problem);
+  }
+}
+
+}  // namespace reinit
