@@ -104,9 +104,7 @@ int run(const CriticalArgs& a) {
   }
   Json curve = curve_to_json(cfg, r);
   curve["run"]["config_file"] = a.config;
-  write_file_atomic(a.out, curve.dump() + "\n");
-  if (!a.csv.empty()) write_file_atomic(a.csv, curve_json_to_csv(curve));
-  ::unlink(opt.journal_path.c_str());  // the curve now holds every point
+  write_finished(curve, a.out, a.csv, a.csv.empty() ? "" : curve_json_to_csv(curve), opt.journal_path);
   print_summary(r, a.out);
   return 0;
 }

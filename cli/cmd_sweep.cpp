@@ -10,6 +10,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include "cli/adaptive_cli.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "sweep/critical_curve.h"
@@ -23,7 +24,7 @@ namespace {
 struct SweepArgs {
   std::string config, out, csv, shard, cell;
   int threads = 0;
-  bool dry_run = false, no_prefix = false;
+  bool dry_run = false, no_prefix = false, no_adaptive = false;
 };
 
 // --cell K: the cell's scenario JSON on stdout
@@ -56,9 +57,7 @@ int dry_run(const SweepConfig& cfg, const Shard& shard, int nthreads) {
 void write_map(const SweepConfig& cfg, const SweepArgs& a, const SweepOutcome& r, const std::string& journal) {
   Json map = map_to_json(cfg, r.map);
   map["run"]["config_file"] = a.config;
-  write_file_atomic(a.out, map.dump() + "\n");
-  if (!a.csv.empty()) write_file_atomic(a.csv, map_json_to_csv(map));
-  ::unlink(journal.c_str());
+  write_finished(map, a.out, a.csv, a.csv.empty() ? "" : map_json_to_csv(map), journal);
   size_t walking = 0, total = 0;
   for (const CellResult& c : r.map.cells)
     if (c.done) ++total, walking += c.outcome == CellOutcome::walking;
@@ -68,7 +67,8 @@ void write_map(const SweepConfig& cfg, const SweepArgs& a, const SweepOutcome& r
 }
 
 // the sweep itself, resumable from OUTPUT.journal; exit 130 when stopped by a signal
-int run_map(const SweepConfig& cfg, const SweepArgs& a, const Shard& shard, int nthreads) {
+int run_map(const AdaptiveSweep& s, const SweepArgs& a, const Shard& shard, int nthreads) {
+  const SweepConfig& cfg = s.cfg;
   if (a.out.empty()) throw ConfigError("--output", "a map path is required (or use --dry-run / --cell)");
   check_writable(a.out, "--output");
   check_writable(a.csv, "--csv");
@@ -82,6 +82,7 @@ int run_map(const SweepConfig& cfg, const SweepArgs& a, const Shard& shard, int 
   opt.stop = signals.flag();
   Progress bar;
   opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
+  if (s.adaptive) return run_adaptive_map(s, MapPaths{a.config, a.out, a.csv}, opt, bar);
   const SweepOutcome r = run_sweep(cfg, opt);
   if (r.interrupted) {
     std::fprintf(stderr, "reinit: sweep stopped; %s keeps the finished cells: rerun the same command to resume\n",
@@ -93,14 +94,15 @@ int run_map(const SweepConfig& cfg, const SweepArgs& a, const Shard& shard, int 
 }
 
 int sweep_command(const SweepArgs& a) {
-  const SweepConfig cfg = sweep_from_json(read_json_file(a.config));
+  const AdaptiveSweep s = adaptive_sweep_from_json(read_json_file(a.config), a.no_adaptive);
+  const SweepConfig& cfg = s.cfg;
   const Shard shard = a.shard.empty() ? Shard{} : parse_shard(a.shard);
   if (a.threads < 0 || a.threads > 1024)
     throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(a.threads));
   const int nthreads = a.threads > 0 ? a.threads : omp_get_max_threads();
   if (!a.cell.empty()) return print_cell(cfg, a.cell);
-  if (a.dry_run) return dry_run(cfg, shard, nthreads);
-  return run_map(cfg, a, shard, nthreads);
+  if (a.dry_run) return s.adaptive ? adaptive_dry_run(s, shard, !a.shard.empty(), nthreads) : dry_run(cfg, shard, nthreads);
+  return run_map(s, a, shard, nthreads);
 }
 
 struct MergeArgs {
@@ -135,6 +137,7 @@ Subcommand add_sweep(CLI::App& app) {
   sub->add_flag("--dry-run", a->dry_run, "print the cell count and an estimated wall time, run nothing");
   sub->add_flag("--no-prefix", a->no_prefix, "walk every cell from its start instead of resuming the run "
                                              "prefix cells share up to the first push (same results; for benchmarks)");
+  sub->add_flag("--no-adaptive", a->no_adaptive, "run every cell of a config with \"adaptive\" (the full grid, as a plain sweep)");
   sub->add_option("--cell", a->cell, "print the scenario JSON of cell K (replay it with 'reinit simulate')");
   return {sub, [a] { return sweep_command(*a); }};
 }

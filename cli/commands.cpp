@@ -83,6 +83,13 @@ void check_writable(const std::string& path, const std::string& option) {
   ::unlink(probe.c_str());
 }
 
+void write_finished(const Json& doc, const std::string& out, const std::string& csv_path, const std::string& csv,
+                    const std::string& journal) {
+  write_file_atomic(out, doc.dump() + "\n");
+  if (!csv_path.empty()) write_file_atomic(csv_path, csv);
+  ::unlink(journal.c_str());
+}
+
 Json metadata() {
   return Json{{"reinit_version", version()}, {"git_commit", git_commit()}};
 }

@@ -4,9 +4,7 @@
 
 namespace reinit {
 
-namespace {
-
-AdaptiveSpec read_spec(const Json& a, const std::vector<size_t>& shape) {
+AdaptiveSpec adaptive_spec_from_json(const Json& a, const std::vector<size_t>& shape) {
   if (!a.is_object()) throw ConfigError("adaptive", "expected {initial: [points per axis], verify: fraction}, got " + a.dump());
   for (auto it = a.begin(); it != a.end(); ++it)
     if (it.key() != "initial" && it.key() != "verify" && it.key().rfind('_', 0) != 0)
@@ -37,8 +35,6 @@ AdaptiveSpec read_spec(const Json& a, const std::vector<size_t>& shape) {
   return s;
 }
 
-}  // namespace
-
 AdaptiveSweep adaptive_sweep_from_json(const Json& j, bool full) {
   AdaptiveSweep out;
   if (!j.is_object() || !j.contains("adaptive")) {
@@ -48,7 +44,7 @@ AdaptiveSweep adaptive_sweep_from_json(const Json& j, bool full) {
   Json plain = j;
   plain.erase("adaptive");
   out.cfg = sweep_from_json(plain);
-  out.spec = read_spec(j["adaptive"], out.cfg.shape());
+  out.spec = adaptive_spec_from_json(j["adaptive"], out.cfg.shape());
   if (full) return out;
   out.adaptive = true;
   out.cfg.echo["adaptive"] = {{"initial", out.spec.initial}, {"verify", out.spec.verify}};

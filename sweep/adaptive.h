@@ -21,6 +21,9 @@ struct AdaptiveSweep {
   AdaptiveSpec spec;
 };
 
+// the "adaptive" block for a grid of this shape; ConfigError naming the field
+AdaptiveSpec adaptive_spec_from_json(const Json& a, const std::vector<size_t>& shape);
+
 // a sweep config with or without "adaptive" (ConfigError naming adaptive.initial[k] when
 // (count_k - 1) is no multiple of (n_k - 1)); full (--no-adaptive): checked, then dropped, so
 // that the full grid runs as the plain sweep

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/report.h"
+#include "sweep/adaptive_map.h"
 #include "sweep/shard_merge.h"
 
 namespace reinit {
@@ -154,7 +155,8 @@ std::string map_json_to_csv(const Json& map) {
   o << "cell";
   for (const Json& a : axes) o << "," << a["path"].get<std::string>();
   for (const Column& col : kColumns) o << "," << col.name;
-  o << "\n";
+  const bool adaptive = res.contains("simulated");  // an adaptive map: run or filled
+  o << (adaptive ? ",simulated\n" : "\n");
   const size_t n = map["cells"].get<size_t>();
   Grid grid;
   for (const Json& a : axes) grid.shape.push_back(a["values"].size());
@@ -163,7 +165,7 @@ std::string map_json_to_csv(const Json& map) {
     const std::vector<size_t> c = grid.coords(i);
     for (size_t k = 0; k < c.size(); ++k) o << "," << axes[k]["values"][c[k]].dump();
     for (const Column& col : kColumns) o << "," << csv_value(res[col.name][i]);
-    o << "\n";
+    o << (adaptive ? "," + csv_value(res["simulated"][i]) + "\n" : "\n");
   }
   return o.str();
 }
@@ -197,11 +199,15 @@ void check_shard_map(const Json& j, const std::string& nm) {
 
 Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string>& names, bool mixed_builds) {
   if (shards.empty()) throw ConfigError("merge", "no shard maps given");
-  for (size_t s = 0; s < shards.size(); ++s) check_shard_map(shards[s], names[s]);
+  for (size_t s = 0; s < shards.size(); ++s) {
+    check_shard_map(shards[s], names[s]);
+    if (is_adaptive_map(shards[s])) check_adaptive_columns(shards[s], names[s]);
+  }
   const ShardSet set = check_shard_set(shards, names, "cells", mixed_builds);
   Json out = shards[0];
   const size_t n = out["cells"].get<size_t>();
-  const auto owner = [&](size_t i) { return set.doc_of[i % static_cast<size_t>(set.count)]; };
+  const auto shard_of = shard_of_cell(out, set.count);  // i % count; an adaptive map's by box
+  const auto owner = [&](size_t i) { return set.doc_of[shard_of(i)]; };
   for (auto& [key, arr] : out["results"].items())
     for (size_t i = 0; i < n; ++i) arr[i] = shards[owner(i)]["results"][key][i];
   for (size_t i = 0; i < n; ++i)
@@ -209,6 +215,7 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
       throw ConfigError(names[owner(i)], "cell " + std::to_string(i) + " has no result: the shard did not finish");
   merge_snapshots(out, shards);  // each shard computed the snapshots its cells use
   out["run"] = merged_run(shards, set.count);
+  if (is_adaptive_map(out)) out["adaptive"] = adaptive_summary(out);
   return out;
 }
 

@@ -1,0 +1,22 @@
+// reinit sweep of a config with "adaptive" (docs/sweep.md, "Adaptive maps"): its --dry-run and
+// its run (cli/cmd_adaptive.cpp)
+#pragma once
+
+#include <string>
+
+#include "cli/progress.h"
+#include "sweep/adaptive.h"
+#include "sweep/runner.h"
+
+namespace reinit::cli {
+
+struct MapPaths {
+  std::string config, out, csv;
+};
+
+// the level-0 cells and an upper bound on the cells run (every cell of the grid), with times
+int adaptive_dry_run(const AdaptiveSweep& s, const Shard& shard, bool sharded, int threads);
+// output paths checked by the caller; exit 130 when stopped (the journal keeps the cells run)
+int run_adaptive_map(const AdaptiveSweep& s, const MapPaths& paths, const SweepOptions& opt, Progress& bar);
+
+}  // namespace reinit::cli
