@@ -45,16 +45,16 @@ Json cell_checksums(const Json& results, size_t cells) {
   return out;
 }
 
-void check_shard_content(const Json& j, const std::string& nm, int index, int count) {
+void check_shard_content(const Json& j, const std::string& nm, int index,
+                         const std::function<size_t(size_t)>& shard_of) {
   check_config(j, nm);
   const size_t n = j["cells"].get<size_t>();
   const Json& res = j["results"];
   if (!j.contains("cell_checksums") || !j["cell_checksums"].is_array() || j["cell_checksums"].size() != n)
     throw ConfigError(nm, "cell_checksums: missing or not an array of " + std::to_string(n) + " cells");
-  const Shard shard{index, count};
   for (size_t i = 0; i < n; ++i) {
     const std::string cell = "cell " + std::to_string(i) + ": ";
-    if (!shard.owns(i)) {
+    if (shard_of(i) != static_cast<size_t>(index)) {
       if (!res["outcome"][i].is_null()) throw ConfigError(nm, cell + "a result in another shard's cell (the map was edited)");
       continue;
     }

@@ -3,6 +3,7 @@
 // against its checksum and against what a run can give (sweep/cell_check.h).
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "core/config_io.h"
@@ -14,6 +15,8 @@ namespace reinit {
 Json cell_checksums(const Json& results, size_t cells);
 
 // ConfigError naming the file and the field or cell; assumes the layout check_shard_map checks
-void check_shard_content(const Json& shard, const std::string& name, int index, int count);
+// shard_of gives the shard that owns each cell (i % count; an adaptive map's by box)
+void check_shard_content(const Json& shard, const std::string& name, int index,
+                         const std::function<size_t(size_t)>& shard_of);
 
 }  // namespace reinit
