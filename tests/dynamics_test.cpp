@@ -1,5 +1,6 @@
-// The right-hand side against the reference vectors, term by term; the mass matrix as the
-// Hessian of the kinetic energy; symmetry of the body.
+// The right-hand side against the reference vectors (tests/data/rhs-vectors.json), term by
+// term; the mass matrix against the segments' kinetic energy written independently; the
+// structured solve; the mirror symmetry of the body.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -86,7 +87,7 @@ TEST_CASE("mass matrix is symmetric positive definite", "[dynamics]") {
   }
 }
 
-// the kinetic energy summed segment by segment (MODEL.md: a point mass m1 at the hip, four
+// the kinetic energy summed segment by segment (docs/model.md: a point mass m1 at the hip, four
 // uniform rods with their centre of mass at mid-length and I = m l^2 / 12 about it), written
 // independently of mass_matrix()
 double kinetic_energy_of_segments(const BodyParams& b, const State& x) {
