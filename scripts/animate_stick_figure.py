@@ -30,7 +30,7 @@ def parse_args(argv=None):
                    help="simulated seconds per second of film (default: %(default)s)")
     p.add_argument("--max-frames", type=int, default=400, help="upper bound on frames (default: %(default)s)")
     p.add_argument("--dpi", type=float, default=80, help="resolution (default: %(default)s)")
-    p.add_argument("--width", type=float, default=6.0, help="frame width [in] (default: %(default)s)")
+    rp.add_size_args(p, 6.0, what="frame")
     p.add_argument("--view", type=float, default=2.4, help="width of ground in view [m] (default: %(default)s)")
     p.add_argument("--title", default=None, help="title over the frames")
     a = p.parse_args(argv)
@@ -47,12 +47,8 @@ def main(argv=None):
     ext = os.path.splitext(args.output)[1].lower()
     if ext not in (".gif", ".mp4"):
         raise rp.InputError(args.output, "output extension must be .gif or .mp4")
-    summary = rp.Summary(args.summary)
+    summary, full, pushes, traj = rp.trajectory_window(args, COLUMNS)
     body = summary.body()
-    full = rp.load_trajectory(args.trajectory, COLUMNS)
-    pushes = rp.push_intervals(full)
-    t0, t1 = rp.default_window(full, summary)
-    traj = full.window(args.t0 if args.t0 is not None else t0, args.t1 if args.t1 is not None else t1)
     t = traj["t"]
     step = args.speed / args.fps
     times = np.arange(t[0], t[-1] + 1e-9, step)

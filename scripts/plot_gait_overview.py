@@ -27,8 +27,7 @@ def parse_args(argv=None):
     rp.add_output_args(p, "gait_overview.png")
     p.add_argument("--strides", type=int, default=3, help="strides in the default window (default: %(default)s)")
     p.add_argument("--newtons", action="store_true", help="ground forces in N instead of body weights")
-    p.add_argument("--width", type=float, default=7.5, help="figure width [in] (default: %(default)s)")
-    p.add_argument("--height", type=float, default=7.5, help="figure height [in] (default: %(default)s)")
+    rp.add_size_args(p, 7.5, 7.5)
     a = p.parse_args(argv)
     if a.strides < 1:
         p.error("--strides must be >= 1")
@@ -55,12 +54,8 @@ def stride_window(traj, summary, strides):
 def main(argv=None):
     args = parse_args(argv)
     rp.output_paths(args)
-    summary = rp.Summary(args.summary)
-    full = rp.load_trajectory(args.trajectory, COLUMNS)
+    summary, full, pushes, traj = rp.trajectory_window(args, COLUMNS, lambda f, s: stride_window(f, s, args.strides))
     weight = summary.body_weight()
-    pushes = rp.push_intervals(full)
-    t0, t1 = stride_window(full, summary, args.strides)
-    traj = full.window(args.t0 if args.t0 is not None else t0, args.t1 if args.t1 is not None else t1)
     t = traj["t"]
     fscale, funit = (1.0, "N") if args.newtons else (weight, "body weight")
 

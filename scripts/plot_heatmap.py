@@ -42,8 +42,7 @@ def parse_args(argv=None):
     p.add_argument("--no-threshold", action="store_true",
                    help="do not mark the unmodulated survival threshold")
     p.add_argument("--list", action="store_true", help="print the map's axes and exit")
-    p.add_argument("--width", type=float, default=7.0, help="figure width [in] (default: %(default)s)")
-    p.add_argument("--height", type=float, default=4.6, help="figure height [in] (default: %(default)s)")
+    rp.add_size_args(p, 7.0, 4.6)
     return p.parse_args(argv)
 
 

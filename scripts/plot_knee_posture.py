@@ -25,8 +25,7 @@ def parse_args(argv=None):
     rp.add_output_args(p, "knee_posture.png")
     p.add_argument("--raw", action="store_true",
                    help="plot the posture-neuron states u_p1, u_p2 instead of their outputs f(u) = max(0, u)")
-    p.add_argument("--width", type=float, default=7.5, help="figure width [in] (default: %(default)s)")
-    p.add_argument("--height", type=float, default=7.0, help="figure height [in] (default: %(default)s)")
+    rp.add_size_args(p, 7.5, 7.0)
     return p.parse_args(argv)
 
 
@@ -43,12 +42,8 @@ def bsp_marks(summary, t0, t1):
 def main(argv=None):
     args = parse_args(argv)
     rp.output_paths(args)
-    summary = rp.Summary(args.summary)
     cols = COLUMNS + (("u_p1", "u_p2") if args.raw else ())
-    full = rp.load_trajectory(args.trajectory, cols)
-    pushes = rp.push_intervals(full)
-    t0, t1 = rp.default_window(full, summary)
-    traj = full.window(args.t0 if args.t0 is not None else t0, args.t1 if args.t1 is not None else t1)
+    summary, full, pushes, traj = rp.trajectory_window(args, cols)
     t = traj["t"]
     normal = summary.phi_c_normal()
     bsps = bsp_marks(summary, t[0], t[-1])

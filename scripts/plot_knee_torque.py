@@ -26,20 +26,15 @@ def parse_args(argv=None):
     rp.add_output_args(p, "knee_torque.png")
     p.add_argument("--column", default="T_r2",
                    help="torque column to plot (default: %(default)s, the left knee; T_r5 is the right)")
-    p.add_argument("--width", type=float, default=7.5, help="figure width [in] (default: %(default)s)")
-    p.add_argument("--height", type=float, default=3.2, help="figure height [in] (default: %(default)s)")
+    rp.add_size_args(p, 7.5, 3.2)
     return p.parse_args(argv)
 
 
 def main(argv=None):
     args = parse_args(argv)
     rp.output_paths(args)
-    summary = rp.Summary(args.summary)
+    summary, full, pushes, traj = rp.trajectory_window(args, COLUMNS + (args.column,))
     weight = summary.body_weight()
-    full = rp.load_trajectory(args.trajectory, COLUMNS + (args.column,))
-    pushes = rp.push_intervals(full)
-    t0, t1 = rp.default_window(full, summary)
-    traj = full.window(args.t0 if args.t0 is not None else t0, args.t1 if args.t1 is not None else t1)
     t = traj["t"]
     tau = traj[args.column] / weight
     leg = {"T_r1": "left hip", "T_r2": "left knee", "T_r3": "left ankle",

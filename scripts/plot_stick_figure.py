@@ -29,7 +29,7 @@ def parse_args(argv=None):
                    help="time between drawn figures [s] (default: %(default)s)")
     p.add_argument("--row-length", type=float, default=4.0,
                    help="longest stretch of ground per row [m] (default: %(default)s)")
-    p.add_argument("--width", type=float, default=10.0, help="figure width [in] (default: %(default)s)")
+    rp.add_size_args(p, 10.0)
     a = p.parse_args(argv)
     if not a.interval > 0:
         p.error("--interval must be > 0")
@@ -48,14 +48,8 @@ def sample_rows(t, interval):
 def main(argv=None):
     args = parse_args(argv)
     rp.output_paths(args)
-    summary = rp.Summary(args.summary)
+    summary, full, pushes, traj = rp.trajectory_window(args, COLUMNS)
     body = summary.body()
-    full = rp.load_trajectory(args.trajectory, COLUMNS)
-    pushes = rp.push_intervals(full)
-    t0, t1 = rp.default_window(full, summary)
-    t0 = args.t0 if args.t0 is not None else t0
-    t1 = args.t1 if args.t1 is not None else t1
-    traj = full.window(t0, t1)
     t = traj["t"]
     outcome = summary.outcome()
     fell = outcome.startswith("fell")

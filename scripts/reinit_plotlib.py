@@ -249,27 +249,34 @@ class Summary:
         return self.get("result.outcome", str)
 
 
-def push_intervals(traj, tol=1e-12):
-    """[(t_start, t_end, peak force)] of the intervals where the trajectory's push != 0."""
-    traj.require("t", "push")
-    t, f = traj["t"], traj["push"]
-    on = np.abs(f) > tol
-    out = []
-    i, n = 0, len(t)
+def runs(on):
+    """[(i, j)] of the maximal runs of True in a boolean array, j the run's last index."""
+    out, i, n = [], 0, len(on)
     while i < n:
         if on[i]:
             j = i
             while j + 1 < n and on[j + 1]:
                 j += 1
-            # the samples are decimated: extend each interval by half a sample either side
-            dt_lo = 0.5 * (t[i] - t[i - 1]) if i > 0 else 0.0
-            dt_hi = 0.5 * (t[j + 1] - t[j]) if j + 1 < n else 0.0
-            seg = f[i:j + 1]
-            peak = seg[np.argmax(np.abs(seg))]
-            out.append((t[i] - dt_lo, t[j] + dt_hi, float(peak)))
+            out.append((i, j))
             i = j + 1
         else:
             i += 1
+    return out
+
+
+def push_intervals(traj, tol=1e-12):
+    """[(t_start, t_end, peak force)] of the intervals where the trajectory's push != 0."""
+    traj.require("t", "push")
+    t, f = traj["t"], traj["push"]
+    out = []
+    n = len(t)
+    for i, j in runs(np.abs(f) > tol):
+        # the samples are decimated: extend each interval by half a sample either side
+        dt_lo = 0.5 * (t[i] - t[i - 1]) if i > 0 else 0.0
+        dt_hi = 0.5 * (t[j + 1] - t[j]) if j + 1 < n else 0.0
+        seg = f[i:j + 1]
+        peak = seg[np.argmax(np.abs(seg))]
+        out.append((t[i] - dt_lo, t[j] + dt_hi, float(peak)))
     return out
 
 
@@ -290,6 +297,18 @@ def default_window(traj, summary, before=1.0, after=3.0):
     if not pushes:
         return float(t[0]), float(t[-1])
     return max(float(t[0]), pushes[0][0] - before), min(float(t[-1]), pushes[-1][1] + after)
+
+
+def trajectory_window(args, columns, default=None):
+    """What every trajectory figure starts from: (summary, full trajectory, its pushes, the
+    rows of the window). The window is --t0/--t1 where given, else default(full, summary)
+    (default_window: around the pushes)."""
+    summary = Summary(args.summary)
+    full = load_trajectory(args.trajectory, columns)
+    pushes = push_intervals(full)
+    t0, t1 = (default or default_window)(full, summary)
+    traj = full.window(args.t0 if args.t0 is not None else t0, args.t1 if args.t1 is not None else t1)
+    return summary, full, pushes, traj
 
 
 def leg_points(traj, body, i=None):
@@ -495,6 +514,13 @@ def add_trajectory_args(p):
     p.add_argument("--t1", type=float, default=None, help="end of the time window [s]")
 
 
+def add_size_args(p, width, height=None, what="figure"):
+    """--width (and --height, when it has a default) of the figure [in]."""
+    p.add_argument("--width", type=float, default=width, help="%s width [in] (default: %%(default)s)" % what)
+    if height is not None:
+        p.add_argument("--height", type=float, default=height, help="%s height [in] (default: %%(default)s)" % what)
+
+
 def output_paths(args):
     out = args.output
     stem, ext = os.path.splitext(out)
@@ -547,15 +573,5 @@ def use_headless_backend():
 
 def flag_spans(t, flag):
     """[(start, end)] of the runs where a 0/1 trajectory column (e.g. contact_l) is on."""
-    on = np.asarray(flag) > 0.5
-    out, i, n = [], 0, len(t)
-    while i < n:
-        if on[i]:
-            j = i
-            while j + 1 < n and on[j + 1]:
-                j += 1
-            out.append((t[i], t[min(j + 1, n - 1)]))
-            i = j + 1
-        else:
-            i += 1
-    return out
+    n = len(t)
+    return [(t[i], t[min(j + 1, n - 1)]) for i, j in runs(np.asarray(flag) > 0.5)]

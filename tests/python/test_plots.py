@@ -2,13 +2,15 @@
 
 The data come from the reinit binary ($REINIT_BINARY) run on small scenarios written here into
 a temporary directory: `reinit simulate` for the trajectory figures, `reinit sweep` on 3x3 grids
-for the heatmap. Run with
+for the heatmap. Each script's main(argv) runs in this process (the interpreter and matplotlib
+start once); two tests run a script end to end in its own interpreter. Run with
   REINIT_BINARY=build/release/reinit REINIT_SOURCE_DIR=. MPLBACKEND=Agg \
     /usr/bin/python3 -m unittest discover -s tests/python -v
 """
 
 import contextlib
 import copy
+import importlib
 import io
 import json
 import os
@@ -152,6 +154,29 @@ class PlotTestBase(unittest.TestCase):
         return r
 
     def script(self, name, *args, expect=0):
+        """The script's main(argv) in this process, as its entry point runs it (main_guard, the
+        script's name as the program): the exit code and what it printed."""
+        module = importlib.import_module(os.path.splitext(name)[0])
+        out, err = io.StringIO(), io.StringIO()
+        argv0 = sys.argv[0]
+        sys.argv[0] = os.path.join(SCRIPTS, name)
+        try:
+            with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+                try:
+                    code = rp.main_guard(lambda: module.main(list(args))) or 0
+                except SystemExit as e:  # argparse (--help, a bad option) and main_guard exit so
+                    code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+        finally:
+            sys.argv[0] = argv0
+            import matplotlib.pyplot as plt
+            plt.close("all")
+        r = subprocess.CompletedProcess([name] + list(args), code, out.getvalue(), err.getvalue())
+        self.assertEqual(r.returncode, expect, "%s %s: exit %d\nstdout: %s\nstderr: %s"
+                         % (name, " ".join(args), r.returncode, r.stdout, r.stderr))
+        return r
+
+    def script_process(self, name, *args, expect=0):
+        """The script run end to end by the interpreter, as a user runs it."""
         env = dict(os.environ, MPLBACKEND="Agg")
         r = subprocess.run([PYTHON, os.path.join(SCRIPTS, name)] + list(args), capture_output=True,
                            text=True, timeout=120, env=env)
@@ -209,7 +234,8 @@ class TrajectoryFigures(PlotTestBase):
 
     def test_stick_figure_fig4(self):
         out = self.path("fig4.png")
-        self.script("plot_stick_figure.py", self.path("summary.json"), self.path("traj.csv"), "-o", out)
+        # end to end, in its own interpreter
+        self.script_process("plot_stick_figure.py", self.path("summary.json"), self.path("traj.csv"), "-o", out)
         w, h = self.assert_png(out, min_w=800)
         self.assertGreater(w, h, "Fig. 4 is a wide strip")
         self.assertGreater(color_fraction(out, rp.LEG_COLORS["left"]), 1e-3)
@@ -330,8 +356,9 @@ class Heatmap(PlotTestBase):
 
     def test_mixed_map_shows_walking_and_falling(self):
         out = self.path("heat_mixed.png")
-        self.script("plot_heatmap.py", self.path("map_mixed.json"), "-o", out, "--overlay", "bsps",
-                    "--also", "svg", "pdf")
+        # end to end, in its own interpreter
+        self.script_process("plot_heatmap.py", self.path("map_mixed.json"), "-o", out, "--overlay", "bsps",
+                            "--also", "svg", "pdf")
         self.assert_png(out, min_w=600, min_h=400)
         self.assertGreater(color_fraction(out, rp.OUTCOME_COLORS["walking"]), 0.01)
         m = rp.SurvivalMap(self.path("map_mixed.json"))
