@@ -84,6 +84,8 @@ int run(const CriticalArgs& a) {
   for (size_t p = 0; p < cfg.points(); ++p) mine += shard.owns(p) ? 1 : 0;
   if (a.dry_run) return dry_run(cfg, mine, threads);
   if (a.out.empty()) throw ConfigError("--output", "a curve path is required (or use --dry-run)");
+  check_distinct(scenario_inputs(a.config, cfg.lattice.base),
+                 {{"--output", a.out}, {"the curve's journal", a.out + ".journal"}, {"--csv", a.csv}});
   check_writable(a.out, "--output");
   check_writable(a.csv, "--csv");
   const StopSignals signals;

@@ -2,11 +2,18 @@
 // (optimizer/optimize.h, docs/optimizer.md). Ctrl-C (SIGINT) or SIGTERM (scancel, Slurm
 // preemption) ends the search with the best so far and still writes the output (exit 130); a
 // second signal kills the process.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
+#include <omp.h>
+
 #include "cli/commands.h"
+#include "cli/progress.h"
 #include "optimizer/optimize.h"
+#include "sweep/estimate.h"
 
 namespace reinit::cli {
 
@@ -15,7 +22,8 @@ namespace {
 struct OptimizeArgs {
   std::string config;
   std::string out = "-";
-  bool quiet = false;
+  std::string scenario;  // --scenario: the found schedule as a runnable scenario
+  bool quiet = false, dry_run = false;
 };
 
 // the one-line result on stderr
@@ -32,17 +40,66 @@ void print_summary(const OptimizeConfig& c, const OptimizeOutput& o, const Json&
                  j["constant_scan"]["surviving_ranges"].dump().c_str());
 }
 
+// runs besides the search, in units of one evaluation: the baseline, the verification, the
+// long run, the pushes-stop re-runs and the constant scan (its grid and edge bisections)
+double extra_evaluations(const OptimizeConfig& c) {
+  double n = 2 + c.verify.duration / c.scenario.stop.duration;
+  if (c.verify.pushes_stop) n += 2.0 * static_cast<double>(c.scenario.pushes.size() - 1) * c.verify.duration / c.scenario.stop.duration;
+  if (c.optimize.mode == OptMode::constant) {
+    const double range = c.optimize.upper - c.optimize.lower;
+    const double bisect = std::ceil(std::log2(std::max(2.0, range / (c.optimize.scan_points - 1) / c.optimize.scan_tolerance)));
+    n += c.optimize.scan_points + 2 * bisect;  // one range's two edges
+  }
+  return n;
+}
+
+// --dry-run: what the search would run, and its wall time from one timed evaluation (capped)
+int dry_run(const OptimizeConfig& c) {
+  const opt::SearchSettings& s = c.optimize.search;
+  const int threads = omp_get_max_threads();
+  const size_t budget = evaluation_budget(c);
+  std::printf("search: %s, %d start(s), %s stage %s (%d evaluations) then local %s (%d): at most %zu evaluations\n",
+              c.optimize.mode == OptMode::constant ? "one constant phi_c" : "one phi_c per BSP", s.starts,
+              "global", s.algorithm.empty() ? "none" : s.algorithm.c_str(), s.maxeval,
+              s.local_algorithm.empty() ? "none" : s.local_algorithm.c_str(), s.local_maxeval, budget);
+  const auto t0 = std::chrono::steady_clock::now();
+  const WalkerObjective obj(c);
+  const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const Model m = make_model(obj.scenario().model);
+  Scenario sc = obj.scenario();
+  sc.phi_c_schedule.values = obj.schedule(std::vector<double>(static_cast<size_t>(obj.dimension()), c.scenario.model.posture.phi_c_normal));
+  const RunCost e = timed_run(m, sc, obj.snapshot(), 1.0);
+  std::printf("calibration: one evaluation %.1f ms%s (stop.duration %g s); snapshot and reference run %.2f s\n",
+              e.wall_s * 1e3, e.capped ? " (extrapolated from a run cut at the wall-time cap)" : "",
+              c.scenario.stop.duration, setup);
+  if (s.maxtime > 0) std::printf("the search stops after maxtime = %g s\n", s.maxtime);
+  const double parallel = std::max(1, std::min(threads, s.starts));
+  double search = e.wall_s * static_cast<double>(budget) / parallel;
+  if (s.maxtime > 0) search = std::min(search, s.maxtime);
+  const double est = 2 * setup + search + e.wall_s * extra_evaluations(c);
+  std::printf("estimated wall time with %d thread(s): at most %s\n", threads, fmt_duration(est).c_str());
+  return 0;
+}
+
 int optimize_command(const OptimizeArgs& a) {
   const OptimizeConfig c = optimize_config_from_json(read_json_file(a.config));
+  if (a.dry_run) return dry_run(c);
+  check_distinct(scenario_inputs(a.config, c.scenario), {{"--output", a.out}, {"--scenario", a.scenario}});
   check_writable(a.out, "--output");
+  check_writable(a.scenario, "--scenario");
   OptimizeOutput o;
   {
     const StopSignals signals;
-    o = run_optimize(c, signals.flag(), !a.quiet);
+    Progress bar("evaluations", "optimize");
+    EvaluationProgress show;
+    if (!a.quiet) show = [&bar](size_t d, size_t t) { bar(d, t); };
+    o = run_optimize(c, signals.flag(), !a.quiet, show);
+    bar.end();
   }
   Json j = metadata();
   j["config_file"] = a.config;
   for (auto it = o.json.begin(); it != o.json.end(); ++it) j[it.key()] = std::move(it.value());
+  if (!a.scenario.empty()) write_output(a.scenario, to_json(o.found).dump(2) + "\n");
   write_output(a.out, j.dump(2) + "\n");
   if (!a.quiet) print_summary(c, o, j);
   if (!o.error.empty()) {
@@ -66,6 +123,9 @@ Subcommand add_optimize(CLI::App& app) {
                                        "(see configs/optimize_*.json and docs/optimizer.md)")
       ->required();
   sub->add_option("-o,--output", a->out, "result JSON path ('-' = stdout)");
+  sub->add_option("--scenario", a->scenario, "also write the found schedule as a scenario here "
+                                             "('reinit simulate' of it gives the result's \"verified\" run)");
+  sub->add_flag("--dry-run", a->dry_run, "print what the search would run and an estimated wall time, run nothing");
   sub->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
   return {sub, [a] { return optimize_command(*a); }};
 }

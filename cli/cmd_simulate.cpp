@@ -1,10 +1,10 @@
 // reinit simulate / snapshot / defaults
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include "cli/commands.h"
+#include "core/field_docs.h"
 
 namespace reinit::cli {
 
@@ -17,17 +17,11 @@ struct SimulateArgs {
   bool no_bsps = false;
 };
 
-// ConfigError for outputs that cannot be written, before the run
-void check_outputs(const SimulateArgs& a) {
+// ConfigError for outputs that cannot be written, or that are an input, before the run
+void check_outputs(const SimulateArgs& a, const Scenario& sc) {
+  check_distinct(scenario_inputs(a.config, sc), {{"--output", a.out}, {"--trajectory", a.traj}});
   check_writable(a.out, "--output");
   check_writable(a.traj, "--trajectory");
-  if (!a.traj.empty() && a.out != "-" && !a.out.empty()) {
-    std::error_code ec1, ec2;
-    const auto p = std::filesystem::weakly_canonical(a.out, ec1);
-    const auto q = std::filesystem::weakly_canonical(a.traj, ec2);
-    if (!ec1 && !ec2 && p == q)
-      throw ConfigError("--trajectory", "'" + a.traj + "' is also the summary's path (--output): give two files");
-  }
 }
 
 // the steady gait the run starts from; runtime_error if it was not reached
@@ -44,7 +38,7 @@ Snapshot start_snapshot(const Model& m, const Scenario& sc) {
 
 int simulate_command(const SimulateArgs& a) {
   const Scenario sc = load_scenario_file(a.config);
-  check_outputs(a);
+  check_outputs(a, sc);
   const Model m = make_model(sc.model);
   const auto t0 = std::chrono::steady_clock::now();
   const bool need_snap = sc.start == StartKind::snapshot;
@@ -81,6 +75,7 @@ struct SnapshotArgs {
 
 int snapshot_command(const SnapshotArgs& a) {
   const Scenario sc = load_scenario_file(a.config);
+  check_distinct(scenario_inputs(a.config, sc), {{"--output", a.out}});
   const Model m = make_model(sc.model);
   const Snapshot s = make_snapshot(m, sc);
   Json j = metadata();
@@ -112,10 +107,23 @@ Subcommand add_snapshot(CLI::App& app) {
   return {sub, [a] { return snapshot_command(*a); }};
 }
 
+// --describe: one line per field, its path, unit, default, range and what it is
+static std::string describe_fields() {
+  std::string out;
+  for (const FieldDoc& f : scenario_fields()) {
+    out += f.path + "  [" + (f.unit.empty() ? "-" : f.unit) + "]  default " + f.default_text + "  " + f.range_text;
+    out += "\n    " + (f.description.empty() ? std::string("(no description)") : f.description) + "\n";
+  }
+  return out;
+}
+
 Subcommand add_defaults(CLI::App& app) {
+  auto describe = std::make_shared<bool>(false);
   auto* sub = app.add_subcommand("defaults", "Print the default scenario with every field");
-  return {sub, [] {
-            write_output("-", to_json(Scenario{}).dump(2) + "\n");
+  sub->add_flag("--describe", *describe, "print each field's path, unit, default, range and a one-line description instead "
+                                         "(docs/config.md holds the same table)");
+  return {sub, [describe] {
+            write_output("-", *describe ? describe_fields() : to_json(Scenario{}).dump(2) + "\n");
             return 0;
           }};
 }

@@ -38,18 +38,24 @@ int print_cell(const SweepConfig& cfg, const std::string& cell) {
   return 0;
 }
 
-// --dry-run: counts and an estimated wall time, calibrated on a few cells spread over the
-// grid, one thread
-int dry_run(const SweepConfig& cfg, const Shard& shard, int nthreads) {
-  size_t mine = 0;
-  for (size_t i = 0; i < cfg.cells(); ++i) mine += shard.owns(i) ? 1 : 0;
-  const CostEstimate e = estimate_cost(cfg, nthreads);
-  const double est = e.snapshot_s + e.per_cell_s * static_cast<double>(mine) / nthreads;
-  std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", cfg.cells(), mine, cfg.axes.size(),
-              e.snapshots);
-  std::printf("calibration: %.1f ms per cell over %zu cells, snapshots %.2f s\n", e.per_cell_s * 1e3,
-              e.calibration_cells, e.snapshot_s);
-  std::printf("estimated wall time with %d thread(s): %s\n", nthreads, fmt_duration(est).c_str());
+// --dry-run: counts from the axes' sizes (no axis made whole) and an estimated wall time,
+// calibrated on a few cells spread over the grid, one thread, under a wall-time cap
+int dry_run(const Json& doc, const Shard& shard, int nthreads) {
+  const std::vector<size_t> shape = sweep_shape(doc);
+  const Probe p = calibration_probe(shape);
+  const SweepConfig probe = sweep_from_json(doc, &p.keep);
+  const size_t cells = Grid{shape}.cells();
+  const auto n = static_cast<size_t>(shard.count), i = static_cast<size_t>(shard.index);
+  const size_t mine = cells > i ? (cells - i - 1) / n + 1 : 0;
+  const CostEstimate e = estimate_cost(probe, p, shape);
+  const double snaps = e.snapshot_s / nthreads * static_cast<double>(mine) / static_cast<double>(cells);
+  const double est = snaps + e.per_cell_s * static_cast<double>(mine) / nthreads;
+  std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", cells, mine, shape.size(), e.snapshots);
+  std::printf("calibration: %.1f ms per cell over %zu cells (%zu cut at the wall-time cap, their time extrapolated), "
+              "snapshots %.2f s; took %.2f s\n",
+              e.per_cell_s * 1e3, e.calibration_cells, e.capped, e.snapshot_s, e.calibration_s);
+  std::printf("estimated wall time with %d thread(s): %s%s\n", nthreads, e.capped ? "at most " : "", fmt_duration(est).c_str());
+  for (const std::string& w : dry_run_warnings(probe, e)) std::printf("warning: %s\n", w.c_str());
   return 0;
 }
 
@@ -58,18 +64,24 @@ void write_map(const SweepConfig& cfg, const SweepArgs& a, const SweepOutcome& r
   Json map = map_to_json(cfg, r.map);
   map["run"]["config_file"] = a.config;
   write_finished(map, a.out, a.csv, a.csv.empty() ? "" : map_json_to_csv(map), journal);
-  size_t walking = 0, total = 0;
+  size_t walking = 0, total = 0, undecided = 0;
   for (const CellResult& c : r.map.cells)
-    if (c.done) ++total, walking += c.outcome == CellOutcome::walking;
+    if (c.done) ++total, walking += c.outcome == CellOutcome::walking, undecided += c.outcome == CellOutcome::undecided;
   std::fprintf(stderr, "reinit: %zu cells (%zu resumed) in %.1f s with %d thread(s): %zu walking, %zu not; map %s\n",
                total, r.map.run.cells_resumed, r.map.run.wall_time_s, r.map.run.threads, walking, total - walking,
                a.out.c_str());
+  if (walking == 0 && undecided > 0)
+    std::fprintf(stderr, "reinit: warning: all %zu cells that kept walking ended undecided: stop.duration ran out before "
+                 "the horizon (%d BSPs after the last push); give a longer stop.duration ('reinit sweep --dry-run' "
+                 "says how long)\n", undecided, cfg.horizon);
 }
 
 // the sweep itself, resumable from OUTPUT.journal; exit 130 when stopped by a signal
 int run_map(const AdaptiveSweep& s, const SweepArgs& a, const Shard& shard, int nthreads) {
   const SweepConfig& cfg = s.cfg;
   if (a.out.empty()) throw ConfigError("--output", "a map path is required (or use --dry-run / --cell)");
+  check_distinct(scenario_inputs(a.config, cfg.base),
+                 {{"--output", a.out}, {"the map's journal", a.out + ".journal"}, {"--csv", a.csv}});
   check_writable(a.out, "--output");
   check_writable(a.csv, "--csv");
   const StopSignals signals;
@@ -94,14 +106,16 @@ int run_map(const AdaptiveSweep& s, const SweepArgs& a, const Shard& shard, int 
 }
 
 int sweep_command(const SweepArgs& a) {
-  const AdaptiveSweep s = adaptive_sweep_from_json(read_json_file(a.config), a.no_adaptive);
-  const SweepConfig& cfg = s.cfg;
+  const Json doc = read_json_file(a.config);
   const Shard shard = a.shard.empty() ? Shard{} : parse_shard(a.shard);
   if (a.threads < 0 || a.threads > 1024)
     throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(a.threads));
   const int nthreads = a.threads > 0 ? a.threads : omp_get_max_threads();
-  if (!a.cell.empty()) return print_cell(cfg, a.cell);
-  if (a.dry_run) return s.adaptive ? adaptive_dry_run(s, shard, !a.shard.empty(), nthreads) : dry_run(cfg, shard, nthreads);
+  const bool adaptive = !a.no_adaptive && doc.is_object() && doc.contains("adaptive");
+  if (a.dry_run && a.cell.empty() && !adaptive) return dry_run(doc, shard, nthreads);
+  const AdaptiveSweep s = adaptive_sweep_from_json(doc, a.no_adaptive);
+  if (!a.cell.empty()) return print_cell(s.cfg, a.cell);
+  if (a.dry_run) return adaptive_dry_run(s, shard, !a.shard.empty(), nthreads);
   return run_map(s, a, shard, nthreads);
 }
 
@@ -112,6 +126,9 @@ struct MergeArgs {
 };
 
 int merge_command(const MergeArgs& a) {
+  std::vector<NamedPath> shards;
+  for (const std::string& p : a.inputs) shards.push_back({"the shard", p});
+  check_distinct(shards, {{"--output", a.out}, {"--csv", a.csv}});
   check_writable(a.out, "--output");
   check_writable(a.csv, "--csv");
   std::vector<Json> docs;

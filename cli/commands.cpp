@@ -64,8 +64,8 @@ Scenario load_scenario_file(const std::string& path) {
 
 void write_output(const std::string& path, const std::string& text) {
   if (path.empty() || path == "-") {
-    std::fwrite(text.data(), 1, text.size(), stdout);
-    std::fflush(stdout);
+    const bool ok = std::fwrite(text.data(), 1, text.size(), stdout) == text.size();
+    if (std::fflush(stdout) != 0 || !ok) throw IoError("standard output", std::string("write failed: ") + std::strerror(errno));
   } else {
     write_file_atomic(path, text);
   }
@@ -76,6 +76,10 @@ void check_writable(const std::string& path, const std::string& option) {
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw ConfigError(option, "'" + path + "' is a directory; give a file path");
+  if (output_kind(path, option) == OutputKind::stream) {  // written in place: no file is made beside it
+    if (::access(path.c_str(), W_OK) != 0) throw ConfigError(option, "cannot write '" + path + "': " + std::strerror(errno));
+    return;
+  }
   const std::string probe = path + ".probe." + std::to_string(::getpid());
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
   if (fd < 0) throw ConfigError(option, "cannot write '" + path + "': " + std::strerror(errno));
@@ -88,6 +92,12 @@ void write_finished(const Json& doc, const std::string& out, const std::string& 
   write_file_atomic(out, doc.dump() + "\n");
   if (!csv_path.empty()) write_file_atomic(csv_path, csv);
   ::unlink(journal.c_str());
+}
+
+std::vector<NamedPath> scenario_inputs(const std::string& config, const Scenario& sc) {
+  std::vector<NamedPath> in{{"the config", config}};
+  if (!sc.snapshot.file.empty()) in.push_back({"the config's snapshot.file", sc.snapshot.file});
+  return in;
 }
 
 Json metadata() {

@@ -54,6 +54,8 @@ void write_output(const std::string& path, const std::string& text);  // "-" = s
 // not), so that a bad output path fails at once instead of after the work; "" and "-" pass
 void check_writable(const std::string& path, const std::string& option);
 Json metadata();
+// what a run of this scenario reads: the config file and the snapshot file it names, if any
+std::vector<NamedPath> scenario_inputs(const std::string& config, const Scenario& sc);
 // a finished run's document (and its CSV when csv_path is given) written atomically, then its
 // journal removed: the document holds every result
 void write_finished(const Json& doc, const std::string& out, const std::string& csv_path, const std::string& csv,

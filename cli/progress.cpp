@@ -11,7 +11,11 @@ namespace reinit::cli {
 
 std::string fmt_duration(double s) {
   char b[32];
-  if (!(s >= 0) || s > 1e7) return "?";
+  if (!(s >= 0) || !std::isfinite(s)) return "?";
+  if (s > 1e7) {
+    std::snprintf(b, sizeof b, "%.3g days", s / 86400);
+    return b;
+  }
   if (s < 90) std::snprintf(b, sizeof b, "%.0fs", s);
   else if (s < 5400) std::snprintf(b, sizeof b, "%.0fm%02.0fs", std::floor(s / 60), std::fmod(s, 60));
   else std::snprintf(b, sizeof b, "%.0fh%02.0fm", std::floor(s / 3600), std::floor(std::fmod(s, 3600) / 60));
@@ -32,6 +36,11 @@ void Progress::stage(const std::string& label) {
   last_ = -1e9;
 }
 
+void Progress::end() {
+  if (open_) std::fprintf(stderr, "\n");
+  open_ = false;
+}
+
 void Progress::operator()(size_t done, size_t total) {
   const double t = now() - t0_;
   if (first_) {
@@ -49,6 +58,7 @@ void Progress::operator()(size_t done, size_t total) {
     const int fill = total ? static_cast<int>(width * done / total) : width;
     std::fprintf(stderr, "\r%s[%.*s%*s] %zu/%zu %s  %.1f %s/s  ETA %s   ", label_.c_str(), fill,
                  "##############################", width - fill, "", done, total, u, rate, u, fmt_duration(eta).c_str());
+    open_ = !end;
     if (end) std::fprintf(stderr, "\n");
   } else {
     std::fprintf(stderr, "%s: %s%zu/%zu %s, %.1f %s/s, ETA %s\n", tag_.c_str(), label_.c_str(), done, total, u, rate, u,

@@ -8,7 +8,7 @@
 
 namespace reinit::cli {
 
-std::string fmt_duration(double seconds);  // "42s", "3m05s", "2h10m"; "?" when unknown
+std::string fmt_duration(double seconds);  // "42s", "3m05s", "2h10m", "694 days"; "?" when unknown
 
 class Progress {
  public:
@@ -16,11 +16,12 @@ class Progress {
   explicit Progress(std::string unit = "cells", std::string tag = "sweep");
   void operator()(size_t done, size_t total);
   void stage(const std::string& label);  // e.g. "level 2/5: "; rate and ETA start over
+  void end();  // ends the terminal line when the work stopped before total (a search that converged)
 
  private:
   static double now();
   std::string unit_, tag_, label_;
-  bool tty_, first_ = true;
+  bool tty_, first_ = true, open_ = false;
   double t0_, last_ = -1e9;
   size_t start_done_ = 0;
 };

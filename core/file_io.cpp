@@ -136,6 +136,29 @@ bool stdin_is(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 && st.st_dev == in.st_dev && st.st_ino == in.st_ino;
 }
 
+namespace {
+bool is_char_device(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISCHR(st.st_mode);
+}
+
+[[noreturn]] void refuse_same(const NamedPath& out, const NamedPath& other) {
+  throw ConfigError(out.role, "'" + out.path + "' is the same file as " + other.role + " '" + other.path +
+                                  "': give another path (reinit never writes over a file it reads, nor one file twice)");
+}
+}  // namespace
+
+void check_distinct(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs) {
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    const NamedPath& o = outputs[i];
+    if (o.path.empty() || o.path == "-") continue;
+    for (const NamedPath& in : inputs)
+      if (in.path == "-" ? stdin_is(o.path) : same_file(o.path, in.path)) refuse_same(o, in);
+    for (size_t k = 0; k < i; ++k)
+      if (same_file(o.path, outputs[k].path) && !is_char_device(o.path)) refuse_same(o, outputs[k]);
+  }
+}
+
 void write_all(int fd, const std::string& text, const std::string& path) {
   std::size_t off = 0;
   while (off < text.size()) {

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -33,6 +34,17 @@ OutputKind output_kind(const std::string& path, const std::string& option);
 bool same_file(const std::string& a, const std::string& b);
 // the standard input is this file (e.g. `reinit simulate - -o c.json < c.json`)
 bool stdin_is(const std::string& path);
+
+// a file a command reads or writes, and what names it in a message ("--output", "the config")
+struct NamedPath {
+  std::string role;
+  std::string path;
+};
+// before anything runs: ConfigError (exit 2, naming both) when an output is the same file as an
+// input (an input "-" is the standard input) or as another output, by same_file. An output
+// that does not exist yet equals no input; two outputs that are one character device
+// (/dev/null) may be.
+void check_distinct(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs);
 
 // write all of text to fd (retrying short writes and EINTR); IoError naming path on failure
 void write_all(int fd, const std::string& text, const std::string& path);

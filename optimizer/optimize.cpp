@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <mutex>
 #include <cmath>
 #include <cstdio>
 
@@ -57,9 +58,9 @@ WalkerObjective::WalkerObjective(const OptimizeConfig& c)
   if (sc_.start == StartKind::snapshot) {
     snap_ = make_snapshot(model_, sc_);
     if (!snap_.converged)
-      throw ConfigError("scenario.snapshot", "the steady gait was not reached from the start state (" +
-                                                 std::to_string(snap_.strides) + " strides, residual " +
-                                                 format_number(snap_.residual) + ")");
+      throw std::runtime_error("scenario.snapshot: the steady gait was not reached from the start state (" +
+                               std::to_string(snap_.strides) + " strides, residual " + format_number(snap_.residual) +
+                               "): try snapshot.continuation, start \"initial\" or other parameters");
     has_snap_ = true;
   }
   h_fall_ = sc_.model.fall.hip_height;
@@ -207,8 +208,9 @@ Json constant_scan(const WalkerObjective& obj, const SearchParams& s, const std:
 
 namespace {
 
-// the NLopt search over the free phi_c, start 0 at phi_c_normal
-opt::DriverResult search(const OptimizeConfig& c, const WalkerObjective& obj, const std::atomic<bool>* interrupt) {
+// the NLopt search over the free phi_c, start 0 at phi_c_normal; on_evaluation after each
+opt::DriverResult search(const OptimizeConfig& c, const WalkerObjective& obj, const std::atomic<bool>* interrupt,
+                         const EvaluationProgress& on_evaluation) {
   const SearchParams& s = c.optimize;
   const int dim = obj.dimension();
   opt::DriverSettings ds;
@@ -217,7 +219,18 @@ opt::DriverResult search(const OptimizeConfig& c, const WalkerObjective& obj, co
   ds.x0.assign(static_cast<size_t>(dim), c.scenario.model.posture.phi_c_normal);
   ds.interrupt = interrupt;
   const std::vector<double> lo(static_cast<size_t>(dim), s.lower), hi(static_cast<size_t>(dim), s.upper);
-  return opt::minimize([&obj](const std::vector<double>& x) { return obj.evaluate(x).objective; }, lo, hi, ds);
+  std::mutex mu;
+  size_t done = 0;
+  const size_t budget = evaluation_budget(c);
+  const auto f = [&](const std::vector<double>& x) {
+    const double v = obj.evaluate(x).objective;
+    if (on_evaluation) {
+      const std::lock_guard<std::mutex> lock(mu);
+      on_evaluation(std::min(++done, budget), budget);
+    }
+    return v;
+  };
+  return opt::minimize(f, lo, hi, ds);
 }
 
 // the independent check of a schedule (ver: a new model and snapshot): simulated again as
@@ -281,7 +294,15 @@ void search_json(const opt::DriverResult& res, Json& j) {
 
 }  // namespace
 
-OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* interrupt, bool progress) {
+size_t evaluation_budget(const OptimizeConfig& c) {
+  const opt::SearchSettings& s = c.optimize.search;
+  const size_t global = s.algorithm.empty() ? 0 : static_cast<size_t>(std::max(0, s.maxeval));
+  const size_t local = s.local_algorithm.empty() ? 0 : static_cast<size_t>(std::max(0, s.local_maxeval));
+  return static_cast<size_t>(std::max(0, s.starts)) * (global + local);
+}
+
+OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* interrupt, bool progress,
+                            const EvaluationProgress& on_evaluation) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const WalkerObjective obj(c);
@@ -289,7 +310,7 @@ OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* in
   if (progress)
     std::fprintf(stderr, "reinit: phi_c_normal (%.4f rad) everywhere: %s (objective %.4f)\n",
                  c.scenario.model.posture.phi_c_normal, outcome_name(baseline.run.outcome), baseline.objective);
-  const opt::DriverResult res = search(c, obj, interrupt);
+  const opt::DriverResult res = search(c, obj, interrupt, on_evaluation);
   if (progress)
     std::fprintf(stderr, "reinit: %s after %d evaluations in %.1f s, best objective %.6g\n", res.result.c_str(),
                  res.evaluations, res.wall_time, res.f);
@@ -302,6 +323,8 @@ OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* in
   j["x"] = res.x;
   const std::vector<double> sched = obj.schedule(res.x);
   j["schedule"] = sched;
+  out.found = obj.scenario();
+  out.found.phi_c_schedule.values = sched;
   j["objective"] = num_or_null(res.f);
   const WalkerObjective ver(c);
   const Scenario longer = verify(c, ver, sched, res, out, j);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -159,15 +160,23 @@ class WalkerObjective {
 // everything `reinit optimize` writes, as JSON (config included)
 struct OptimizeOutput {
   Json json;
+  Scenario found;  // the scenario as searched with the best schedule: `reinit simulate` of it
+                   // gives json["verified"]
   bool survives = false;
   bool recovered = false;
   bool interrupted = false;
   std::string error;  // an exception in the objective ("" = none)
 };
 
+// the search's objective evaluations at most: every start's global and local budgets [1]
+size_t evaluation_budget(const OptimizeConfig& c);
+
+// after each evaluation of the search (done, evaluation_budget), one call at a time
+using EvaluationProgress = std::function<void(size_t done, size_t budget)>;
+
 // run the search and the independent verification; `interrupt` (may be null) stops it early
-// with the best so far
+// with the best so far. std::runtime_error when the scenario's steady gait is not reached
 OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* interrupt = nullptr,
-                            bool progress = false);
+                            bool progress = false, const EvaluationProgress& on_evaluation = {});
 
 }  // namespace reinit

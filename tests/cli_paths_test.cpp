@@ -1,0 +1,110 @@
+// The reinit executable and the paths it is given: an output that is an input (or another
+// output) is refused before anything runs, by file identity, whatever its spelling.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <string>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "tests/test_util.h"
+
+using namespace reinit;
+
+using Catch::Matchers::Contains;
+using test::Ran;
+using test::read_text;
+using test::temp_dir;
+using test::write_temp;
+
+namespace {
+
+Ran run(const std::string& args) { return test::run_reinit(args); }
+
+// a folder of its own per test case, so that file names do not collide
+std::string fresh_dir(const std::string& name) {
+  const std::string d = temp_dir() + "/" + name;
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// the command was refused with exit 2 naming both paths, and the input is as it was
+void check_refused(const std::string& args, const std::string& input, const std::string& text, const std::string& out_path,
+                   const std::string& option) {
+  INFO(args);
+  const Ran r = run(args);
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains(option) && Contains(input) && Contains(out_path) && Contains("same file"));
+  CHECK(read_text(input) == text);
+}
+
+const char* kSweep = R"({"base": {"pushes": [{"force": 10, "duration": 0.1}], "stop": {"duration": 2}}, "horizon": 1,
+  "axes": [{"path": "pushes[0].force", "values": [0, 10]}]})";
+
+const char* kCritical = R"({"base": {"pushes": [{"force": 10, "duration": 0.1}], "stop": {"duration": 3}}, "horizon": 2,
+  "axes": [{"path": "pushes[0].force", "critical": true, "linspace": {"start": 0, "stop": 100}, "tolerance": 50}]})";
+
+}  // namespace
+
+TEST_CASE("simulate and snapshot refuse an output that is the config or its snapshot file", "[cli][paths]") {
+  const std::string d = fresh_dir("same_sim");
+  const std::string text = R"({"stop": {"duration": 0.5}})";
+  const std::string cfg = write_temp("same_sim/c.json", text);
+  check_refused("simulate " + cfg + " -o " + cfg, cfg, text, cfg, "--output");
+  check_refused("simulate " + cfg + " -o /dev/null -t " + d + "/../same_sim/c.json", cfg, text, "c.json", "--trajectory");
+  // through a symbolic link and a hard link: the same file by identity, not by name
+  std::filesystem::create_symlink(cfg, d + "/link.json");
+  check_refused("simulate " + cfg + " -o " + d + "/link.json", cfg, text, "link.json", "--output");
+  REQUIRE(::link(cfg.c_str(), (d + "/hard.json").c_str()) == 0);
+  check_refused("simulate " + cfg + " -t " + d + "/hard.json", cfg, text, "hard.json", "--trajectory");
+  check_refused("snapshot " + cfg + " -o " + cfg, cfg, text, cfg, "--output");
+  // the standard input is the config file
+  const Ran piped = run("simulate - -o " + cfg + " < " + cfg);
+  CHECK(piped.code == 2);
+  CHECK_THAT(piped.err, Contains("--output") && Contains("same file"));
+  CHECK(read_text(cfg) == text);
+  // the snapshot file a config names is an input too
+  const std::string snap_text = "{\"not\": \"read\"}";
+  const std::string snap = write_temp("same_sim/s.json", snap_text);
+  const std::string with_snap = write_temp("same_sim/w.json", R"({"snapshot": {"file": ")" + snap + R"("}})");
+  check_refused("simulate " + with_snap + " -o " + snap, snap, snap_text, snap, "--output");
+  check_refused("snapshot " + with_snap + " -o " + snap, snap, snap_text, snap, "--output");
+  // a path not yet there is no input; the run goes ahead
+  CHECK(run("simulate " + cfg + " -o " + d + "/new.json -t /dev/null").code == 0);
+  CHECK(std::filesystem::exists(d + "/new.json"));
+  // one character device for both outputs discards both: allowed
+  CHECK(run("simulate " + cfg + " -o /dev/null -t /dev/null").code == 0);
+}
+
+TEST_CASE("sweep, critical and merge refuse an output that is an input or another output", "[cli][paths]") {
+  const std::string d = fresh_dir("same_sweep");
+  const std::string cfg = write_temp("same_sweep/sweep.json", kSweep);
+  check_refused("sweep " + cfg + " -o " + cfg, cfg, kSweep, cfg, "--output");
+  check_refused("sweep " + cfg + " -o " + d + "/m.json --csv " + d + "/./sweep.json", cfg, kSweep, "/./sweep.json", "--csv");
+  const Ran two = run("sweep " + cfg + " -o " + d + "/x --csv " + d + "/../same_sweep/x");
+  CHECK(two.code == 2);
+  CHECK_THAT(two.err, Contains("--csv") && Contains("--output") && Contains("same file"));
+  CHECK(!std::filesystem::exists(d + "/x"));
+  CHECK(!std::filesystem::exists(d + "/x.journal"));
+  const Ran journal = run("sweep " + cfg + " -o " + d + "/y --csv " + d + "/y.journal");
+  CHECK(journal.code == 2);
+  CHECK_THAT(journal.err, Contains("--csv") && Contains("journal"));
+  const std::string crit = write_temp("same_sweep/crit.json", kCritical);
+  check_refused("critical " + crit + " -o " + crit, crit, kCritical, crit, "--output");
+  check_refused("critical " + crit + " -o " + d + "/c.json --csv " + crit, crit, kCritical, crit, "--csv");
+  const Ran crit_two = run("critical " + crit + " -o " + d + "/z --csv " + d + "/z");
+  CHECK(crit_two.code == 2);
+  CHECK_THAT(crit_two.err, Contains("--csv") && Contains("same file"));
+  // merge: refused before any shard is read (these are not even maps)
+  const std::string s0 = write_temp("same_sweep/s0.json", "{}"), s1 = write_temp("same_sweep/s1.json", "[]");
+  check_refused("merge -o " + s1 + " " + s0 + " " + s1, s1, "[]", s1, "--output");
+  check_refused("merge -o " + d + "/merged.json --csv " + s0 + " " + s0 + " " + s1, s0, "{}", s0, "--csv");
+}
+
+TEST_CASE("optimize refuses an output that is its config", "[cli][paths]") {
+  fresh_dir("same_opt");
+  const std::string text = read_text(test::source_path("configs/optimize_constant.json"));
+  const std::string cfg = write_temp("same_opt/opt.json", text);
+  check_refused("optimize " + cfg + " -o " + cfg, cfg, text, cfg, "--output");
+}
