@@ -92,12 +92,10 @@ if(REINIT_BUILD_TESTS)
   set_tests_properties(python_plots PROPERTIES TIMEOUT 600
     ENVIRONMENT "REINIT_BINARY=$<TARGET_FILE:reinit>;MPLBACKEND=Agg;REINIT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 
-  # no function over 80 lines in sweep/, optimizer/, cli/, bench/. core/ is only reported until
-  # its split (issue 11, core part) is done; at main 0ebeda8 it reports none (forces and
-  # Run::step, 104 and 83 lines before, are split), so it can join the strict list then
+  # no function over 80 lines in core/, sweep/, optimizer/, cli/, bench/ (issue 11)
   add_test(NAME function_length
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_function_length.py --max 80
-                   sweep optimizer cli bench --report-only core
+                   core sweep optimizer cli bench
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 
   # a real one-node Slurm cluster (tests/slurm/); label "slurm" runs it on its own

@@ -53,11 +53,7 @@ void print_summary(const Json& map, const std::string& out) {
 
 int run_adaptive_map(const AdaptiveSweep& s, const MapPaths& paths, const SweepOptions& opt, Progress& bar) {
   const AdaptiveRun r = run_adaptive(s, opt, [&bar](const std::string& stage) { bar.stage(stage); });
-  if (r.sweep.interrupted) {
-    std::fprintf(stderr, "reinit: sweep stopped; %s keeps the cells run: rerun the same command to resume\n",
-                 opt.journal_path.c_str());
-    return 130;
-  }
+  if (r.sweep.interrupted) return stopped_exit("sweep", opt.journal_path, "cells run");
   Json map = adaptive_map_to_json(s, r);
   map["run"]["config_file"] = paths.config;
   write_finished(map, paths.out, paths.csv, paths.csv.empty() ? "" : map_json_to_csv(map), opt.journal_path);

@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <memory>
 
-#include <omp.h>
 #include <unistd.h>
 
 #include "cli/commands.h"
@@ -15,11 +14,7 @@ namespace reinit::cli {
 
 namespace {
 
-struct CriticalArgs {
-  std::string config, out, csv, shard;
-  int threads = 0;
-  bool dry_run = false, no_prefix = false;
-};
+using CriticalArgs = BatchArgs;
 
 int ceil_log2(size_t n) {
   int k = 0;
@@ -74,34 +69,18 @@ void print_summary(const CriticalRun& r, const std::string& out) {
 
 int run(const CriticalArgs& a) {
   const CriticalConfig cfg = critical_from_json(read_json_file(a.config));
-  Shard shard;
-  const bool sharded = !a.shard.empty();
-  if (sharded) shard = parse_shard(a.shard);
-  if (a.threads < 0 || a.threads > 1024)
-    throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(a.threads));
-  const int threads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  const Shard shard = batch_shard(a);
+  const int threads = batch_threads(a);
   size_t mine = 0;
   for (size_t p = 0; p < cfg.points(); ++p) mine += shard.owns(p) ? 1 : 0;
   if (a.dry_run) return dry_run(cfg, mine, threads);
-  if (a.out.empty()) throw ConfigError("--output", "a curve path is required (or use --dry-run)");
-  check_writable(a.out, "--output");
-  check_writable(a.csv, "--csv");
+  check_batch_outputs(a, "curve", "--dry-run");
   const StopSignals signals;
-  SweepOptions opt;
-  opt.journal_path = a.out + ".journal";
-  opt.shard = shard;
-  opt.sharded = sharded;
-  opt.threads = threads;
-  opt.share_prefixes = !a.no_prefix;
-  opt.stop = signals.flag();
+  SweepOptions opt = batch_run_options(a, threads, signals);
   Progress bar("points", "critical");
   opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
   const CriticalRun r = run_critical(cfg, opt);
-  if (r.interrupted) {
-    std::fprintf(stderr, "reinit: search stopped; %s keeps the finished runs: rerun the same command to resume\n",
-                 opt.journal_path.c_str());
-    return 130;
-  }
+  if (r.interrupted) return stopped_exit("search", opt.journal_path, "finished runs");
   Json curve = curve_to_json(cfg, r);
   curve["run"]["config_file"] = a.config;
   write_finished(curve, a.out, a.csv, a.csv.empty() ? "" : curve_json_to_csv(curve), opt.journal_path);
@@ -115,12 +94,7 @@ Subcommand add_critical(CLI::App& app) {
   auto a = std::make_shared<CriticalArgs>();
   auto* sub = app.add_subcommand("critical", "Find the boundary of walking along one axis at every point of the others");
   sub->add_option("config", a->config, "sweep JSON with one axis marked \"critical\": true (docs/critical.md)")->required();
-  sub->add_option("-o,--output", a->out, "curve path (JSON); its journal is OUTPUT.journal");
-  sub->add_option("--csv", a->csv, "also write one CSV row per point (per band with bands) here");
-  sub->add_option("--shard", a->shard, "search only shard I of N (points with index % N == I), e.g. 0/4");
-  sub->add_option("-j,--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
-  sub->add_flag("--dry-run", a->dry_run, "print the points, the runs per point and an estimated wall time, run nothing");
-  sub->add_flag("--no-prefix", a->no_prefix, "run every value from its start instead of resuming the shared run prefix (same results)");
+  add_batch_options(sub, *a, "curve", "points", "print the points, the runs per point and an estimated wall time");
   return {sub, [a] { return run(*a); }};
 }
 

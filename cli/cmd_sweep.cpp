@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <omp.h>
 #include <unistd.h>
 
 #include "cli/adaptive_cli.h"
@@ -21,10 +20,9 @@ namespace reinit::cli {
 
 namespace {
 
-struct SweepArgs {
-  std::string config, out, csv, shard, cell;
-  int threads = 0;
-  bool dry_run = false, no_prefix = false, no_adaptive = false;
+struct SweepArgs : BatchArgs {
+  std::string cell;
+  bool no_adaptive = false;
 };
 
 // --cell K: the cell's scenario JSON on stdout
@@ -67,28 +65,16 @@ void write_map(const SweepConfig& cfg, const SweepArgs& a, const SweepOutcome& r
 }
 
 // the sweep itself, resumable from OUTPUT.journal; exit 130 when stopped by a signal
-int run_map(const AdaptiveSweep& s, const SweepArgs& a, const Shard& shard, int nthreads) {
+int run_map(const AdaptiveSweep& s, const SweepArgs& a, int nthreads) {
   const SweepConfig& cfg = s.cfg;
-  if (a.out.empty()) throw ConfigError("--output", "a map path is required (or use --dry-run / --cell)");
-  check_writable(a.out, "--output");
-  check_writable(a.csv, "--csv");
+  check_batch_outputs(a, "map", "--dry-run / --cell");
   const StopSignals signals;
-  SweepOptions opt;
-  opt.journal_path = a.out + ".journal";
-  opt.shard = shard;
-  opt.sharded = !a.shard.empty();
-  opt.threads = nthreads;
-  opt.share_prefixes = !a.no_prefix;
-  opt.stop = signals.flag();
+  SweepOptions opt = batch_run_options(a, nthreads, signals);
   Progress bar;
   opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
   if (s.adaptive) return run_adaptive_map(s, MapPaths{a.config, a.out, a.csv}, opt, bar);
   const SweepOutcome r = run_sweep(cfg, opt);
-  if (r.interrupted) {
-    std::fprintf(stderr, "reinit: sweep stopped; %s keeps the finished cells: rerun the same command to resume\n",
-                 opt.journal_path.c_str());
-    return 130;
-  }
+  if (r.interrupted) return stopped_exit("sweep", opt.journal_path, "finished cells");
   write_map(cfg, a, r, opt.journal_path);
   return 0;
 }
@@ -96,13 +82,11 @@ int run_map(const AdaptiveSweep& s, const SweepArgs& a, const Shard& shard, int 
 int sweep_command(const SweepArgs& a) {
   const AdaptiveSweep s = adaptive_sweep_from_json(read_json_file(a.config), a.no_adaptive);
   const SweepConfig& cfg = s.cfg;
-  const Shard shard = a.shard.empty() ? Shard{} : parse_shard(a.shard);
-  if (a.threads < 0 || a.threads > 1024)
-    throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(a.threads));
-  const int nthreads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  const Shard shard = batch_shard(a);
+  const int nthreads = batch_threads(a);
   if (!a.cell.empty()) return print_cell(cfg, a.cell);
   if (a.dry_run) return s.adaptive ? adaptive_dry_run(s, shard, !a.shard.empty(), nthreads) : dry_run(cfg, shard, nthreads);
-  return run_map(s, a, shard, nthreads);
+  return run_map(s, a, nthreads);
 }
 
 struct MergeArgs {
@@ -130,13 +114,7 @@ Subcommand add_sweep(CLI::App& app) {
   auto a = std::make_shared<SweepArgs>();
   auto* sub = app.add_subcommand("sweep", "Run a sweep config and write a survival map (JSON)");
   sub->add_option("config", a->config, "sweep JSON: {base, axes, horizon, early_exit} (docs/sweep.md)")->required();
-  sub->add_option("-o,--output", a->out, "survival map path; its journal is OUTPUT.journal");
-  sub->add_option("--csv", a->csv, "also write one CSV row per cell here");
-  sub->add_option("--shard", a->shard, "run only shard I of N (cells with index % N == I), e.g. 0/4");
-  sub->add_option("-j,--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
-  sub->add_flag("--dry-run", a->dry_run, "print the cell count and an estimated wall time, run nothing");
-  sub->add_flag("--no-prefix", a->no_prefix, "walk every cell from its start instead of resuming the run "
-                                             "prefix cells share up to the first push (same results; for benchmarks)");
+  add_batch_options(sub, *a, "survival map", "cells", "print the cell count and an estimated wall time");
   sub->add_flag("--no-adaptive", a->no_adaptive, "run every cell of a config with \"adaptive\" (the full grid, as a plain sweep)");
   sub->add_option("--cell", a->cell, "print the scenario JSON of cell K (replay it with 'reinit simulate')");
   return {sub, [a] { return sweep_command(*a); }};

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include <fcntl.h>
+#include <omp.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -56,6 +57,49 @@ Shard parse_shard(const std::string& s) {
   }
   if (i < 0 || n < 1 || i >= n) throw ConfigError("--shard", "expected I/N with 0 <= I < N, got '" + s + "'");
   return Shard{i, n};
+}
+
+void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& doc, const std::string& unit,
+                       const std::string& dry) {
+  sub->add_option("-o,--output", a.out, doc + " path (JSON); its journal is OUTPUT.journal");
+  sub->add_option("--csv", a.csv, "also write the " + doc + " as CSV here");
+  sub->add_option("--shard", a.shard, "run only shard I of N (" + unit + " with index % N == I), e.g. 0/4");
+  sub->add_option("-j,--threads", a.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
+  sub->add_flag("--dry-run", a.dry_run, dry + ", run nothing");
+  sub->add_flag("--no-prefix", a.no_prefix,
+                "walk every run from its start instead of resuming the run prefix runs share up to the first "
+                "push (same results; for benchmarks)");
+}
+
+int batch_threads(const BatchArgs& a) {
+  if (a.threads < 0 || a.threads > 1024)
+    throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(a.threads));
+  return a.threads > 0 ? a.threads : omp_get_max_threads();
+}
+
+Shard batch_shard(const BatchArgs& a) { return a.shard.empty() ? Shard{} : parse_shard(a.shard); }
+
+void check_batch_outputs(const BatchArgs& a, const std::string& doc, const std::string& alternatives) {
+  if (a.out.empty()) throw ConfigError("--output", "a " + doc + " path is required (or use " + alternatives + ")");
+  check_writable(a.out, "--output");
+  check_writable(a.csv, "--csv");
+}
+
+SweepOptions batch_run_options(const BatchArgs& a, int threads, const StopSignals& signals) {
+  SweepOptions opt;
+  opt.journal_path = a.out + ".journal";
+  opt.shard = batch_shard(a);
+  opt.sharded = !a.shard.empty();
+  opt.threads = threads;
+  opt.share_prefixes = !a.no_prefix;
+  opt.stop = signals.flag();
+  return opt;
+}
+
+int stopped_exit(const std::string& what, const std::string& journal, const std::string& kept) {
+  std::fprintf(stderr, "reinit: %s stopped; %s keeps the %s: rerun the same command to resume\n", what.c_str(),
+               journal.c_str(), kept.c_str());
+  return 130;
 }
 
 Scenario load_scenario_file(const std::string& path) {

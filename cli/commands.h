@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/report.h"
+#include "sweep/runner.h"
 #include "sweep/survival_map.h"
 
 namespace reinit::cli {
@@ -45,6 +46,29 @@ class StopSignals {
   void (*previous_int_)(int);
   void (*previous_term_)(int);
 };
+
+// the options of the long batch commands (sweep, critical): the config, where results go, the
+// shard, the threads, --dry-run and --no-prefix
+struct BatchArgs {
+  std::string config, out, csv, shard;
+  int threads = 0;
+  bool dry_run = false, no_prefix = false;
+};
+// declares them on sub: `doc` names what -o writes ("survival map"), `unit` what a shard splits
+// ("cells"), `dry` what --dry-run prints
+void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& doc, const std::string& unit,
+                       const std::string& dry);
+// --threads checked (ConfigError naming it, 0..1024) and resolved: 0 = all cores
+int batch_threads(const BatchArgs& a);
+// --shard parsed (the whole run when not given)
+Shard batch_shard(const BatchArgs& a);
+// before a run: -o given (else ConfigError naming --output, with `alternatives`) and -o and --csv
+// writable
+void check_batch_outputs(const BatchArgs& a, const std::string& doc, const std::string& alternatives);
+// a batch run's options: the journal beside -o, the shard, threads, prefixes, the stop flag
+SweepOptions batch_run_options(const BatchArgs& a, int threads, const StopSignals& signals);
+// a batch run stopped by a signal: says that the journal keeps the `kept` and how to resume; 130
+int stopped_exit(const std::string& what, const std::string& journal, const std::string& kept);
 
 // shared helpers
 Shard parse_shard(const std::string& s);  // "I/N" (--shard); ConfigError naming --shard

@@ -20,6 +20,8 @@ std::vector<FieldDoc> scenario_fields();
 
 // the one-line description of a field path ("" when there is none)
 std::string field_description(const std::string& path);
+// every path the table of one-line descriptions names (a test checks each is a field)
+std::vector<std::string> described_field_paths();
 
 // scenario_fields() as a Markdown table (what docs/config.md holds)
 std::string fields_markdown();

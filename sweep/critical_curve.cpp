@@ -81,15 +81,11 @@ Json curve_to_json(const CriticalConfig& cfg, const CriticalRun& r) {
   }
   j["shape"] = shape;
   j["points"] = cfg.points();
-  j["outcome_classes"] = Json::array();
-  for (const OutcomeInfo& o : kOutcomes) j["outcome_classes"].push_back(o.name);
+  j["outcome_classes"] = outcome_classes_json();
   j["results"] = Json::array();
   for (size_t p = 0; p < r.points.size(); ++p)
     j["results"].push_back(r.points[p].done ? point_json(cfg, p, r.points[p]) : Json(nullptr));
-  j["markers"] = {{"phi_c_normal", lat.base.model.posture.phi_c_normal}, {"horizon", lat.horizon}};
-  j["snapshots"] = r.snapshots;
-  j["run"] = run_info_json(r.run, lat.base.dt, r.sharded ? &r.shard : nullptr);
-  j["config"] = cfg.echo;
+  set_closing_blocks(j, lat, r.snapshots, r.run, r.sharded ? &r.shard : nullptr, cfg.echo);
   return j;
 }
 

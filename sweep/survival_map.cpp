@@ -169,6 +169,20 @@ bool same_bits(const CellResult& a, const CellResult& b) {
   return true;
 }
 
+Json outcome_classes_json() {
+  Json names = Json::array();
+  for (const OutcomeInfo& o : kOutcomes) names.push_back(o.name);
+  return names;
+}
+
+void set_closing_blocks(Json& doc, const SweepConfig& grid, const std::vector<Json>& snapshots, const RunInfo& run,
+                        const Shard* shard, const Json& echo) {
+  doc["markers"] = {{"phi_c_normal", grid.base.model.posture.phi_c_normal}, {"horizon", grid.horizon}};
+  doc["snapshots"] = snapshots;
+  doc["run"] = run_info_json(run, grid.base.dt, shard);
+  doc["config"] = echo;
+}
+
 Json run_info_json(const RunInfo& run, double dt, const Shard* shard) {
   Json j = {{"dt", dt},
             {"threads", run.threads},
@@ -192,8 +206,7 @@ Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
   j["axes"] = cfg.echo["axes"];
   j["shape"] = cfg.shape();
   j["cells"] = cfg.cells();
-  j["outcome_classes"] = Json::array();
-  for (const OutcomeInfo& o : kOutcomes) j["outcome_classes"].push_back(o.name);
+  j["outcome_classes"] = outcome_classes_json();
   Json results = Json::object();
   for (const Column& col : kColumns) {
     Json& a = results[col.name] = Json::array();
@@ -201,10 +214,7 @@ Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
   }
   j["results"] = std::move(results);
   j["cell_checksums"] = cell_checksums(j["results"], cfg.cells());
-  j["markers"] = {{"phi_c_normal", cfg.base.model.posture.phi_c_normal}, {"horizon", cfg.horizon}};
-  j["snapshots"] = m.snapshots;
-  j["run"] = run_info_json(m.run, cfg.base.dt, m.sharded ? &m.shard : nullptr);
-  j["config"] = cfg.echo;
+  set_closing_blocks(j, cfg, m.snapshots, m.run, m.sharded ? &m.shard : nullptr, cfg.echo);
   return j;
 }
 

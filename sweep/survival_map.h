@@ -67,6 +67,12 @@ struct SurvivalMap {
 
 // a document's `run` block: what differs between runs (timing, threads, shard: null unsharded)
 Json run_info_json(const RunInfo& run, double dt, const Shard* shard);
+// the outcome class names, in their codes' order (every result document lists them)
+Json outcome_classes_json();
+// the blocks a result document ends with: markers of the base scenario (phi_c_normal, horizon),
+// the snapshots used, the run's facts (shard when sharded) and the config as parsed
+void set_closing_blocks(Json& doc, const SweepConfig& grid, const std::vector<Json>& snapshots, const RunInfo& run,
+                        const Shard* shard, const Json& echo);
 
 // the map document; `run` holds what differs between runs (timing, threads, shard)
 Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m);

@@ -46,6 +46,11 @@ TEST_CASE("every scenario field has a unit, default, range and description", "[c
   CHECK(written == described);
   CHECK(field_description("model.joints.k_r") == "passive knee-stop stiffness");
   CHECK(field_description("no.such.field").empty());
+  // and no line of the table names a field that is gone
+  for (const std::string& p : described_field_paths()) {
+    INFO("core/field_descriptions.cpp describes " << p);
+    CHECK(described.count(p) == 1);
+  }
 }
 
 TEST_CASE("docs/config.md holds the field table", "[config][docs]") {
