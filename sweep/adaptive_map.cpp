@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "sweep/binomial.h"
+#include "sweep/shard_check.h"
 
 namespace reinit {
 
@@ -46,6 +47,7 @@ Json adaptive_map_to_json(const AdaptiveSweep& s, const AdaptiveRun& r) {
   }
   res["simulated"] = std::move(simulated);
   res["verified_fill"] = std::move(verified);
+  j["cell_checksums"] = cell_checksums(res, r.state.size());  // of the columns as written
   j["adaptive"] = adaptive_summary(j);
   return j;
 }

@@ -36,6 +36,19 @@ void check_config(const Json& j, const std::string& nm) {
   need(j["cells"] == Json(cells), "cells", "is not the product of the axes' sizes (" + std::to_string(cells) + ")");
 }
 
+// a cell of an adaptive map filled from its face's corners (results.simulated false)
+bool filled_cell(const Json& res, size_t i) {
+  return res.contains("simulated") && res["simulated"].is_array() && i < res["simulated"].size() &&
+         res["simulated"][i] == Json(false);
+}
+
+// a filled cell holds its outcome (a class name, checked with the map) and nothing else
+void check_filled_cell(const Json& res, size_t i, const std::string& nm, const std::string& cell) {
+  for (auto it = res.begin(); it != res.end(); ++it)
+    if (it.key() != "outcome" && it.key() != "simulated" && !it.value()[i].is_null())
+      throw ConfigError(nm, cell + "results." + it.key() + ": a value in a filled cell (a filled cell has its outcome only)");
+}
+
 }  // namespace
 
 Json cell_checksums(const Json& results, size_t cells) {
@@ -61,6 +74,10 @@ void check_shard_content(const Json& j, const std::string& nm, int index,
     if (res["outcome"][i].is_null()) continue;  // not run: merge names it
     if (j["cell_checksums"][i] != Json(checksum_of(res, i)))
       throw ConfigError(nm, cell + "checksum mismatch (the cell was edited or damaged)");
+    if (filled_cell(res, i)) {
+      check_filled_cell(res, i, nm, cell);
+      continue;
+    }
     CellResult c;
     std::string problem = cell_from_map(res, i, c);
     if (problem.empty()) problem = cell_value_problem(c);
