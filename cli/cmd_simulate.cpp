@@ -1,10 +1,12 @@
 // reinit simulate / snapshot / defaults
 #include <chrono>
+#include <complex>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 
 #include "cli/commands.h"
+#include "core/gait_stability.h"
 
 namespace reinit::cli {
 
@@ -77,7 +79,23 @@ int simulate_command(const SimulateArgs& a) {
 struct SnapshotArgs {
   std::string config;
   std::string out = "-";
+  bool stability = false;
 };
+
+// the located gait's Floquet multipliers and sensitivity norm beside the snapshot
+void add_stability(Json& j, const Model& m, const Scenario& sc, const Snapshot& s) {
+  const GaitStability g = gait_stability(m, s, sc.dt);
+  j["stability"] = gait_stability_to_json(g);
+  if (!g.ok) {
+    std::fprintf(stderr, "reinit: stability: %s\n", g.failure.c_str());
+    return;
+  }
+  const std::complex<double> mu = g.floquet.multipliers[0];
+  std::fprintf(stderr,
+               "reinit: stability: dominant Floquet multiplier %.4f%+.4fi (modulus %.4f) at FD step %.3g (agreement "
+               "%.2g), gait sensitivity norm %.4g; located gait %.3g from the snapshot's section\n",
+               mu.real(), mu.imag(), std::abs(mu), g.floquet.h, g.floquet.agreement, g.gsn, g.distance_to_snapshot);
+}
 
 int snapshot_command(const SnapshotArgs& a) {
   const Scenario sc = load_scenario_file(a.config);
@@ -85,6 +103,7 @@ int snapshot_command(const SnapshotArgs& a) {
   const Snapshot s = make_snapshot(m, sc);
   Json j = metadata();
   j["snapshot"] = snapshot_to_json(s, sc.model);
+  if (a.stability && s.converged) add_stability(j, m, sc, s);
   write_output(a.out, j.dump(2) + "\n");
   std::fprintf(stderr, "reinit: snapshot %s after %d strides (%.2f s), residual %.3g, period %.5f s\n",
                s.converged ? "converged" : "NOT converged", s.strides, s.time, s.residual, s.period);
@@ -109,6 +128,8 @@ Subcommand add_snapshot(CLI::App& app) {
   auto* sub = app.add_subcommand("snapshot", "Walk to the steady gait and write its snapshot");
   sub->add_option("config", a->config, "scenario JSON (model, dt, initial, snapshot are used)")->required();
   sub->add_option("-o,--output", a->out, "snapshot JSON path ('-' = stdout)");
+  sub->add_flag("--stability", a->stability,
+                "also the Floquet multipliers and gait sensitivity norm of the located stride map (docs/stability.md)");
   return {sub, [a] { return snapshot_command(*a); }};
 }
 
