@@ -41,7 +41,8 @@ add_library(reinit_core
   core/model.cpp core/dynamics.cpp core/walker.cpp core/simulate.cpp core/scenario.cpp
   core/drive.cpp core/snapshot.cpp core/snapshot_io.cpp core/trajectory.cpp
   core/config_io.cpp core/file_io.cpp core/json_strict.cpp core/report.cpp
-  core/field_docs.cpp core/field_descriptions.cpp)
+  core/field_docs.cpp core/field_descriptions.cpp
+  core/switched_rhs.cpp core/stride_map.cpp core/floquet.cpp core/gait_stability.cpp)
 target_include_directories(reinit_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(reinit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(reinit_core PRIVATE ${REINIT_WARNINGS})
@@ -92,12 +93,10 @@ if(REINIT_BUILD_TESTS)
   set_tests_properties(python_plots PROPERTIES TIMEOUT 600
     ENVIRONMENT "REINIT_BINARY=$<TARGET_FILE:reinit>;MPLBACKEND=Agg;REINIT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 
-  # no function over 80 lines in sweep/, optimizer/, cli/, bench/. core/ is only reported until
-  # its split (issue 11, core part) is done; at main 0ebeda8 it reports none (forces and
-  # Run::step, 104 and 83 lines before, are split), so it can join the strict list then
+  # no function over 80 lines in core/, sweep/, optimizer/, cli/, bench/ (issue 11)
   add_test(NAME function_length
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_function_length.py --max 80
-                   sweep optimizer cli bench --report-only core
+                   core sweep optimizer cli bench
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 
   # a real one-node Slurm cluster (tests/slurm/); label "slurm" runs it on its own
