@@ -84,6 +84,11 @@ if(REINIT_BUILD_TESTS)
     if(bad)
       message(FATAL_ERROR "${src}: a test name holds ';', which CTest splits (use ','): ${bad}")
     endif()
+    # nor one that starts with '-': CTest passes the name to the test binary, which reads it as an option
+    file(STRINGS ${src} dash REGEX "TEST_CASE\\(\"-")
+    if(dash)
+      message(FATAL_ERROR "${src}: a test name starts with '-', which the test binary reads as an option: ${dash}")
+    endif()
   endforeach()
   catch_discover_tests(reinit_tests PROPERTIES TIMEOUT 600)
 

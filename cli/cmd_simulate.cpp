@@ -128,23 +128,13 @@ Subcommand add_snapshot(CLI::App& app) {
   return {sub, [a] { return snapshot_command(*a); }};
 }
 
-// --describe: one line per field, its path, unit, default, range and what it is
-static std::string describe_fields() {
-  std::string out;
-  for (const FieldDoc& f : scenario_fields()) {
-    out += f.path + "  [" + (f.unit.empty() ? "-" : f.unit) + "]  default " + f.default_text + "  " + f.range_text;
-    out += "\n    " + (f.description.empty() ? std::string("(no description)") : f.description) + "\n";
-  }
-  return out;
-}
-
 Subcommand add_defaults(CLI::App& app) {
   auto describe = std::make_shared<bool>(false);
   auto* sub = app.add_subcommand("defaults", "Print the default scenario with every field");
-  sub->add_flag("--describe", *describe, "print each field's path, unit, default, range and a one-line description instead "
-                                         "(docs/config.md holds the same table)");
+  sub->add_flag("--describe", *describe, "print the table of every field: its default, unit, allowed range and a one-line "
+                                         "description (the table docs/config.md holds)");
   return {sub, [describe] {
-            write_output("-", *describe ? describe_fields() : to_json(Scenario{}).dump(2) + "\n");
+            write_output("-", *describe ? fields_markdown() : to_json(Scenario{}).dump(2) + "\n");
             return 0;
           }};
 }

@@ -63,13 +63,14 @@ TEST_CASE("optimize --dry-run says what it would run and writes nothing", "[opti
 TEST_CASE("defaults --describe prints every field with its unit and description", "[cli][config]") {
   const Ran r = test::run_reinit("defaults --describe");
   REQUIRE(r.code == 0);
+  CHECK(r.out == fields_markdown());  // the table docs/config.md holds
   size_t n = 0;
   for (const FieldDoc& f : scenario_fields()) {
     INFO(f.path);
-    CHECK_THAT(r.out, Contains(f.path + "  [" + (f.unit.empty() ? "-" : f.unit) + "]"));
-    if (!f.description.empty()) CHECK_THAT(r.out, Contains(f.description));
+    CHECK_THAT(r.out, Contains("| `" + f.path + "` | " + f.default_text + " | " + f.unit + " |"));
+    CHECK(!f.description.empty());
+    CHECK_THAT(r.out, Contains(f.description));
     ++n;
   }
   CHECK(n > 50);
-  CHECK_THAT(r.out, Contains("model.joints.k_r  ["));
 }
