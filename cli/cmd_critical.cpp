@@ -74,6 +74,8 @@ int run(const CriticalArgs& a) {
   size_t mine = 0;
   for (size_t p = 0; p < cfg.points(); ++p) mine += shard.owns(p) ? 1 : 0;
   if (a.dry_run) return dry_run(cfg, mine, threads);
+  check_distinct(scenario_inputs(a.config, cfg.lattice.base),
+                 {{"--output", a.out}, {"the curve's journal", a.out + ".journal"}, {"--csv", a.csv}});
   check_batch_outputs(a, "curve", "--dry-run");
   const StopSignals signals;
   SweepOptions opt = batch_run_options(a, threads, signals);
