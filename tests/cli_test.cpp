@@ -98,11 +98,12 @@ TEST_CASE("simulate writes a summary that walks for the example config", "[cli]"
 }
 
 TEST_CASE("every example scenario in configs/ loads and runs", "[cli][configs]") {
-  // scenario configs are those not named sweep_* or optimize_* (those have their own tests)
+  // scenario configs are those not named sweep_*, optimize_* or critical_* (those have their own tests)
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(test::source_path("configs"))) {
     const std::string name = e.path().filename().string();
-    if (e.path().extension() != ".json" || name.rfind("sweep_", 0) == 0 || name.rfind("optimize_", 0) == 0)
+    if (e.path().extension() != ".json" || name.rfind("sweep_", 0) == 0 || name.rfind("optimize_", 0) == 0 ||
+        name.rfind("critical_", 0) == 0)
       continue;
     INFO(name);
     const Scenario sc = scenario_from_json(read_json_file(e.path().string()));
@@ -119,4 +120,18 @@ TEST_CASE("every example scenario in configs/ loads and runs", "[cli][configs]")
     ++n;
   }
   CHECK(n >= 3);
+}
+
+TEST_CASE("every example critical config in configs/ is dry-run by reinit critical", "[cli][configs][critical]") {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::source_path("configs"))) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() != ".json" || name.rfind("critical_", 0) != 0) continue;
+    INFO(name);
+    const Ran r = run("critical " + e.path().string() + " --dry-run -j 1");
+    CHECK(r.code == 0);
+    CHECK_THAT(r.out, Catch::Matchers::Contains("runs per point"));
+    ++n;
+  }
+  CHECK(n >= 2);
 }

@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "sweep/adaptive.h"
 #include "sweep/journal.h"
 #include "sweep/runner.h"
 #include "tests/test_util.h"
@@ -468,7 +469,7 @@ TEST_CASE("a model axis gets one snapshot per value, and the demo config loads",
     const std::string name = e.path().filename().string();
     if (name.rfind("sweep_", 0) != 0) continue;
     INFO(name);
-    CHECK_NOTHROW(sweep_from_json(read_json_file(e.path().string())));
+    CHECK_NOTHROW(adaptive_sweep_from_json(read_json_file(e.path().string())));  // with or without "adaptive"
     ++n;
   }
   CHECK(n >= 3);
