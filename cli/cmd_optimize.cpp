@@ -53,7 +53,9 @@ double extra_evaluations(const OptimizeConfig& c) {
   return n;
 }
 
-// --dry-run: what the search would run, and its wall time from one timed evaluation (capped)
+// --dry-run: what the search would run, and its wall time bounded by one timed evaluation
+// that walks the whole stop.duration (the scenario without its pushes, no horizon, no early
+// stop: an evaluation that falls or stops early costs less), under a 1 s cap
 int dry_run(const OptimizeConfig& c) {
   const opt::SearchSettings& s = c.optimize.search;
   const int threads = omp_get_max_threads();
@@ -67,9 +69,11 @@ int dry_run(const OptimizeConfig& c) {
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const Model m = make_model(obj.scenario().model);
   Scenario sc = obj.scenario();
-  sc.phi_c_schedule.values = obj.schedule(std::vector<double>(static_cast<size_t>(obj.dimension()), c.scenario.model.posture.phi_c_normal));
+  sc.pushes.clear();
+  sc.stop.horizon = -1;
+  sc.stop.stop_on_recovery = false;
   const RunCost e = timed_run(m, sc, obj.snapshot(), 1.0);
-  std::printf("calibration: one evaluation %.1f ms%s (stop.duration %g s); snapshot and reference run %.2f s\n",
+  std::printf("calibration: one evaluation at most %.1f ms%s (a walk of stop.duration %g s); snapshot and reference run %.2f s\n",
               e.wall_s * 1e3, e.capped ? " (extrapolated from a run cut at the wall-time cap)" : "",
               c.scenario.stop.duration, setup);
   if (s.maxtime > 0) std::printf("the search stops after maxtime = %g s\n", s.maxtime);
