@@ -180,13 +180,15 @@ TEST_CASE("an interval without a boundary is reported as such, not as a bracket"
   fall["axes"][1]["tolerance"] = 20;
   REQUIRE(test::run_reinit("critical " + put("walk.json", walk) + " -o " + d + "/walk_curve.json").code == 0);
   REQUIRE(test::run_reinit("critical " + put("fall.json", fall) + " -o " + d + "/fall_curve.json --csv " + d + "/fall.csv").code == 0);
-  for (const Json& r : read_json_file(d + "/walk_curve.json")["results"]) {
+  const Json walk_curve = read_json_file(d + "/walk_curve.json");  // alive through the loop
+  for (const Json& r : walk_curve["results"]) {
     CHECK(r["status"] == "all_walk");
     CHECK(r["survived"] == 20.0);
     CHECK(r["fell"].is_null());
     CHECK(r["outcome"].is_null());
   }
-  for (const Json& r : read_json_file(d + "/fall_curve.json")["results"]) {
+  const Json fall_curve = read_json_file(d + "/fall_curve.json");
+  for (const Json& r : fall_curve["results"]) {
     CHECK(r["status"] == "fails_at_start");
     CHECK(r["survived"].is_null());
     CHECK(r["fell"] == 160.0);

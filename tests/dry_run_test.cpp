@@ -76,7 +76,7 @@ TEST_CASE("reinit sweep --dry-run of a 10^7-value axis with stop.duration 1e6 co
   CHECK_THAT(s.out, Contains("(this shard: 7500000)"));
 }
 
-TEST_CASE("--dry-run warns of a stop.duration short of the horizon and of model axes without continuation",
+TEST_CASE("a dry run warns of a stop.duration short of the horizon and of model axes without continuation",
           "[estimate][cli]") {
   const std::string short_cfg = test::write_temp("dry_short.json", R"({"base": {"start": "snapshot",
     "pushes": [{"force": 10, "duration": 0.1, "onset": {"after": "any_bsp", "index": 2, "delay": 0.1}}],
