@@ -43,6 +43,12 @@ def parse_args(argv=None):
     p.add_argument("--no-threshold", action="store_true",
                    help="do not mark the unmodulated survival threshold")
     p.add_argument("--list", action="store_true", help="print the map's axes and exit")
+    p.add_argument("--critical", action="append", default=[], metavar="CURVE",
+                   help="draw a curve of 'reinit critical' over the map (repeatable): its critical axis and "
+                        "one of its other axes must be the map's drawn axes (matched by path)")
+    p.add_argument("--simulated", action="store_true",
+                   help="adaptive maps: draw the cells filled from their corners lighter, the simulated "
+                        "ones in full colour")
 
     rp.add_size_args(p, 7.0, 4.6)
     return p.parse_args(argv)
@@ -170,6 +176,44 @@ def push_settings(m):
     return lines
 
 
+def overlay_critical(ax, m, paths, xk, yk):
+    """Each curve over the map: legend handles; InputError naming the curve and the field when
+    its axes are not the map's drawn ones."""
+    drawn = {m.axes[k]["path"]: k for k in (xk, yk) if k is not None}
+    handles = []
+    for path in paths:
+        curve = rp.CriticalCurve(path)
+        cpath = curve.critical["path"]
+        if cpath not in drawn:
+            raise rp.InputError(path, "field 'critical_axis.path' is %r, not an axis the map draws (%s)"
+                                % (cpath, ", ".join(drawn)))
+        other = [k for k, a in enumerate(curve.axes) if a["path"] in drawn and a["path"] != cpath]
+        if not other:
+            raise rp.InputError(path, "field 'axes': none of %s is the map's other drawn axis (%s)"
+                                % ([a["path"] for a in curve.axes], ", ".join(p for p in drawn if p != cpath)))
+        handles += rp.draw_critical(ax, curve, other[0], critical_on_y=drawn[cpath] == yk)
+    return handles
+
+
+def shade_filled(ax, m, idx, xk, yk, xe, ye):
+    """Adaptive maps: a white veil over the filled cells; the legend handle."""
+    from matplotlib.patches import Patch
+    if "simulated" not in m.doc["results"]:
+        raise rp.InputError(m.path, "missing field 'results.simulated' (--simulated needs an adaptive map)")
+    sim = m.doc["results"]["simulated"]
+    if not isinstance(sim, list) or len(sim) != int(np.prod(m.shape)) or not all(isinstance(v, bool) for v in sim):
+        raise rp.InputError(m.path, "field 'results.simulated' should be a list of %d true/false values"
+                            % int(np.prod(m.shape)))
+    filled = take_2d(~np.array(sim, bool).reshape(m.shape), idx, xk, yk)
+    veil = np.ma.masked_where(~filled, np.ones(filled.shape))
+    from matplotlib.colors import ListedColormap
+    ax.pcolormesh(xe, ye, veil, cmap=ListedColormap(["white"]), alpha=0.55, shading="flat", antialiased=False,
+                  linewidth=0, zorder=1.5)
+    return Patch(facecolor="#dddddd", edgecolor="none",
+                 label="lighter: filled from corners (%d);\nfull colour: simulated (%d)"
+                       % (int(filled.sum()), int((~filled).sum())))
+
+
 def fmt_num(v):
     return ("%.4g" % v).replace("-", "\u2212")
 
@@ -284,6 +328,10 @@ def main(argv=None):
                                       label="unmodulated survival threshold:\nlargest walking |%s|%s\n"
                                             "(grid value nearest \u03c6c_normal) = %s %s"
                                             % (m.axes[pk]["name"], at, fmt_num(force), unit)))
+
+    if args.simulated:
+        handles.append(shade_filled(ax, m, idx, xk, yk, xe, ye))
+    handles += overlay_critical(ax, m, args.critical, xk, yk)
 
     if over is not None:
         vals = take_2d(over, idx, xk, yk)

@@ -608,3 +608,206 @@ def flag_spans(t, flag):
     """[(start, end)] of the runs where a 0/1 trajectory column (e.g. contact_l) is on."""
     n = len(t)
     return [(t[i], t[min(j + 1, n - 1)]) for i, j in runs(np.asarray(flag) > 0.5)]
+
+
+# ---------------------------------------------------------------------------------------------
+# critical curves (`reinit critical`, format "reinit-critical-curve")
+
+CURVE_FORMAT = "reinit-critical-curve"
+CURVE_VERSIONS = (1,)
+POINT_STATUSES = ("boundary", "all_walk", "fails_at_start", "bands")
+
+
+def _number_or_none(v, where, path):
+    if v is None:
+        return None
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise InputError(path, "field '%s' is not a finite number or null (got %r)" % (where, v))
+    return float(v)
+
+
+def _check_band(b, where, path):
+    if not isinstance(b, dict):
+        raise InputError(path, "field '%s' should be an object {from, to, below, above}" % where)
+    out = {}
+    for f in ("from", "to", "below", "above"):
+        if f not in b:
+            raise InputError(path, "missing field '%s.%s'" % (where, f))
+        out[f] = _number_or_none(b[f], "%s.%s" % (where, f), path)
+    for f in ("from", "to"):
+        if out[f] is None:
+            raise InputError(path, "field '%s.%s' is null: a band has both ends" % (where, f))
+    if out["to"] < out["from"]:
+        raise InputError(path, "field '%s.to' (%g) is below '%s.from' (%g)" % (where, out["to"], where, out["from"]))
+    return out
+
+
+def _check_point(r, k, axes, path):
+    where = "results[%d]" % k
+    if not isinstance(r, dict):
+        raise InputError(path, "field '%s' should be an object (null: the shard did not finish; merge the shards)"
+                         % where)
+    p = {"at": {}}
+    for a in axes:  # keyed by the axis's path, which holds dots: not a dotted field path
+        if a["path"] not in r:
+            raise InputError(path, "missing field '%s.%s'" % (where, a["path"]))
+        p["at"][a["path"]] = _number_or_none(r[a["path"]], "%s.%s" % (where, a["path"]), path)
+        if p["at"][a["path"]] is None:
+            raise InputError(path, "field '%s.%s' is null" % (where, a["path"]))
+    status = r.get("status")
+    if status not in POINT_STATUSES:
+        raise InputError(path, "field '%s.status' is %r, not one of %s" % (where, status, ", ".join(POINT_STATUSES)))
+    p["status"] = status
+    if status == "bands":
+        bands = r.get("bands")
+        if not isinstance(bands, list):
+            raise InputError(path, "field '%s.bands' should be a list" % where)
+        p["bands"] = [_check_band(b, "%s.bands[%d]" % (where, i), path) for i, b in enumerate(bands)]
+        return p
+    for f in ("survived", "fell", "islands"):
+        if f not in r:
+            raise InputError(path, "missing field '%s.%s'" % (where, f))
+    p["survived"] = _number_or_none(r["survived"], where + ".survived", path)
+    p["fell"] = _number_or_none(r["fell"], where + ".fell", path)
+    want = {"boundary": (True, True), "all_walk": (True, False), "fails_at_start": (False, True)}[status]
+    if (p["survived"] is not None, p["fell"] is not None) != want:
+        raise InputError(path, "fields '%s.survived' and '%s.fell' (%r, %r) do not fit status %r"
+                         % (where, where, r["survived"], r["fell"], status))
+    if not isinstance(r["islands"], list):
+        raise InputError(path, "field '%s.islands' should be a list" % where)
+    p["islands"] = [_number_or_none(v, "%s.islands[%d]" % (where, i), path) for i, v in enumerate(r["islands"])]
+    if any(v is None for v in p["islands"]):
+        raise InputError(path, "field '%s.islands' holds null" % where)
+    return p
+
+
+class CriticalCurve:
+    """A `reinit critical` curve: the critical axis, the other axes, one checked point each."""
+
+    def __init__(self, path):
+        self.path = path
+        doc = load_json(path)
+        if not isinstance(doc, dict):
+            raise InputError(path, "expected a JSON object (a curve of 'reinit critical')")
+        fmt = need(doc, "format", path)
+        if fmt != CURVE_FORMAT:
+            raise InputError(path, "field 'format' is %r, expected %r" % (fmt, CURVE_FORMAT))
+        if need(doc, "format_version", path) not in CURVE_VERSIONS:
+            raise InputError(path, "field 'format_version' is %r; this script reads version %s"
+                             % (doc["format_version"], ", ".join(map(str, CURVE_VERSIONS))))
+        self.doc = doc
+        ca = need(doc, "critical_axis", path, dict)
+        self.critical = {"name": str(ca.get("name") or need(doc, "critical_axis.path", path, str)),
+                         "path": need(doc, "critical_axis.path", path, str), "unit": str(ca.get("unit", ""))}
+        for f in ("start", "stop", "tolerance"):
+            self.critical[f] = float(need(doc, "critical_axis." + f, path, "number"))
+        self.bands = need(doc, "critical_axis.bands", path, bool)
+        self.axes = []
+        for k, a in enumerate(need(doc, "axes", path, list)):
+            where = "axes[%d]" % k
+            if not isinstance(a, dict) or not isinstance(a.get("path"), str) or not isinstance(a.get("values"), list) \
+                    or not a["values"] or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                                  for v in a["values"]):
+                raise InputError(path, "field '%s' should be an axis {path, values: [numbers]}" % where)
+            check_axis_values(a["values"], where, path)
+            self.axes.append({"name": str(a.get("name") or a["path"]), "path": a["path"],
+                              "unit": str(a.get("unit", "")), "values": np.array(a["values"], float)})
+        if not self.axes:
+            raise InputError(path, "field 'axes' is empty: a curve needs an axis besides the critical one")
+        res = need(doc, "results", path, list)
+        n = int(np.prod([len(a["values"]) for a in self.axes]))
+        if len(res) != n:
+            raise InputError(path, "field 'results' has %d points, the axes %d" % (len(res), n))
+        self.points = [_check_point(r, k, self.axes, path) for k, r in enumerate(res)]
+        if any((p["status"] == "bands") != self.bands for p in self.points):
+            raise InputError(path, "field 'critical_axis.bands' is %r but a point's status says otherwise" % self.bands)
+
+    def find_axis(self, key):
+        """An other axis by index, path or name; the first one with more than one value by default."""
+        if key is None:
+            return next((k for k, a in enumerate(self.axes) if len(a["values"]) > 1), 0)
+        key = str(key).strip()
+        if key.isdigit() and int(key) < len(self.axes):
+            return int(key)
+        for k, a in enumerate(self.axes):
+            if key == a["path"] or key.lower() == a["name"].lower():
+                return k
+        raise InputError(self.path, "no axis %r among the curve's axes (%s)"
+                         % (key, "; ".join(a["path"] for a in self.axes)))
+
+    def series(self, xk):
+        """[(label, [points])]: the points grouped by the values of the axes other than xk."""
+        groups = {}
+        for p in self.points:
+            key = tuple((a["path"], p["at"][a["path"]]) for k, a in enumerate(self.axes) if k != xk)
+            groups.setdefault(key, []).append(p)
+        out = []
+        for key, pts in groups.items():
+            label = ", ".join("%s = %.4g" % (path, v) for path, v in key)
+            out.append((label, sorted(pts, key=lambda p: p["at"][self.axes[xk]["path"]])))
+        return out
+
+
+CRITICAL_COLOR = OKABE_ITO["black"]
+ISLAND_COLOR = OKABE_ITO["orange"]
+
+
+def draw_critical(ax, curve, xk, critical_on_y=True, color=CRITICAL_COLOR, label=True):
+    """Draw a curve on ax: per point of axis xk the bracket survived..fell as a bar with the
+    midpoint joined by a line, points without a boundary as triangles at the interval's end,
+    islands as crosses; bands as bars from..to with thin lines out to their brackets. The
+    critical axis runs up (critical_on_y) or across. Returns legend handles."""
+    from matplotlib.lines import Line2D
+    xy = (lambda u, v: (u, v)) if critical_on_y else (lambda u, v: (v, u))
+    xpath = curve.axes[xk]["path"]
+    handles, seen = [], set()
+
+    def once(key, handle):
+        if label and key not in seen:
+            seen.add(key)
+            handles.append(handle)
+
+    for s, (name, pts) in enumerate(curve.series(xk)):
+        lw = 1.2
+        if curve.bands:
+            for p in pts:
+                u = p["at"][xpath]
+                if not p["bands"]:
+                    ax.plot(*xy([u], [curve.critical["start"]]), marker="o", mfc="white", mec=color, ms=6,
+                            clip_on=False, zorder=6)
+                    once("none", Line2D([], [], color=color, marker="o", mfc="white", ls="none",
+                                        label="no walking value found"))
+                for b in p["bands"]:
+                    lo = b["below"] if b["below"] is not None else b["from"]
+                    hi = b["above"] if b["above"] is not None else b["to"]
+                    ax.plot(*xy([u, u], [lo, hi]), color=color, lw=0.8, zorder=6)
+                    ax.plot(*xy([u, u], [b["from"], b["to"]]), color=color, lw=4, solid_capstyle="butt", zorder=6)
+            once("band", Line2D([], [], color=color, lw=4, label="walking band (to the tolerance)"))
+            once("bracket", Line2D([], [], color=color, lw=0.8, label="out to the first falling value"))
+            continue
+        us, mids = [], []
+        for p in pts:
+            u = p["at"][xpath]
+            if p["status"] == "boundary":
+                ax.plot(*xy([u, u], [p["survived"], p["fell"]]), color=color, lw=2.5, solid_capstyle="butt", zorder=6)
+                ax.plot(*xy([u], [0.5 * (p["survived"] + p["fell"])]), marker="o", color=color, ms=3, zorder=6)
+                us.append(u)
+                mids.append(0.5 * (p["survived"] + p["fell"]))
+            elif p["status"] == "all_walk":
+                ax.plot(*xy([u], [p["survived"]]), marker="^" if critical_on_y else ">", color=color, ms=7, zorder=6)
+                once("all_walk", Line2D([], [], color=color, marker="^", ls="none", label="walks up to the interval's end"))
+            else:
+                ax.plot(*xy([u], [p["fell"]]), marker="v" if critical_on_y else "<", mfc="white", mec=color, ms=7,
+                        zorder=6)
+                once("fails", Line2D([], [], color=color, marker="v", mfc="white", ls="none",
+                                     label="falls at the interval's start"))
+            for v in p["islands"]:
+                ax.plot(*xy([u], [v]), marker="x", color=ISLAND_COLOR, ms=7, mew=2, zorder=7)
+                once("island", Line2D([], [], color=ISLAND_COLOR, marker="x", mew=2, ls="none",
+                                      label="island: walks above the boundary"))
+        if us:
+            ax.plot(*xy(us, mids), color=color, lw=lw, ls="-" if s == 0 else "--", zorder=5, alpha=0.8)
+            once("curve%d" % s, Line2D([], [], color=color, lw=2.5, ls="-" if s == 0 else "--",
+                                        label="critical %s: survived..fell%s" % (curve.critical["name"],
+                                                                                 "\n" + name if name else "")))
+    return handles

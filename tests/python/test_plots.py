@@ -606,5 +606,120 @@ class Heatmap(PlotTestBase):
         self.assertIn("push 0: 0.1 s, 0.25 s after left BSP 2", title)
 
 
+# `reinit critical` on short runs: push force 20-180 N to 5 N at two onset delays (as in
+# tests/critical_test.cpp), the same lattice's survival map, phi_c bands at two forces, and a
+# small adaptive map
+CRITICAL_BASE = {"pushes": [{"force": 60, "onset": {"after": "left_bsp", "index": 1, "delay": 0.25}}],
+                 "phi_c_schedule": {"values": [-0.1]}, "stop": {"duration": 8}}
+CRITICAL = {"base": CRITICAL_BASE, "horizon": 4,
+            "axes": [{"name": "push delay", "path": "pushes[0].onset.delay", "values": [0.1, 0.3]},
+                     {"name": "push force", "path": "pushes[0].force", "critical": True,
+                      "linspace": {"start": 20, "stop": 180}, "tolerance": 5, "probes": 3}]}
+CRITICAL_MAP = {"base": CRITICAL_BASE, "horizon": 4,
+                "axes": [{"name": "push force", "path": "pushes[0].force", "linspace": {"start": 20, "stop": 180, "count": 9}},
+                         {"name": "push delay", "path": "pushes[0].onset.delay", "values": [0.1, 0.3]}]}
+BANDS = {"base": CRITICAL_BASE, "horizon": 4,
+         "axes": [{"path": "pushes[0].force", "values": [0, 60]},
+                  {"path": "phi_c_schedule.values[0]", "critical": True, "linspace": {"start": -0.7, "stop": 0.3},
+                   "tolerance": 0.05, "probes": 4, "bands": True}]}
+ADAPTIVE = {"base": CRITICAL_BASE, "horizon": 4, "adaptive": {"initial": [3, 3]},
+            "axes": [{"name": "push force", "path": "pushes[0].force", "linspace": {"start": 20, "stop": 180, "count": 9}},
+                     {"path": "phi_c_schedule.values[0]", "linspace": {"start": -0.4, "stop": 0.1, "count": 9}}]}
+
+
+class Critical(PlotTestBase):
+    """plot_critical.py and plot_heatmap.py --critical / --simulated on outputs of reinit."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        for name, cfg, cmd in (("curve", CRITICAL, "critical"), ("bands", BANDS, "critical"),
+                               ("lattice", CRITICAL_MAP, "sweep"), ("adaptive", ADAPTIVE, "sweep")):
+            with open(cls.path("cfg_%s.json" % name), "w") as f:
+                json.dump(cfg, f)
+            cls.reinit(cmd, cls.path("cfg_%s.json" % name), "-o", cls.path("%s.json" % name), "-j", "2")
+
+    def test_curve_reads_what_reinit_writes(self):
+        c = rp.CriticalCurve(self.path("curve.json"))
+        self.assertEqual(c.critical["path"], "pushes[0].force")
+        self.assertEqual(len(c.points), 2)
+        m = rp.SurvivalMap(self.path("lattice.json"))
+        for j, p in enumerate(c.points):  # the bracket is where the lattice map changes
+            self.assertEqual(p["status"], "boundary")
+            col = list(m.result("outcome")[:, j])
+            first_fall = col.index(next(o for o in col if o != "walking"))
+            self.assertLessEqual(p["fell"] - p["survived"], c.critical["tolerance"] + 1e-12)
+            self.assertLessEqual(m.axes[0]["values"][first_fall - 1], p["survived"])
+        b = rp.CriticalCurve(self.path("bands.json"))
+        self.assertTrue(b.bands)
+        self.assertTrue(any(p["bands"] for p in b.points))
+
+    def test_plot_curve_and_bands(self):
+        for name in ("curve", "bands"):
+            out = self.path("plot_%s.png" % name)
+            self.script("plot_critical.py", self.path("%s.json" % name), "-o", out)
+            self.assert_png(out)
+        self.script("plot_critical.py", self.path("curve.json"), "-o", self.path("plot_across.png"), "--across")
+        self.assert_png(self.path("plot_across.png"))
+
+    def test_curve_over_a_map_with_matching_axes(self):
+        out = self.path("heat_curve.png")
+        self.script("plot_heatmap.py", self.path("lattice.json"), "--critical", self.path("curve.json"), "-o", out)
+        self.assert_png(out)
+        r = self.script("plot_heatmap.py", self.path("adaptive.json"), "--critical", self.path("curve.json"),
+                        "-o", self.path("heat_mismatch.png"), expect=2)
+        self.assertIn("curve.json", r.stderr)
+        self.assertIn("axes", r.stderr)
+        self.assertFalse(os.path.exists(self.path("heat_mismatch.png")))
+
+    def test_simulated_and_filled_cells(self):
+        out = self.path("heat_simulated.png")
+        self.script("plot_heatmap.py", self.path("adaptive.json"), "--simulated", "-o", out)
+        self.assert_png(out)
+        doc = rp.load_json(self.path("adaptive.json"))
+        self.assertIn(False, doc["results"]["simulated"])
+        # the full colour stays on the simulated cells only: less of it than without --simulated
+        plain = self.path("heat_plain.png")
+        self.script("plot_heatmap.py", self.path("adaptive.json"), "-o", plain)
+        walk = rp.OUTCOME_COLORS["walking"]
+        self.assertLess(color_fraction(out, walk), color_fraction(plain, walk))
+        r = self.script("plot_heatmap.py", self.path("lattice.json"), "--simulated", "-o", self.path("x.png"),
+                        expect=2)
+        self.assertIn("lattice.json", r.stderr)
+        self.assertIn("results.simulated", r.stderr)
+
+    def test_bad_curves_are_exit_2(self):
+        good = rp.load_json(self.path("curve.json"))
+        cases = {
+            "format": ("format", lambda c: c.__setitem__("format", "reinit-survival-map")),
+            "no_axis": ("critical_axis.path", lambda c: c["critical_axis"].pop("path")),
+            "fell": ("results[0].fell", lambda c: c["results"][0].__setitem__("fell", "high")),
+            "status": ("results[1].status", lambda c: c["results"][1].__setitem__("status", "maybe")),
+            "unfinished": ("results[0]", lambda c: c["results"].__setitem__(0, None)),
+            "count": ("results", lambda c: c["results"].pop()),
+            "islands": ("results[0].islands", lambda c: c["results"][0].__setitem__("islands", 3)),
+            "at": ("results[0].pushes[0].onset.delay", lambda c: c["results"][0].pop("pushes[0].onset.delay")),
+        }
+        for name, (field, spoil) in cases.items():
+            c = copy.deepcopy(good)
+            spoil(c)
+            bad = self.path("bad_curve_%s.json" % name)
+            with open(bad, "w") as f:
+                json.dump(c, f)
+            for script, args in (("plot_critical.py", [bad]),
+                                 ("plot_heatmap.py", [self.path("lattice.json"), "--critical", bad])):
+                r = self.script(script, *args, "-o", self.path("bad_curve.png"), expect=2)
+                self.assertIn("bad_curve_%s.json" % name, r.stderr, name)
+                self.assertIn(field, r.stderr, name)
+        bands = rp.load_json(self.path("bands.json"))
+        point = next(p for p in bands["results"] if p["bands"])
+        point["bands"][0]["to"] = point["bands"][0]["from"] - 1
+        with open(self.path("bad_band.json"), "w") as f:
+            json.dump(bands, f)
+        r = self.script("plot_critical.py", self.path("bad_band.json"), "-o", self.path("bad_curve.png"), expect=2)
+        self.assertIn("bands[0].to", r.stderr)
+        self.assertFalse(os.path.exists(self.path("bad_curve.png")))
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -1,0 +1,74 @@
+#!/usr/bin/python3
+"""Critical curve of `reinit critical`: the boundary along the critical axis (e.g. the largest
+push force that walks) against another axis (e.g. the push's onset phase), each point's
+bracket survived..fell as a bar, points without a boundary in the interval as triangles at its
+end, walking values above the boundary (islands) as crosses. A curve of "bands": true draws
+every walking band per point instead (e.g. the phi_c that rescue each push force).
+
+  reinit critical configs/critical_phase.json -o curve.json
+  scripts/plot_critical.py curve.json -o critical.png
+
+To draw a curve over a survival map with matching axes: scripts/plot_heatmap.py MAP --critical
+curve.json. A curve with more than one other axis is drawn as one series per value of the axes
+not drawn (--x picks the drawn one).
+"""
+
+import sys
+
+import reinit_plotlib as rp
+
+
+def parse_args(argv=None):
+    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
+    p.add_argument("curve", help="curve JSON written by 'reinit critical CONFIG -o curve.json'")
+    rp.add_output_args(p, "critical.png")
+    p.add_argument("--x", dest="xaxis", default=None, metavar="AXIS",
+                   help="the axis drawn across: index, path or name (default: the first with more than one value)")
+    p.add_argument("--across", action="store_true",
+                   help="draw the critical axis across and the other axis up (as a heatmap with force across)")
+    rp.add_size_args(p, 6.5, 4.0)
+    return p.parse_args(argv)
+
+
+def summary(curve):
+    """'20 points: 18 boundary, 2 all walk; 3 islands; runs 11-17 per point'"""
+    counts = {}
+    for p in curve.points:
+        counts[p["status"]] = counts.get(p["status"], 0) + 1
+    runs = [r["runs"] for r in curve.doc["results"] if isinstance(r, dict) and isinstance(r.get("runs"), int)]
+    islands = sum(len(p.get("islands", [])) for p in curve.points)
+    text = "%d points: %s" % (len(curve.points), ", ".join("%d %s" % (n, s.replace("_", " ")) for s, n in counts.items()))
+    if not curve.bands:
+        text += "; %d island value%s" % (islands, "" if islands == 1 else "s")
+    if runs:
+        text += "; %d-%d runs per point" % (min(runs), max(runs))
+    return text
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    curve = rp.CriticalCurve(args.curve)
+    rp.output_paths(args)  # fail on a bad extension before the work
+    xk = curve.find_axis(args.xaxis)
+    plt = rp.use_headless_backend()
+    fig, ax = plt.subplots(figsize=(args.width, args.height))
+    handles = rp.draw_critical(ax, curve, xk, critical_on_y=not args.across)
+    ca, xa = curve.critical, curve.axes[xk]
+    crit_label = rp.axis_label(ca) + " (tolerance %g)" % ca["tolerance"]
+    ax.set_xlabel(crit_label if args.across else rp.axis_label(xa))
+    ax.set_ylabel(rp.axis_label(xa) if args.across else crit_label)
+    (ax.set_xlim if args.across else ax.set_ylim)(ca["start"], ca["stop"])
+    what = "walking bands of %s" % ca["name"] if curve.bands else "critical %s" % ca["name"]
+    ax.set_title(args.title or "%s against %s\n%s" % (what[0].upper() + what[1:], xa["name"], summary(curve)), loc="left")
+    if handles:
+        ax.legend(handles=handles, loc="best", frameon=True, framealpha=0.85)
+    prov = "reinit %s, commit %s, config %s" % (curve.doc.get("reinit_version", "?"),
+                                               str(curve.doc.get("git_commit", "?"))[:10],
+                                               str(curve.doc.get("config_hash", "?"))[:12])
+    fig.text(0.995, 0.005, prov, ha="right", va="bottom", fontsize=6, color="#555555")
+    rp.save_figure(fig, args)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(rp.main_guard(main))
