@@ -1,10 +1,12 @@
 // reinit simulate / snapshot / defaults
 #include <chrono>
+#include <complex>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include "cli/commands.h"
+#include "core/field_docs.h"
+#include "core/gait_stability.h"
 
 namespace reinit::cli {
 
@@ -17,17 +19,11 @@ struct SimulateArgs {
   bool no_bsps = false;
 };
 
-// ConfigError for outputs that cannot be written, before the run
-void check_outputs(const SimulateArgs& a) {
+// ConfigError for outputs that cannot be written, or that are an input, before the run
+void check_outputs(const SimulateArgs& a, const Scenario& sc) {
+  check_distinct(scenario_inputs(a.config, sc), {{"--output", a.out}, {"--trajectory", a.traj}});
   check_writable(a.out, "--output");
   check_writable(a.traj, "--trajectory");
-  if (!a.traj.empty() && a.out != "-" && !a.out.empty()) {
-    std::error_code ec1, ec2;
-    const auto p = std::filesystem::weakly_canonical(a.out, ec1);
-    const auto q = std::filesystem::weakly_canonical(a.traj, ec2);
-    if (!ec1 && !ec2 && p == q)
-      throw ConfigError("--trajectory", "'" + a.traj + "' is also the summary's path (--output): give two files");
-  }
 }
 
 // the steady gait the run starts from; runtime_error if it was not reached
@@ -44,7 +40,7 @@ Snapshot start_snapshot(const Model& m, const Scenario& sc) {
 
 int simulate_command(const SimulateArgs& a) {
   const Scenario sc = load_scenario_file(a.config);
-  check_outputs(a);
+  check_outputs(a, sc);
   const Model m = make_model(sc.model);
   const auto t0 = std::chrono::steady_clock::now();
   const bool need_snap = sc.start == StartKind::snapshot;
@@ -77,14 +73,32 @@ int simulate_command(const SimulateArgs& a) {
 struct SnapshotArgs {
   std::string config;
   std::string out = "-";
+  bool stability = false;
 };
+
+// the located gait's Floquet multipliers and sensitivity norm beside the snapshot
+void add_stability(Json& j, const Model& m, const Scenario& sc, const Snapshot& s) {
+  const GaitStability g = gait_stability(m, s, sc.dt);
+  j["stability"] = gait_stability_to_json(g);
+  if (!g.ok) {
+    std::fprintf(stderr, "reinit: stability: %s\n", g.failure.c_str());
+    return;
+  }
+  const std::complex<double> mu = g.floquet.multipliers[0];
+  std::fprintf(stderr,
+               "reinit: stability: dominant Floquet multiplier %.4f%+.4fi (modulus %.4f) at FD step %.3g (agreement "
+               "%.2g), gait sensitivity norm %.4g; located gait %.3g from the snapshot's section\n",
+               mu.real(), mu.imag(), std::abs(mu), g.floquet.h, g.floquet.agreement, g.gsn, g.distance_to_snapshot);
+}
 
 int snapshot_command(const SnapshotArgs& a) {
   const Scenario sc = load_scenario_file(a.config);
+  check_distinct(scenario_inputs(a.config, sc), {{"--output", a.out}});
   const Model m = make_model(sc.model);
   const Snapshot s = make_snapshot(m, sc);
   Json j = metadata();
   j["snapshot"] = snapshot_to_json(s, sc.model);
+  if (a.stability && s.converged) add_stability(j, m, sc, s);
   write_output(a.out, j.dump(2) + "\n");
   std::fprintf(stderr, "reinit: snapshot %s after %d strides (%.2f s), residual %.3g, period %.5f s\n",
                s.converged ? "converged" : "NOT converged", s.strides, s.time, s.residual, s.period);
@@ -109,13 +123,28 @@ Subcommand add_snapshot(CLI::App& app) {
   auto* sub = app.add_subcommand("snapshot", "Walk to the steady gait and write its snapshot");
   sub->add_option("config", a->config, "scenario JSON (model, dt, initial, snapshot are used)")->required();
   sub->add_option("-o,--output", a->out, "snapshot JSON path ('-' = stdout)");
+  sub->add_flag("--stability", a->stability,
+                "also the Floquet multipliers and gait sensitivity norm of the located stride map (docs/stability.md)");
   return {sub, [a] { return snapshot_command(*a); }};
 }
 
+// --describe: one line per field, its path, unit, default, range and what it is
+static std::string describe_fields() {
+  std::string out;
+  for (const FieldDoc& f : scenario_fields()) {
+    out += f.path + "  [" + (f.unit.empty() ? "-" : f.unit) + "]  default " + f.default_text + "  " + f.range_text;
+    out += "\n    " + (f.description.empty() ? std::string("(no description)") : f.description) + "\n";
+  }
+  return out;
+}
+
 Subcommand add_defaults(CLI::App& app) {
+  auto describe = std::make_shared<bool>(false);
   auto* sub = app.add_subcommand("defaults", "Print the default scenario with every field");
-  return {sub, [] {
-            write_output("-", to_json(Scenario{}).dump(2) + "\n");
+  sub->add_flag("--describe", *describe, "print each field's path, unit, default, range and a one-line description instead "
+                                         "(docs/config.md holds the same table)");
+  return {sub, [describe] {
+            write_output("-", *describe ? describe_fields() : to_json(Scenario{}).dump(2) + "\n");
             return 0;
           }};
 }
