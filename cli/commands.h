@@ -29,6 +29,7 @@ Subcommand add_sweep(CLI::App& app);     // cli/cmd_sweep.cpp
 Subcommand add_merge(CLI::App& app);
 Subcommand add_critical(CLI::App& app);  // cli/cmd_critical.cpp
 Subcommand add_optimize(CLI::App& app);  // cli/cmd_optimize.cpp
+Subcommand add_branch(CLI::App& app);    // cli/cmd_branch.cpp
 
 // while alive, SIGINT and SIGTERM (Ctrl-C, scancel, Slurm preemption) set flag() so a long
 // command can stop cleanly with what it has; a second signal ends the process. The previous

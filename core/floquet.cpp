@@ -93,14 +93,15 @@ Floquet floquet_at(const SectionMap& f, const Eigen::VectorXd& y, const FloquetS
   double h = s.h0;
   for (int k = 0; k <= s.halvings; ++k, h /= 4) {
     Linearisation L = fd_jacobian(f, y, h);
-    if (!L.ok) {
+    if (!L.ok) {  // the map fails this far from the fixed point: try the next, smaller step
       fq.failure = "the map fails within " + std::to_string(h) + " of the fixed point";
-      return fq;
+      prev.clear();
+      continue;
     }
     std::vector<std::complex<double>> mu = multipliers_of(L.A);
     fq.steps_tried.push_back(h);
     fq.dominant_tried.push_back(std::abs(mu[0]));
-    if (k > 0) {
+    if (!prev.empty()) {
       const double d = moduli_difference(prev, mu);
       fq.agreement = std::isnan(fq.agreement) ? d : std::min(fq.agreement, d);
       if (d <= s.tolerance) {
@@ -114,8 +115,9 @@ Floquet floquet_at(const SectionMap& f, const Eigen::VectorXd& y, const FloquetS
     }
     prev = std::move(mu);
   }
-  fq.failure = "the multipliers at successive steps never agreed within " + std::to_string(s.tolerance) +
-               " (best " + std::to_string(fq.agreement) + ")";
+  if (!std::isnan(fq.agreement) || fq.failure.empty())
+    fq.failure = "the multipliers at successive steps never agreed within " + std::to_string(s.tolerance) +
+                 " (best " + std::to_string(fq.agreement) + ")";
   return fq;
 }
 

@@ -32,6 +32,8 @@ void describe_fixed_point(const Model& m, const SectionCoords& c, const Snapshot
   g.period = st.period;
   g.speed = (st.x[ix::x1] - x[ix::x1]) / st.period;
   g.events_per_stride = st.events;
+  for (int k = 0; k < sw::count; ++k)
+    if (st.crossings[static_cast<size_t>(k)] > g.busiest_crossings) g.busiest_switch = k, g.busiest_crossings = st.crossings[static_cast<size_t>(k)];
   g.distance_to_snapshot = section_distance(m.params.ground, x, s.section);
 }
 
@@ -47,6 +49,15 @@ GaitStability gait_stability(const Model& m, const Snapshot& s, double dt, const
   Eigen::VectorXd next, out;
   if (f(y0, next, out)) g.start_residual = (next - y0).cwiseAbs().maxCoeff();
   g.fixed = newton_fixed_point(f, y0, set.newton_h, set.newton_tol);
+  if (!g.fixed.converged) {
+    // from the centre of the sections the located gait visits (an unstable fixed point is
+    // surrounded by them)
+    Eigen::VectorXd y = y0, mean = Eigen::VectorXd::Zero(y0.size());
+    int n = 0;
+    for (; n < set.mean_strides && f(y, next, out); ++n) y = next, mean += next;
+    if (n > 0) g.fixed = newton_fixed_point(f, mean / n, set.newton_h, set.newton_tol, 20);
+    g.newton_from_mean = true;
+  }
   if (!g.fixed.converged) {
     g.failure = "no fixed point of the located stride map: " + g.fixed.failure;
     return g;
@@ -75,12 +86,14 @@ Json gait_stability_to_json(const GaitStability& g) {
   j["dt"] = g.dt;
   j["start_residual"] = num_or_null(g.start_residual);
   j["fixed_point"] = {{"converged", g.fixed.converged}, {"residual", num_or_null(g.fixed.residual)},
-                      {"newton_iterations", g.fixed.iterations}};
+                      {"newton_iterations", g.fixed.iterations},
+                      {"newton_start", g.newton_from_mean ? "mean of the located sections" : "the snapshot's section"}};
   if (!g.fixed.converged) return j;
   j["period"] = g.period;
   j["speed"] = g.speed;
   j["distance_to_snapshot"] = g.distance_to_snapshot;
   j["events_per_stride"] = g.events_per_stride;
+  j["busiest_switch"] = {{"index", g.busiest_switch}, {"crossings", g.busiest_crossings}};
   const Floquet& f = g.floquet;
   Json steps = Json::array();
   for (size_t i = 0; i < f.steps_tried.size(); ++i) steps.push_back({{"h", f.steps_tried[i]}, {"dominant_modulus", f.dominant_tried[i]}});

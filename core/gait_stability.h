@@ -17,6 +17,8 @@ struct StabilitySettings {
   FloquetSettings fd;
   double newton_h = 1e-6;     // FD step of the Newton Jacobians [coordinate units]
   double newton_tol = 1e-10;  // fixed point: max |P(y) - y| [coordinate units]
+  int mean_strides = 36;      // when Newton fails from the snapshot: it starts again from the
+                              // mean of this many located sections [1]
 };
 
 struct GaitStability {
@@ -32,6 +34,8 @@ struct GaitStability {
   double gsn = NAN;             // gait sensitivity norm, stride time and speed per N s
   std::vector<double> gsn_parts;  // its stride-time [s/(N s)] and speed [(m/s)/(N s)] parts
   int events_per_stride = 0;    // located crossings on the fixed point's stride [1]
+  int busiest_switch = -1, busiest_crossings = 0;  // the switch crossed most on it (sw::) [1]
+  bool newton_from_mean = false;  // Newton started from the mean of located sections
 };
 
 // the section map of a model's gait in section coordinates c (outputs: stride time, speed)

@@ -117,12 +117,10 @@ ModelParams lerp_params(const ModelParams& a, const ModelParams& b, double t) {
   return out;
 }
 
-namespace {
-
 // the gait of sc's model reached from the default model's steady gait s0: every numeric model
 // parameter moved linearly over ramp_time (piecewise constant, 50 ms pieces), then on to a
 // steady gait of this model
-Snapshot continue_to(const Model& m, const Scenario& sc, const Model& m0, const Snapshot& s0) {
+Snapshot continue_snapshot(const Model& m, const Scenario& sc, const Model& m0, const Snapshot& s0) {
   Walker w(m0, sc.dt);
   w.start_from(s0);
   const long ramp = std::lround(sc.snapshot.ramp_time / sc.dt);
@@ -148,8 +146,6 @@ Snapshot continue_to(const Model& m, const Scenario& sc, const Model& m0, const 
   return converge(w, sc.snapshot, s0.time);  // converge adds this walker's clock (ramp included)
 }
 
-}  // namespace
-
 Snapshot make_snapshot(const Model& m, const Scenario& sc) {
   if (!sc.snapshot.file.empty()) return load_snapshot_file(sc.snapshot.file, m, sc.dt);
   if (!sc.snapshot.continuation) {
@@ -164,7 +160,7 @@ Snapshot make_snapshot(const Model& m, const Scenario& sc) {
   const Model m0 = make_model(base.model);
   const Snapshot s0 = make_snapshot(m0, base);
   if (!s0.converged) return s0;
-  return continue_to(m, sc, m0, s0);
+  return continue_snapshot(m, sc, m0, s0);
 }
 
 }  // namespace reinit

@@ -14,6 +14,11 @@ namespace reinit {
 // snapshot of that file (core/snapshot_io.h)
 Snapshot make_snapshot(const Model& m, const Scenario& sc);
 
+// the gait of m (sc.model) reached from the steady gait s0 of another model m0: every numeric
+// model parameter moved linearly from m0's to m's over sc.snapshot.ramp_time, then on until the
+// sections repeat (the continuation start; `reinit branch` chains it from value to value)
+Snapshot continue_snapshot(const Model& m, const Scenario& sc, const Model& m0, const Snapshot& s0);
+
 // the parameters a fraction t of the way from a to b: every number (1 - t) a + t b, connection
 // weights matched by (from, to) (a weight only one side has ramps from or to 0); flags, readings
 // and names are b's

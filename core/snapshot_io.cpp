@@ -74,6 +74,27 @@ Json snapshot_to_json(const Snapshot& s, const ModelParams& model) {
   return j;
 }
 
+Snapshot snapshot_from_json(const Json& j, double dt) {
+  Snapshot s;
+  s.x = state_from(j, "state");
+  s.section = state_from(j, "section");
+  for (size_t leg = 0; leg < 2; ++leg) {
+    s.disc.contact[leg] = j.at("contact").at(leg).get<bool>();
+    s.disc.anchor[leg] = num_at(j, "anchor", leg);
+    s.last_touchdown[leg] = num_at(j, "last_touchdown", leg);
+    s.pending_t1[leg] = num_at(j, "pending_t1", leg);
+    s.pending_phi1[leg] = num_at(j, "pending_phi1", leg);
+  }
+  s.disc.phi_c = j.at("phi_c").get<double>();
+  s.dt = dt;
+  s.strides = j.at("strides").get<int>();
+  s.residual = j.at("residual").is_null() ? NAN : j["residual"].get<double>();
+  s.period = j.at("period").get<double>();
+  s.time = j.at("time").get<double>();
+  s.converged = true;
+  return s;
+}
+
 Snapshot load_snapshot_file(const std::string& path, const Model& m, double dt) {
   const Json doc = read_json_file(path);
   if (!doc.is_object() || !doc.contains("snapshot") || !doc["snapshot"].is_object())
@@ -89,24 +110,7 @@ Snapshot load_snapshot_file(const std::string& path, const Model& m, double dt) 
                                     format_number(dt));
     if (!j.at("converged").is_boolean() || !j["converged"].get<bool>())
       throw ConfigError(kField, "'" + path + "' holds a snapshot that did not converge");
-    Snapshot s;
-    s.x = state_from(j, "state");
-    s.section = state_from(j, "section");
-    for (size_t leg = 0; leg < 2; ++leg) {
-      s.disc.contact[leg] = j.at("contact").at(leg).get<bool>();
-      s.disc.anchor[leg] = num_at(j, "anchor", leg);
-      s.last_touchdown[leg] = num_at(j, "last_touchdown", leg);
-      s.pending_t1[leg] = num_at(j, "pending_t1", leg);
-      s.pending_phi1[leg] = num_at(j, "pending_phi1", leg);
-    }
-    s.disc.phi_c = j.at("phi_c").get<double>();
-    s.dt = dt;
-    s.strides = j.at("strides").get<int>();
-    s.residual = j.at("residual").is_null() ? NAN : j["residual"].get<double>();
-    s.period = j.at("period").get<double>();
-    s.time = j.at("time").get<double>();
-    s.converged = true;
-    return s;
+    return snapshot_from_json(j, dt);
   } catch (const Json::exception& e) {
     throw ConfigError(kField, "'" + path + "' is not a complete snapshot file: " + e.what());
   }

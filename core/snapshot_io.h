@@ -14,6 +14,10 @@ namespace reinit {
 // the snapshot with the model it belongs to (the "snapshot" block of `reinit snapshot`)
 Json snapshot_to_json(const Snapshot& s, const ModelParams& model);
 
+// the snapshot of a "snapshot" block (snapshot_to_json), with dt; ConfigError or Json::exception
+// for an incomplete block (the model is not checked)
+Snapshot snapshot_from_json(const Json& j, double dt);
+
 // a snapshot file written by `reinit snapshot -o`; ConfigError naming snapshot.file when it is
 // not one, or was made with another model or dt (naming the first field that differs)
 Snapshot load_snapshot_file(const std::string& path, const Model& m, double dt);

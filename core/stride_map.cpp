@@ -58,7 +58,7 @@ class Located {
       x_ = y;
       t_ = first < h ? t_ + first : t_next;
       if (++s.events > kMaxEvents) throw std::runtime_error("chatter");
-      if (switch_at_crossing()) return true;
+      if (switch_at_crossing(s)) return true;
     }
     return false;
   }
@@ -108,13 +108,14 @@ class Located {
   }
 
   // every switch on its new side flips; a touchdown anchors its foot; true at a left BSP
-  bool switch_at_crossing() {
+  bool switch_at_crossing(Stride& s) {
     double z[sw::count];
     switch_values(m_, d_, md_, x_, z);
     bool bsp = false;
     for (int k = 0; k < sw::clip_high; ++k) {
       if (side(z[k]) == on(md_, k)) continue;
       md_ ^= Modes{1} << k;
+      ++s.crossings[static_cast<size_t>(k)];
       if (k != sw::below && k != sw::below + 1) continue;
       const Leg leg = k == sw::below ? kLeft : kRight;
       d_.contact[leg] = on(md_, k);
@@ -125,7 +126,7 @@ class Located {
     // the clip's switches follow the gates just set
     switch_values(m_, d_, md_, x_, z);
     for (int k = sw::clip_high; k < sw::count; ++k)
-      if (side(z[k]) != on(md_, k)) md_ ^= Modes{1} << k;
+      if (side(z[k]) != on(md_, k)) md_ ^= Modes{1} << k, ++s.crossings[static_cast<size_t>(k)];
     return bsp;
   }
 

@@ -8,6 +8,7 @@
 // (first-order events: docs/stability.md). An analysis integrator: sweeps keep the walker.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include <Eigen/Core>
@@ -24,6 +25,7 @@ struct Stride {
   Discrete disc;            // contacts and anchors there
   double period = 0;        // time from section to section [s]
   int events = 0;           // located switch crossings [1]
+  std::array<int, sw::count> crossings{};  // per switch (sw:: indices) [1]
   long rk4_steps = 0;       // full and partial steps, root finding included [1]
 };
 

@@ -606,5 +606,60 @@ class Heatmap(PlotTestBase):
         self.assertIn("push 0: 0.1 s, 0.25 s after left BSP 2", title)
 
 
+def synthetic_branch(lost=True):
+    """A branch following the reinit-branch contract (what reinit branch writes)."""
+    rows = []
+    for i, v in enumerate([2000.0, 1500.0, 1000.0, 500.0]):
+        r = {"index": i, "value": v,
+             "walking": {"speed": 0.82 + 0.01 * i, "peak_torque_stance_per_weight": {"hip": 0.05, "knee": 0.07,
+                                                                                   "ankle": 0.05}},
+             "stability": {"dominant_modulus": 0.64 - 0.1 * i, "period": 1.03},
+             "critical": {"phase": 0.5, "survived_N": 79.0 + 50 * i, "fell_N": 80.0 + 50 * i}}
+        rows.append(r)
+    rows.append({"index": 4, "value": 350.0, "lost": "no gait: the walker fell on the way from the previous value's gait"})
+    doc = {"format": "reinit-branch", "param": "model.joints.k_r", "from": 2000, "to": 350, "steps": 4,
+           "values": rows if lost else rows[:-1],
+           "lost": {"value": 350.0, "reason": rows[-1]["lost"]} if lost else None,
+           "ended": {"value": 350.0, "reason": rows[-1]["lost"]} if lost else None}
+    return doc
+
+
+class Branch(PlotTestBase):
+    def test_branch_figure(self):
+        src = self.path("branch.json")
+        with open(src, "w") as f:
+            json.dump(synthetic_branch(), f)
+        out = self.path("branch.png")
+        self.script("plot_branch.py", src, "-o", out)
+        self.assert_png(out)
+
+    def test_branch_without_critical_push_and_not_lost(self):
+        doc = synthetic_branch(lost=False)
+        for r in doc["values"]:
+            del r["critical"]
+        src = self.path("branch_plain.json")
+        with open(src, "w") as f:
+            json.dump(doc, f)
+        out = self.path("branch_plain.svg")
+        self.script("plot_branch.py", src, "-o", out)
+        self.assertTrue(os.path.isfile(out))
+
+    def test_not_a_branch_is_exit_2(self):
+        src = self.path("not_branch.json")
+        with open(src, "w") as f:
+            json.dump(synthetic_map(["walking"], [{"name": "f", "path": "pushes[0].force", "values": [0.0]}]), f)
+        r = self.script("plot_branch.py", src, "-o", self.path("nb.png"), expect=2)
+        self.assertIn("not a branch file", r.stderr)
+
+    def test_bad_value_field_is_exit_2(self):
+        doc = synthetic_branch()
+        doc["values"][1]["walking"]["speed"] = "fast"
+        src = self.path("bad_branch.json")
+        with open(src, "w") as f:
+            json.dump(doc, f)
+        r = self.script("plot_branch.py", src, "-o", self.path("bb.png"), expect=2)
+        self.assertIn("walking.speed", r.stderr)
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -1,0 +1,113 @@
+#!/usr/bin/python3
+"""A gait branch: the steady gait followed along one model parameter, from `reinit branch`.
+
+  reinit branch configs/steady_walking.json --param model.joints.k_r --from 2000 --to 300 \\
+      --steps 34 --critical-phase 0.5 -o branch.json
+  scripts/plot_branch.py branch.json -o branch.png
+
+Four panels against the parameter: the dominant Floquet multiplier's modulus (the unit circle
+dashed), the critical push at phi_c_normal (when the branch was run with --critical-phase), the
+walking speed and stride period, and the peak active torques per body weight in stance. Where
+the period-1 gait is lost a solid vertical line, where no gait is reached (the branch ends) a
+dashed one, with the reasons.
+"""
+
+import math
+
+import reinit_plotlib as rp
+
+FORMAT = "reinit-branch"
+
+
+def parse_args(argv=None):
+    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
+    p.add_argument("branch", help="JSON written by 'reinit branch ... -o BRANCH.json'")
+    rp.add_output_args(p, "branch.png")
+    rp.add_size_args(p, 8.0, 6.0)
+    return p.parse_args(argv)
+
+
+def number_or_nan(row, dotted, path):
+    if not rp.has(row, dotted):
+        return math.nan
+    cur = row
+    for k in dotted.split("."):
+        cur = cur[k]
+    if cur is None:
+        return math.nan
+    if isinstance(cur, bool) or not isinstance(cur, (int, float)):
+        raise rp.InputError(path, "field 'values[].%s' is not a number (got %r)" % (dotted, cur))
+    return float(cur)
+
+
+def load_branch(path):
+    doc = rp.load_json(path)
+    if not isinstance(doc, dict) or doc.get("format") != FORMAT:
+        raise rp.InputError(path, "not a branch file (format is not '%s'; write one with reinit branch)" % FORMAT)
+    rows = rp.need(doc, "values", path, list)
+    if not rows:
+        raise rp.InputError(path, "field 'values' is empty")
+    for i, r in enumerate(rows):
+        if not isinstance(r, dict):
+            raise rp.InputError(path, "field 'values[%d]' is not an object" % i)
+        rp.need(r, "value", path + " values[%d]" % i, "number")
+    return doc, rows
+
+
+def series(rows, dotted, path):
+    return [number_or_nan(r, dotted, path) for r in rows]
+
+
+def draw(axes, doc, rows, path):
+    x = [float(r["value"]) for r in rows]
+    a_mu, a_push, a_gait, a_tq = axes
+    a_mu.plot(x, series(rows, "stability.dominant_modulus", path), "o-", color=rp.GREY, ms=3)
+    a_mu.axhline(1.0, color="black", ls="--", lw=0.8)
+    a_mu.set_ylabel("dominant |Floquet multiplier|")
+    surv = series(rows, "critical.survived_N", path)
+    if any(not math.isnan(v) for v in surv):
+        a_push.plot(x, surv, "o-", color="#1f77b4", ms=3, label="largest push walked")
+        a_push.plot(x, series(rows, "critical.fell_N", path), "v", color="#d62728", ms=3, label="smallest push fallen")
+        phase = next((r["critical"]["phase"] for r in rows if rp.has(r, "critical.phase")), None)
+        a_push.set_ylabel("critical push [N] (onset phase %s)" % phase)
+        a_push.legend(loc="best", frameon=False)
+    else:
+        a_push.text(0.5, 0.5, "no critical push (run with --critical-phase)", ha="center", va="center",
+                    transform=a_push.transAxes, color=rp.GREY)
+    a_gait.plot(x, series(rows, "walking.speed", path), "o-", ms=3, color="#2ca02c", label="speed [m/s]")
+    a_gait.plot(x, series(rows, "stability.period", path), "s-", ms=3, color="#9467bd", label="stride period [s]")
+    a_gait.legend(loc="best", frameon=False)
+    for joint, c in (("hip", "#ff7f0e"), ("knee", "#1f77b4"), ("ankle", "#8c564b")):
+        a_tq.plot(x, series(rows, "walking.peak_torque_stance_per_weight." + joint, path), "o-", ms=3, color=c,
+                  label=joint)
+    a_tq.set_ylabel("peak torque in stance [N m / N]")
+    a_tq.legend(loc="best", frameon=False)
+    lost, ended = doc.get("lost"), doc.get("ended")
+    for ax in axes:
+        ax.set_xlabel(doc.get("param", "parameter"))
+        for mark, style in ((lost, "-"), (ended, "--")):
+            if isinstance(mark, dict) and isinstance(mark.get("value"), (int, float)):
+                ax.axvline(mark["value"], color="#d62728", lw=0.8, ls=style)
+    notes = []
+    if isinstance(lost, dict):
+        notes.append("period-1 gait lost at %g: %s" % (lost.get("value"), lost.get("reason")))
+    if isinstance(ended, dict) and ended != lost:
+        notes.append("ends at %g: %s" % (ended.get("value"), ended.get("reason")))
+    if notes:
+        a_mu.set_title("\n".join(notes), loc="left", fontsize=7, color="#d62728")
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    rp.output_paths(args)
+    doc, rows = load_branch(args.branch)
+    plt = rp.use_headless_backend()
+    fig, axs = plt.subplots(2, 2, figsize=(args.width, args.height))
+    draw([axs[0][0], axs[0][1], axs[1][0], axs[1][1]], doc, rows, args.branch)
+    fig.suptitle(args.title or "Gait branch along %s" % doc.get("param", "?"))
+    rp.save_figure(fig, args)
+    return 0
+
+
+if __name__ == "__main__":
+    rp.main_guard(main)

@@ -1,0 +1,48 @@
+// Following the steady gait along one model parameter (`reinit branch`, docs/stability.md):
+// each value's snapshot continues from the previous value's gait (continue_snapshot), and per
+// value the gait's speed, period, peak torques, Floquet multipliers (core/gait_stability.h) and,
+// optionally, the critical push at phi_c_normal at one onset phase (search_point of
+// `reinit critical`). The branch is lost where no gait is reached, the located stride map has
+// no fixed point, or a multiplier leaves the unit circle; it is followed on while the walker
+// still reaches a gait (then not a period-1 one) and ends where it does not.
+#pragma once
+
+#include <string>
+
+#include "core/config_io.h"
+#include "core/snapshot.h"
+#include "sweep/field_path.h"
+
+namespace reinit {
+
+struct BranchSpec {
+  FieldPath param;     // a numeric field under "model."
+  double from = 0, to = 0;
+  int steps = 1;       // values from + i (to - from) / steps, i = 0..steps
+  double summary_duration = 10.0;  // walking from each snapshot for speed, period, torques [s]
+  bool critical = false;           // search the critical push at each value
+  double critical_phase = 0.5;     // onset: this fraction of a step after the third left BSP [1]
+  double critical_max = 400.0;     // searched on [0, critical_max] [N]
+  double critical_tolerance = 1.0;  // [N]
+  double critical_duration = 0.1;   // push duration [s]
+  double value(int i) const { return from + (to - from) * static_cast<double>(i) / static_cast<double>(steps); }
+};
+
+// ConfigError naming the option for a bad spec (param not a model number, steps < 1, ...)
+void check_branch_spec(const Scenario& base, const BranchSpec& s);
+
+struct BranchPoint {
+  Json row;           // everything reported for the value
+  bool lost = false;  // the period-1 gait is lost here (row["lost"] says why)
+  bool ended = false;  // no gait to continue from: the branch ends here (lost too)
+  Snapshot snap;      // the value's gait, the next value's start (valid unless ended)
+};
+
+// the value i: its gait from prev (the previous value's, or from the scenario's own start when
+// prev is null)
+BranchPoint branch_point(const Scenario& base, const BranchSpec& s, int i, const Snapshot* prev);
+
+// the scenario of value i (the base with the parameter set)
+Scenario branch_scenario(const Scenario& base, const BranchSpec& s, int i);
+
+}  // namespace reinit
