@@ -41,7 +41,7 @@ add_library(reinit_core
   core/model.cpp core/dynamics.cpp core/walker.cpp core/simulate.cpp core/scenario.cpp
   core/drive.cpp core/snapshot.cpp core/snapshot_io.cpp core/trajectory.cpp
   core/config_io.cpp core/file_io.cpp core/json_strict.cpp core/report.cpp
-  core/field_docs.cpp core/field_descriptions.cpp)
+  core/field_docs.cpp core/field_descriptions.cpp core/push_process.cpp core/phi_policy.cpp)
 target_include_directories(reinit_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(reinit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(reinit_core PRIVATE ${REINIT_WARNINGS})

@@ -15,6 +15,7 @@
 #include "cli/progress.h"
 #include "sweep/critical_curve.h"
 #include "sweep/estimate.h"
+#include "sweep/mfpt.h"
 #include "sweep/runner.h"
 
 namespace reinit::cli {
@@ -116,6 +117,13 @@ int merge_command(const MergeArgs& a) {
   check_writable(a.csv, "--csv");
   std::vector<Json> docs;
   for (const std::string& p : a.inputs) docs.push_back(read_json_file(p));
+  if (!docs.empty() && is_mfpt(docs[0])) {  // shards of `reinit mfpt`
+    const Json whole = merge_mfpt(docs, a.inputs, a.mixed);
+    write_file_atomic(a.out, whole.dump() + "\n");
+    if (!a.csv.empty()) write_file_atomic(a.csv, mfpt_csv(whole));
+    std::fprintf(stderr, "reinit: merged %zu shards into %s\n", a.inputs.size(), a.out.c_str());
+    return 0;
+  }
   const bool curves = !docs.empty() && is_curve(docs[0]);  // shards of `reinit critical`
   const Json map = curves ? merge_curves(docs, a.inputs, a.mixed) : merge_shards(docs, a.inputs, a.mixed);
   write_file_atomic(a.out, map.dump() + "\n");

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include <fcntl.h>
+#include <omp.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -88,6 +89,12 @@ void write_finished(const Json& doc, const std::string& out, const std::string& 
   write_file_atomic(out, doc.dump() + "\n");
   if (!csv_path.empty()) write_file_atomic(csv_path, csv);
   ::unlink(journal.c_str());
+}
+
+int thread_count(int requested) {
+  if (requested < 0 || requested > 1024)
+    throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(requested));
+  return requested > 0 ? requested : omp_get_max_threads();
 }
 
 Json metadata() {

@@ -29,6 +29,8 @@ Subcommand add_sweep(CLI::App& app);     // cli/cmd_sweep.cpp
 Subcommand add_merge(CLI::App& app);
 Subcommand add_critical(CLI::App& app);  // cli/cmd_critical.cpp
 Subcommand add_optimize(CLI::App& app);  // cli/cmd_optimize.cpp
+Subcommand add_mfpt(CLI::App& app);      // cli/cmd_mfpt.cpp
+Subcommand add_policy(CLI::App& app);    // cli/cmd_policy.cpp
 
 // while alive, SIGINT and SIGTERM (Ctrl-C, scancel, Slurm preemption) set flag() so a long
 // command can stop cleanly with what it has; a second signal ends the process. The previous
@@ -54,6 +56,8 @@ void write_output(const std::string& path, const std::string& text);  // "-" = s
 // not), so that a bad output path fails at once instead of after the work; "" and "-" pass
 void check_writable(const std::string& path, const std::string& option);
 Json metadata();
+// --threads: 0 = OpenMP's default, else 1..1024 (ConfigError naming --threads)
+int thread_count(int requested);
 // a finished run's document (and its CSV when csv_path is given) written atomically, then its
 // journal removed: the document holds every result
 void write_finished(const Json& doc, const std::string& out, const std::string& csv_path, const std::string& csv,

@@ -24,7 +24,14 @@ void refuse_output_paths(const Json& j, const std::string& path) {
 
 Scenario scenario_from_json(const Json& j, const std::string& path) {
   refuse_output_paths(j, path);
-  Scenario s = from_json<Scenario>(j, path);
+  Json k = j;  // short forms: a number for a distribution, phi_c rows
+  try {
+    normalise_push_process(k);
+    normalise_phi_policy(k);
+  } catch (const ConfigError& e) {
+    throw ConfigError(path.empty() ? e.path() : path + "." + e.path(), e.message());
+  }
+  Scenario s = from_json<Scenario>(k, path);
   try {
     validate(s);
   } catch (const ConfigError& e) {

@@ -37,6 +37,8 @@ void validate(const Scenario& s) {
       throw ConfigError("pushes[" + std::to_string(i) + "].duration",
                         "value " + format_number(s.pushes[i].duration) + " is shorter than dt (" +
                             format_number(s.dt) + ")");
+  validate_push_process(s.push_process, s.dt, s.start == StartKind::snapshot);
+  validate_phi_policy(s.phi_c_policy, !s.phi_c_schedule.values.empty(), s.start == StartKind::snapshot);
   make_model(s.model);  // weights name known neurons
 }
 

@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "core/params.h"
+#include "core/phi_policy.h"
+#include "core/push_process.h"
 
 namespace reinit {
 
@@ -20,7 +22,6 @@ struct Onset {
   double time = 0.0;   // absolute onset for after = "time" [s]
 };
 
-enum class PushShape { square, half_sine };
 struct Push {
   double force = 0.0;     // peak magnitude; positive pushes backward (enters q1 as -F) [N]
   double duration = 0.1;  // [s]
@@ -78,6 +79,8 @@ struct Scenario {
   SnapshotParams snapshot;
   std::vector<Push> pushes;
   PhiSchedule phi_c_schedule;
+  PushProcess push_process;
+  PhiPolicy phi_c_policy;
   StopParams stop;
   OutputParams output;
 };
@@ -135,6 +138,8 @@ template <class V> void visit_fields(Scenario& s, V& v) {
   v.object("snapshot", s.snapshot);
   v.list("pushes", s.pushes);
   v.object("phi_c_schedule", s.phi_c_schedule);
+  v.object("push_process", s.push_process);
+  v.object("phi_c_policy", s.phi_c_policy);
   v.object("stop", s.stop);
   v.object("output", s.output);
 }

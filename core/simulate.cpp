@@ -51,7 +51,7 @@ class Run {
  public:
   Run(const Model& m, const Scenario& sc, const Snapshot* start, Trajectory* traj)
       : m_(&m), sc_(&sc), start_(start), traj_(traj), w_(m, sc.dt),
-        drv_(init_walker(w_, sc, start), w_, start ? 0.5 * start->period : NAN) {
+        drv_(init_walker(w_, sc, start), w_, start ? 0.5 * start->period : NAN, start) {
     if (traj_) traj_->reset();
     min_h_ = w_.state()[ix::x2];
     limits();
@@ -79,10 +79,13 @@ class Run {
     accumulate_peaks(w_.terms(), d_step, bw_, res_);
     if (ev.diverged) return diverge();
     min_h_ = std::min(min_h_, w_.state()[ix::x2]);
+    for (Leg leg : {kLeft, kRight})
+      if (ev.t1[leg]) drv_.on_t1(leg);
     for (int k = 0; k < ev.n_bsp; ++k) drv_.on_bsp(step_bsp(ev, k));
     if (traj_ && w_.rk4_steps() % every_ == 0) record();
     if (ev.fell && res_.outcome == Outcome::walking && fall()) return end();
     if (res_.outcome != Outcome::walking) return true;  // on the ground: only the clock runs on
+    if (drv_.process_finished()) return stop_early();   // the push process's max_steps walked
     const bool pushes_over = drv_.pushes_over();
     const int before_left = pushes_over ? count_after_push(ev) : -1;
     if (ev.left_bsp && before_left >= 0 && start_ && !drv_.schedule_pending() && recovered(before_left))
@@ -134,6 +137,7 @@ class Run {
     res_.outcome = w_.fell_forward() ? Outcome::fell_forward : Outcome::fell_backward;
     res_.fall_time = w_.t();
     fall_bsps_ = static_cast<int>(w_.bsps().size());  // what follows is the body on the ground
+    drv_.close_process();
     return sc_->stop.stop_on_fall;
   }
   void record() {
@@ -209,6 +213,7 @@ RunResult Run::finish() const {
   res.mean_speed = res.t_end > 0 ? res.distance / res.t_end : 0.0;
   res.min_hip_height = min_h_;
   res.bsps = w_.bsps();
+  res.process_pushes = drv_.process_pushes();
   std::vector<double> periods, lengths, knees;
   for (size_t i = 0; i < gait_bsps; ++i) {
     if (i > 0) periods.push_back(res.bsps[i].t - res.bsps[i - 1].t);

@@ -43,9 +43,10 @@ struct RunResult {
   std::vector<double> section_distances;  // each left-BSP section after the pushes vs the snapshot [1]
   double first_push_time = NAN;  // onset of the earliest push that began [s] (NaN: none began)
   double last_push_end = NAN;    // end of the latest push that began [s]
-  bool stopped_early = false;  // ended by horizon or recovery, before stop.duration
+  bool stopped_early = false;  // ended by horizon, recovery or the push process's max_steps, before stop.duration
   long rk4_steps = 0;        // integration steps of the run [1]
   std::vector<BspRecord> bsps;
+  std::vector<ProcessPush> process_pushes;  // the push process's pushes that began
 };
 
 // run one scenario; start = snapshot (required for start "snapshot" and for recovery checks)

@@ -111,6 +111,7 @@ StepEvents Walker::advance() {
       const double s = a / (a - b);
       pending_t1_[leg] = (static_cast<double>(n_ - 1) + s) * dt_;
       pending_phi1_[leg] = (1 - s) * knee_angle(prev_, leg) + s * knee_angle(x_, leg);
+      ev.t1[leg] = true;
     }
   }
 

@@ -51,6 +51,7 @@ double section_distance(const GroundParams& g, const State& a, const State& b);
 struct StepEvents {
   int n_bsp = 0;
   bool left_bsp = false;
+  bool t1[2] = {false, false};  // a posture neuron's onset t1 in the step, per leg
   bool fell = false;
   bool diverged = false;
 };

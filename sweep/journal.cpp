@@ -14,6 +14,64 @@
 
 namespace reinit {
 
+namespace journal_io {
+
+// the whole file, read through the locked descriptor
+std::string read_all(int fd, const std::string& path) {
+  std::string text;
+  char buf[1 << 16];
+  ::lseek(fd, 0, SEEK_SET);
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw IoError(path, std::string("cannot read journal: ") + std::strerror(errno));
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<size_t>(n));
+  }
+  return text;
+}
+
+// the journal, opened read-write; a new one is created with its header in place (written
+// beside it, then linked), so that a journal is never seen without its header
+int open_or_create(const std::string& path, const std::string& head) {
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const int fd = ::open(path.c_str(), O_RDWR | O_APPEND | O_NONBLOCK | O_CLOEXEC);
+    if (fd >= 0) {
+      struct stat st {};
+      if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        ::close(fd);
+        throw ConfigError(path, "exists and is not a regular file (a journal is one); choose another output");
+      }
+      return fd;
+    }
+    if (errno != ENOENT) throw IoError(path, std::string("cannot open journal: ") + std::strerror(errno));
+    const std::string tmp = path + ".new." + std::to_string(::getpid());
+    const int t = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (t < 0) throw IoError(path, std::string("cannot create journal: ") + std::strerror(errno));
+    try {
+      write_all(t, head, path);
+      if (::fsync(t) != 0) throw IoError(path, std::string("cannot write journal: ") + std::strerror(errno));
+    } catch (...) {
+      ::close(t);
+      ::unlink(tmp.c_str());
+      throw;
+    }
+    ::close(t);
+    const int linked = ::link(tmp.c_str(), path.c_str());  // fails if the path appeared meanwhile
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    if (linked != 0 && e != EEXIST) throw IoError(path, std::string("cannot create journal: ") + std::strerror(e));
+  }
+  throw IoError(path, "cannot open journal: it keeps appearing and vanishing");
+}
+
+}  // namespace journal_io
+
+using journal_io::open_or_create;
+using journal_io::read_all;
+
 namespace {
 
 double now_s() {
@@ -33,22 +91,6 @@ std::string field_text(const Json& h, const char* key) {
   return h.contains(key) ? h[key].dump() : std::string("none");
 }
 
-// the whole file, read through the locked descriptor
-std::string read_all(int fd, const std::string& path) {
-  std::string text;
-  char buf[1 << 16];
-  ::lseek(fd, 0, SEEK_SET);
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw IoError(path, std::string("cannot read journal: ") + std::strerror(errno));
-    }
-    if (n == 0) break;
-    text.append(buf, static_cast<size_t>(n));
-  }
-  return text;
-}
 
 
 const char* const kRemedy =
@@ -107,39 +149,6 @@ void check_header(const std::string& path, const std::string& first, const Json&
                                 "): finish the sweep with that build, or remove the journal to start over");
 }
 
-// the journal, opened read-write; a new one is created with its header in place (written
-// beside it, then linked), so that a journal is never seen without its header
-int open_or_create(const std::string& path, const std::string& head) {
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    const int fd = ::open(path.c_str(), O_RDWR | O_APPEND | O_NONBLOCK | O_CLOEXEC);
-    if (fd >= 0) {
-      struct stat st {};
-      if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        ::close(fd);
-        throw ConfigError(path, "exists and is not a regular file (a journal is one); choose another output");
-      }
-      return fd;
-    }
-    if (errno != ENOENT) throw IoError(path, std::string("cannot open journal: ") + std::strerror(errno));
-    const std::string tmp = path + ".new." + std::to_string(::getpid());
-    const int t = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (t < 0) throw IoError(path, std::string("cannot create journal: ") + std::strerror(errno));
-    try {
-      write_all(t, head, path);
-      if (::fsync(t) != 0) throw IoError(path, std::string("cannot write journal: ") + std::strerror(errno));
-    } catch (...) {
-      ::close(t);
-      ::unlink(tmp.c_str());
-      throw;
-    }
-    ::close(t);
-    const int linked = ::link(tmp.c_str(), path.c_str());  // fails if the path appeared meanwhile
-    const int e = errno;
-    ::unlink(tmp.c_str());
-    if (linked != 0 && e != EEXIST) throw IoError(path, std::string("cannot create journal: ") + std::strerror(e));
-  }
-  throw IoError(path, "cannot open journal: it keeps appearing and vanishing");
-}
 
 }  // namespace
 

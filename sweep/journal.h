@@ -38,6 +38,15 @@ class Journal {
   double last_sync_ = 0;
 };
 
+// the file handling every journal shares (sweeps, reinit mfpt)
+namespace journal_io {
+// the whole file, read through the (locked) descriptor
+std::string read_all(int fd, const std::string& path);
+// the journal opened read-write for appending; a new one is created with its header in place
+// (written beside it, then linked), so that a journal is never seen without its header
+int open_or_create(const std::string& path, const std::string& head);
+}  // namespace journal_io
+
 // path begins with a sweep journal's header (an output must not replace one, live or not)
 bool is_sweep_journal(const std::string& path);
 

@@ -13,6 +13,7 @@
 
 #include "core/config_io.h"
 #include "core/simulate.h"
+#include "sweep/mfpt.h"
 #include "tests/test_util.h"
 
 using namespace reinit;
@@ -98,14 +99,16 @@ TEST_CASE("simulate writes a summary that walks for the example config", "[cli]"
 }
 
 TEST_CASE("every example scenario in configs/ loads and runs", "[cli][configs]") {
-  // scenario configs are those not named sweep_* or optimize_* (those have their own tests)
+  // scenario configs are those not named sweep_* or optimize_* (those have their own tests);
+  // mfpt_* are scenarios with realisations and a seed: realisation 0 runs here
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(test::source_path("configs"))) {
     const std::string name = e.path().filename().string();
     if (e.path().extension() != ".json" || name.rfind("sweep_", 0) == 0 || name.rfind("optimize_", 0) == 0)
       continue;
     INFO(name);
-    const Scenario sc = scenario_from_json(read_json_file(e.path().string()));
+    const Json doc = read_json_file(e.path().string());
+    const Scenario sc = name.rfind("mfpt_", 0) == 0 ? mfpt_from_json(doc).sc : scenario_from_json(doc);
     const Model m = make_model(sc.model);
     Snapshot snap;
     if (sc.start == StartKind::snapshot) {

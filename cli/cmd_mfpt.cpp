@@ -1,0 +1,108 @@
+// reinit mfpt: mean first-passage time under a random push process (docs/random_pushes.md)
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "cli/commands.h"
+#include "cli/progress.h"
+#include "core/model.h"
+#include "core/snapshot.h"
+#include "sweep/batch.h"
+#include "sweep/mfpt.h"
+
+namespace reinit::cli {
+
+namespace {
+
+struct MfptArgs {
+  std::string config, out, csv, shard;
+  int threads = 0;
+  bool dry_run = false;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// the snapshot, then a few realisations timed on all threads: an estimate of the whole run
+int dry_run(const MfptConfig& cfg, size_t mine, int threads) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Model m = make_model(cfg.sc.model);
+  const Snapshot snap = make_snapshot(m, cfg.sc);
+  const double snap_s = seconds_since(t0);
+  if (!snap.converged) throw std::runtime_error("no steady gait: the walk to the snapshot did not converge");
+  std::vector<Scenario> list;
+  for (int i = 0; i < std::min(cfg.realisations, 2 * threads); ++i) list.push_back(realisation_scenario(cfg, i));
+  Scenario prepared = cfg.sc;
+  prepare_policy(prepared.phi_c_policy, m, snap, prepared.dt);
+  for (Scenario& s : list) s.phi_c_policy = prepared.phi_c_policy;
+  const auto t1 = std::chrono::steady_clock::now();
+  const std::vector<RunResult> res = run_scenarios(m, list, &snap, threads);
+  const double per_batch = seconds_since(t1);
+  const double rate = static_cast<double>(list.size()) / per_batch;
+  std::printf("realisations: %d (this shard: %zu), up to %d steps each, seed %d\n", cfg.realisations, mine,
+              cfg.sc.push_process.max_steps, cfg.seed);
+  std::printf("calibration: %zu realisations in %.2f s on %d thread(s) (%.1f per s), snapshot %.2f s\n", list.size(),
+              per_batch, threads, rate, snap_s);
+  std::printf("estimated wall time: %s\n", fmt_duration(snap_s + static_cast<double>(mine) / rate).c_str());
+  return 0;
+}
+
+void print_summary(const Json& doc, const std::string& out) {
+  const Json& ms = doc["mfpt_steps"];
+  std::fprintf(stderr, "reinit: %zu realisations (%zu resumed) in %.1f s with %d thread(s): MFPT %.3g steps [%.3g, %.3g]%s; %s\n",
+               doc["realisations_done"].get<size_t>(), doc["run"]["cells_resumed"].get<size_t>(),
+               doc["run"]["wall_time_s"].get<double>(), doc["run"]["threads"].get<int>(), ms["estimate"].get<double>(),
+               ms["ci95"][0].get<double>(), ms["ci95"][1].get<double>(),
+               ms["restricted"].get<bool>() ? " (restricted mean: some runs censored)" : "", out.c_str());
+}
+
+int run(const MfptArgs& a) {
+  const MfptConfig cfg = mfpt_from_json(read_json_file(a.config));
+  const bool sharded = !a.shard.empty();
+  const Shard shard = sharded ? parse_shard(a.shard) : Shard{};
+  const int threads = thread_count(a.threads);
+  size_t mine = 0;
+  for (int i = 0; i < cfg.realisations; ++i) mine += shard.owns(static_cast<size_t>(i)) ? 1 : 0;
+  if (a.dry_run) return dry_run(cfg, mine, threads);
+  if (a.out.empty()) throw ConfigError("--output", "a report path is required (or use --dry-run)");
+  check_writable(a.out, "--output");
+  check_writable(a.csv, "--csv");
+  const StopSignals signals;
+  SweepOptions opt;
+  opt.journal_path = a.out + ".journal";
+  opt.shard = shard;
+  opt.sharded = sharded;
+  opt.threads = threads;
+  opt.stop = signals.flag();
+  Progress bar("realisations", "mfpt");
+  opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
+  const MfptRun r = run_mfpt(cfg, opt);
+  if (r.interrupted) {
+    std::fprintf(stderr, "reinit: mfpt stopped; %s keeps the finished realisations: rerun the same command to resume\n",
+                 opt.journal_path.c_str());
+    return 130;
+  }
+  Json doc = mfpt_to_json(cfg, r);
+  doc["run"]["config_file"] = a.config;
+  write_finished(doc, a.out, a.csv, a.csv.empty() ? "" : mfpt_csv(doc), opt.journal_path);
+  print_summary(doc, a.out);
+  return 0;
+}
+
+}  // namespace
+
+Subcommand add_mfpt(CLI::App& app) {
+  auto a = std::make_shared<MfptArgs>();
+  auto* sub = app.add_subcommand("mfpt", "Mean first-passage time (steps and seconds to a fall) under a random push process");
+  sub->add_option("config", a->config, "scenario JSON with a push_process, \"realisations\": R and \"seed\": S (docs/random_pushes.md)")
+      ->required();
+  sub->add_option("-o,--output", a->out, "report path (JSON); its journal is OUTPUT.journal");
+  sub->add_option("--csv", a->csv, "also write one CSV row per realisation here");
+  sub->add_option("--shard", a->shard, "run only shard I of N (realisations with index % N == I), e.g. 0/4; join with reinit merge");
+  sub->add_option("-j,--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
+  sub->add_flag("--dry-run", a->dry_run, "print the realisations and an estimated wall time from a few timed runs, write nothing");
+  return {sub, [a] { return run(*a); }};
+}
+
+}  // namespace reinit::cli
