@@ -144,6 +144,12 @@ std::vector<NamedPath> scenario_inputs(const std::string& config, const Scenario
   return in;
 }
 
+int thread_count(int requested) {
+  if (requested < 0 || requested > 1024)
+    throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(requested));
+  return requested > 0 ? requested : omp_get_max_threads();
+}
+
 Json metadata() {
   return Json{{"reinit_version", version()}, {"git_commit", git_commit()}};
 }
