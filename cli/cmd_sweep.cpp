@@ -47,6 +47,9 @@ int dry_run(const SweepConfig& cfg, const Shard& shard, int nthreads) {
   const double est = e.snapshot_s + e.per_cell_s * static_cast<double>(mine) / nthreads;
   std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", cfg.cells(), mine, cfg.axes.size(),
               e.snapshots);
+  if (cfg.sampled)
+    std::printf("sample: %d cells drawn (%s, seed %d)\n", cfg.sample.n,
+                cfg.sample.method == SampleMethod::sobol ? "scrambled Sobol" : "random", cfg.sample.seed);
   std::printf("calibration: %.1f ms per cell over %zu cells, snapshots %.2f s\n", e.per_cell_s * 1e3,
               e.calibration_cells, e.snapshot_s);
   std::printf("estimated wall time with %d thread(s): %s\n", nthreads, fmt_duration(est).c_str());
@@ -64,6 +67,11 @@ void write_map(const SweepConfig& cfg, const SweepArgs& a, const SweepOutcome& r
   std::fprintf(stderr, "reinit: %zu cells (%zu resumed) in %.1f s with %d thread(s): %zu walking, %zu not; map %s\n",
                total, r.map.run.cells_resumed, r.map.run.wall_time_s, r.map.run.threads, walking, total - walking,
                a.out.c_str());
+  if (cfg.sampled) {
+    const Json& w = map["basin_stability"]["walking"];
+    std::fprintf(stderr, "reinit: basin stability (walking) %.4f, 95 %% Wilson interval [%.4f, %.4f] over %zu cells\n",
+                 w["fraction"].get<double>(), w["ci95"][0].get<double>(), w["ci95"][1].get<double>(), total);
+  }
 }
 
 // the sweep itself, resumable from OUTPUT.journal; exit 130 when stopped by a signal

@@ -44,6 +44,9 @@ AdaptiveSweep adaptive_sweep_from_json(const Json& j, bool full) {
   Json plain = j;
   plain.erase("adaptive");
   out.cfg = sweep_from_json(plain);
+  if (!out.cfg.plain_grid())
+    throw ConfigError(out.cfg.sampled ? "sample" : "adaptive",
+                      "an adaptive map refines a grid of values or linspace axes: a sampled sweep or an axis group has no grid neighbours");
   out.spec = adaptive_spec_from_json(j["adaptive"], out.cfg.shape());
   if (full) return out;
   out.adaptive = true;

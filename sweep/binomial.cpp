@@ -1,5 +1,6 @@
 #include "sweep/binomial.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace reinit {
@@ -35,6 +36,14 @@ std::pair<double, double> clopper_pearson(size_t k, size_t n, double level) {
   const double lo = k == 0 ? 0.0 : solve_decreasing([&](double p) { return binomial_cdf(k - 1, n, p); }, 1 - tail);
   const double hi = k == n ? 1.0 : solve_decreasing([&](double p) { return binomial_cdf(k, n, p); }, tail);
   return {lo, hi};
+}
+
+std::pair<double, double> wilson_interval(size_t k, size_t n, double z) {
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
+  const double centre = p + z2 / (2 * nn), half = z * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
+  const double d = 1 + z2 / nn;
+  // the ends exactly 0 and 1 when k is 0 or n (rounding would leave them a few ulps off)
+  return {k == 0 ? 0.0 : std::max(0.0, (centre - half) / d), k == n ? 1.0 : std::min(1.0, (centre + half) / d)};
 }
 
 }  // namespace reinit

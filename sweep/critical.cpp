@@ -97,6 +97,11 @@ CriticalConfig critical_from_json(const Json& j) {
   if (!j.is_object()) throw ConfigError("(top level)", "expected an object, got " + json_type_name(j));
   if (!j.contains("axes") || !j["axes"].is_array() || j["axes"].empty())
     throw ConfigError("axes", "expected a non-empty array of axes, one of them marked \"critical\": true");
+  if (j.contains("sample"))
+    throw ConfigError("sample", "reinit critical searches a grid of the other axes; a sampled sweep has none (run it with reinit sweep)");
+  for (size_t k = 0; k < j["axes"].size(); ++k)
+    if (j["axes"][k].is_object() && j["axes"][k].contains("paths"))
+      throw ConfigError("axes[" + std::to_string(k) + "].paths", "reinit critical takes one path per axis (no axis groups)");
   CriticalConfig c;
   Json sweep = j;
   int marked = 0;

@@ -78,9 +78,9 @@ PrefixCache::PrefixCache(const SweepConfig& cfg, const std::vector<size_t>& cell
   std::vector<int> before_onset;
   for (size_t a = 0; a < cfg.axes.size(); ++a)
     if (!acts_from_onset(cfg.axes[a].path, push_schedule)) before_onset.push_back(static_cast<int>(a));
-  groups_grid_ = SubGrid(cfg.grid(), before_onset);
+  groups_ = CellCombos(cfg, before_onset);
   for (size_t cell : cells) {
-    std::unique_ptr<Group>& g = groups_[group_of(cell)];
+    std::unique_ptr<Group>& g = by_combo_[group_of(cell)];
     if (!g) {
       g = std::make_unique<Group>();
       g->first = cell;
@@ -93,7 +93,7 @@ PrefixCache::PrefixCache(const SweepConfig& cfg, const std::vector<size_t>& cell
 
 PrefixCache::~PrefixCache() = default;
 
-size_t PrefixCache::group_of(size_t cell) const { return groups_grid_.index_of(cfg_->coords(cell)); }
+size_t PrefixCache::group_of(size_t cell) const { return groups_.of(cell); }
 
 std::uint64_t PrefixCache::key(const Scenario& sc) {
   Scenario k = sc;
@@ -109,8 +109,8 @@ std::uint64_t PrefixCache::key(const Scenario& sc) {
 }
 
 std::shared_ptr<const RunPrefix> PrefixCache::get(size_t cell, const Scenario& sc, const Snapshot* start) {
-  const auto it = groups_.find(group_of(cell));
-  if (it == groups_.end() || it->second->size < 2) return nullptr;
+  const auto it = by_combo_.find(group_of(cell));
+  if (it == by_combo_.end() || it->second->size < 2) return nullptr;
   Group& g = *it->second;
   // walked once, from the group's first cell whichever cell asks first (the others wait);
   // the steps are counted once
@@ -125,8 +125,8 @@ std::shared_ptr<const RunPrefix> PrefixCache::get(size_t cell, const Scenario& s
 }
 
 void PrefixCache::done(size_t cell) {
-  const auto it = groups_.find(group_of(cell));
-  if (it != groups_.end() && --it->second->left == 0) it->second->prefix.reset();
+  const auto it = by_combo_.find(group_of(cell));
+  if (it != by_combo_.end() && --it->second->left == 0) it->second->prefix.reset();
 }
 
 }  // namespace reinit

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/simulate.h"
+#include "sweep/cell_combos.h"
 #include "sweep/grid.h"
 
 namespace reinit {
@@ -36,9 +37,9 @@ class PrefixCache {
 
  private:
   struct Group;
-  SubGrid groups_grid_;  // over the axes that act before the onset
+  CellCombos groups_;    // of the axes that act before the onset
   const SweepConfig* cfg_;
-  std::map<size_t, std::unique_ptr<Group>> groups_;  // filled by the constructor, then only looked up
+  std::map<size_t, std::unique_ptr<Group>> by_combo_;  // filled by the constructor, then only looked up
   std::atomic<long> steps_{0};
 };
 

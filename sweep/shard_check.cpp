@@ -2,6 +2,7 @@
 
 #include "sweep/cell_check.h"
 #include "sweep/grid.h"
+#include "sweep/sample.h"
 #include "sweep/survival_map.h"
 
 namespace reinit {
@@ -23,17 +24,21 @@ void check_config(const Json& j, const std::string& nm) {
   const Json& cfg = j["config"];
   need(fnv1a_hex(cfg.dump()) == j["config_hash"].get<std::string>(), "config",
        "does not match config_hash " + j["config_hash"].get<std::string>() + " (the map was edited)");
-  need(cfg.contains("axes") && cfg["axes"].is_array() && j.contains("axes") && j["axes"] == cfg["axes"], "axes",
-       "differ from config.axes (the map was edited)");
-  Json shape = Json::array();
-  size_t cells = 1;
-  for (const Json& a : cfg["axes"]) {
-    need(a.is_object() && a.contains("values") && a["values"].is_array(), "config.axes", "an axis without values");
-    shape.push_back(a["values"].size());
-    cells *= a["values"].size();
+  need(cfg.contains("axes") && cfg["axes"].is_array() && !cfg["axes"].empty(), "config.axes", "missing or empty");
+  const bool sampled = cfg.contains("sample");
+  need(j.contains("sample") == sampled && (!sampled || j["sample"] == cfg["sample"]), "sample", "differs from config.sample (the map was edited)");
+  Json axes;
+  try {
+    axes = map_axes_of(cfg);  // a sample's values drawn again from its config
+  } catch (const std::exception& e) {
+    need(false, "config.axes", std::string("not a sweep's axes (") + e.what() + ")");
   }
+  need(j.contains("axes") && j["axes"] == axes, "axes",
+       sampled ? "differ from the values config.sample and config.axes draw (the map was edited)" : "differ from config.axes (the map was edited)");
+  const MapLayout lay = map_layout(axes, sampled, nm);
+  const Json shape = lay.shape;
   need(j.contains("shape") && j["shape"] == shape, "shape", "is not the axes' sizes " + shape.dump());
-  need(j["cells"] == Json(cells), "cells", "is not the product of the axes' sizes (" + std::to_string(cells) + ")");
+  need(j["cells"] == Json(lay.cells()), "cells", "is not the product of the axes' sizes (" + std::to_string(lay.cells()) + ")");
 }
 
 }  // namespace

@@ -19,8 +19,8 @@ SnapshotSet make_snapshots(const SweepConfig& cfg, int threads, const Shard& sha
                            const std::atomic<bool>* stop) {
   SnapshotSet set;
   if (cfg.base.start != StartKind::snapshot) return set;
-  set.combos = SubGrid(cfg.grid(), cfg.snapshot_axes());
-  const size_t n = set.combos.grid.cells();
+  set.combos = CellCombos(cfg, cfg.snapshot_axes());
+  const size_t n = set.combos.count();
   set.snaps.resize(n);
   set.computed.assign(n, 0);
   // the combinations this shard's cells use
@@ -39,7 +39,7 @@ SnapshotSet make_snapshots(const SweepConfig& cfg, int threads, const Shard& sha
     if (stop && stop->load()) continue;
     const size_t k = todo[static_cast<size_t>(i)];
     try {
-      const Scenario sc = cfg.scenario_at(set.combos.axes, set.combos.coords(k));
+      const Scenario sc = cfg.scenario_at(set.combos.axes(), set.combos.first_cell(k));
       validate(sc);
       set.snaps[k] = make_snapshot(make_model(sc.model), sc);
       set.computed[k] = 1;

@@ -7,16 +7,17 @@
 
 #include "core/config_io.h"
 #include "core/walker.h"
+#include "sweep/cell_combos.h"
 #include "sweep/grid.h"
 #include "sweep/survival_map.h"
 
 namespace reinit {
 
 struct SnapshotSet {
-  SubGrid combos;               // over those axes
+  CellCombos combos;            // of those axes' values
   std::vector<Snapshot> snaps;  // by combination
   std::vector<char> computed;   // combinations this run computed (a shard needs only some)
-  size_t index_of(const SweepConfig& cfg, size_t cell) const { return combos.index_of(cfg.coords(cell)); }
+  size_t index_of(const SweepConfig&, size_t cell) const { return combos.of(cell); }
 };
 
 // only the combinations the shard's cells use; stops early (leaving unconverged slots) when

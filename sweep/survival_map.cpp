@@ -190,6 +190,8 @@ Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
   j["git_commit"] = git_commit();
   j["config_hash"] = cfg.hash;
   j["axes"] = cfg.echo["axes"];
+  if (cfg.sampled)  // a list of cells: each axis's value in each
+    for (size_t k = 0; k < cfg.axes.size(); ++k) j["axes"][k]["values"] = cfg.axes[k].values;
   j["shape"] = cfg.shape();
   j["cells"] = cfg.cells();
   j["outcome_classes"] = Json::array();
@@ -201,6 +203,10 @@ Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
   }
   j["results"] = std::move(results);
   j["cell_checksums"] = cell_checksums(j["results"], cfg.cells());
+  if (cfg.sampled) {
+    j["sample"] = cfg.echo["sample"];
+    j["basin_stability"] = basin_stability(j["results"]["outcome"]);
+  }
   j["markers"] = {{"phi_c_normal", cfg.base.model.posture.phi_c_normal}, {"horizon", cfg.horizon}};
   j["snapshots"] = m.snapshots;
   j["run"] = run_info_json(m.run, cfg.base.dt, m.sharded ? &m.shard : nullptr);
@@ -218,12 +224,10 @@ std::string map_json_to_csv(const Json& map) {
   const bool adaptive = res.contains("simulated");  // an adaptive map: run or filled
   o << (adaptive ? ",simulated\n" : "\n");
   const size_t n = map["cells"].get<size_t>();
-  Grid grid;
-  for (const Json& a : axes) grid.shape.push_back(a["values"].size());
+  const MapLayout lay = map_layout(axes, map.contains("sample"), "map");
   for (size_t i = 0; i < n; ++i) {
     o << i;
-    const std::vector<size_t> c = grid.coords(i);
-    for (size_t k = 0; k < c.size(); ++k) o << "," << axes[k]["values"][c[k]].dump();
+    for (size_t k = 0; k < axes.size(); ++k) o << "," << axes[k]["values"][lay.index(k, i)].dump();
     for (const Column& col : kColumns) o << "," << csv_value(res[col.name][i]);
     o << (adaptive ? "," + csv_value(res["simulated"][i]) + "\n" : "\n");
   }
@@ -281,6 +285,7 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
   merge_snapshots(out, shards);  // each shard computed the snapshots its cells use
   out["run"] = merged_run(shards, set.count);
   if (is_adaptive_map(out)) out["adaptive"] = adaptive_summary(out);
+  if (out.contains("sample")) out["basin_stability"] = basin_stability(out["results"]["outcome"]);
   return out;
 }
 
