@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <vector>
 
@@ -11,8 +12,10 @@
 #include "sweep/binomial.h"
 #include "sweep/distribution.h"
 #include "sweep/grid.h"
+#include "sweep/runner.h"
 #include "sweep/sample.h"
 #include "sweep/sobol.h"
+#include "tests/test_util.h"
 
 using namespace reinit;
 
@@ -327,4 +330,86 @@ TEST_CASE("bad sampled configs name the field", "[sample][config]") {
   CHECK_THROWS_WITH(sweep_from_json(many), Contains("sample.method") && Contains("21"));
   many["sample"]["method"] = "random";
   CHECK_NOTHROW(sweep_from_json(many));
+}
+
+namespace {
+
+// force and phi_c drawn per cell, the onset delay one of three (cells share a prefix per delay)
+Json small_sample(int n) {
+  return sampled_sweep(R"({"n": )" + std::to_string(n) + R"(, "seed": 3, "method": "random"})",
+                       R"([{"path": "pushes[0].force", "uniform": [20, 120]},
+                           {"path": "phi_c_schedule.values[0]", "normal": {"mean": -0.1, "sd": 0.1, "bounds": [-0.3, 0.05]}},
+                           {"path": "pushes[0].onset.delay", "choice": [0.1, 0.25, 0.4]}])");
+}
+
+bool same_map(const SurvivalMap& a, const SurvivalMap& b) {
+  if (a.cells.size() != b.cells.size()) return false;
+  for (size_t i = 0; i < a.cells.size(); ++i)
+    if (!same_bits(a.cells[i], b.cells[i])) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("a sampled map is the same bit for bit on 1 or 2 threads, with or without shared prefixes", "[sample][determinism]") {
+  const SweepConfig cfg = sweep_from_json(small_sample(24));
+  SweepOptions one, two, plain;
+  one.threads = 1;
+  two.threads = 2;
+  plain.threads = 2;
+  plain.share_prefixes = false;
+  const SweepOutcome a = run_sweep(cfg, one), b = run_sweep(cfg, two), c = run_sweep(cfg, plain);
+  CHECK(same_map(a.map, b.map));
+  CHECK(same_map(a.map, c.map));
+  CHECK(a.map.run.rk4_steps < c.map.run.rk4_steps);  // three delays: three prefixes shared
+  const Json m = map_to_json(cfg, a.map);
+  CHECK(m["results"] == map_to_json(cfg, b.map)["results"]);
+  // basin stability counts the map's cells, with Wilson's interval
+  const Json& bs = m["basin_stability"];
+  CHECK(bs["n"] == 24);
+  size_t total = 0;
+  for (const OutcomeInfo& o : kOutcomes) {
+    const size_t k = static_cast<size_t>(std::count(m["results"]["outcome"].begin(), m["results"]["outcome"].end(), Json(o.name)));
+    CHECK(bs[o.name]["count"] == k);
+    CHECK(bs[o.name]["fraction"].get<double>() == static_cast<double>(k) / 24);
+    CHECK(bs[o.name]["ci95"] == Json::array({wilson_interval(k, 24).first, wilson_interval(k, 24).second}));
+    total += k;
+  }
+  CHECK(total == 24);
+}
+
+TEST_CASE("sampled shards merge into the unsplit map, a killed sampled sweep resumes to it", "[sample][shard][resume]") {
+  namespace fs = std::filesystem;
+  const std::string d = test::temp_dir() + "/sampled";
+  fs::create_directories(d);
+  const std::string cfg = test::write_temp("sampled.json", small_sample(60).dump());
+  const auto sh = [](const std::string& args) { return test::run_reinit(args).code; };
+  REQUIRE(sh("sweep " + cfg + " -o " + d + "/full.json --csv " + d + "/full.csv -j 2") == 0);
+  for (int i = 0; i < 3; ++i)
+    REQUIRE(sh("sweep " + cfg + " -o " + d + "/s" + std::to_string(i) + ".json --shard " + std::to_string(i) + "/3 -j 1") == 0);
+  REQUIRE(sh("merge -o " + d + "/merged.json " + d + "/s1.json " + d + "/s0.json " + d + "/s2.json --csv " + d + "/merged.csv") == 0);
+  const Json full = read_json_file(d + "/full.json"), merged = read_json_file(d + "/merged.json");
+  CHECK(full["results"] == merged["results"]);
+  CHECK(full["axes"] == merged["axes"]);
+  CHECK(full["basin_stability"] == merged["basin_stability"]);
+  CHECK(full["config_hash"] == merged["config_hash"]);
+  CHECK(test::read_text(d + "/full.csv") == test::read_text(d + "/merged.csv"));
+  CHECK(test::count_lines(d + "/full.csv") == 61);
+  // a shard whose drawn values were edited is refused, naming the field
+  Json s1 = read_json_file(d + "/s1.json");
+  s1["axes"][0]["values"][4] = 99.0;
+  const test::Ran bad = test::run_reinit("merge -o " + d + "/m2.json " + d + "/s0.json " +
+                                         test::write_temp("s1_edited.json", s1.dump()) + " " + d + "/s2.json");
+  CHECK(bad.code == 2);
+  CHECK_THAT(bad.err, Catch::Matchers::Contains("axes") && Catch::Matchers::Contains("draw"));
+  // SIGKILL after a few cells, then the same command again
+  const std::string out = d + "/killed.json", journal = out + ".journal";
+  REQUIRE(test::kill_when_journalled({"sweep", cfg, "-o", out, "-j", "1"}, journal, 8));
+  REQUIRE(fs::exists(journal));
+  REQUIRE(!fs::exists(out));
+  REQUIRE(sh("sweep " + cfg + " -o " + out + " -j 2") == 0);
+  const Json resumed = read_json_file(out);
+  CHECK(resumed["results"] == full["results"]);
+  CHECK(resumed["basin_stability"] == full["basin_stability"]);
+  CHECK(resumed["run"]["cells_resumed"].get<size_t>() >= 7);
 }
