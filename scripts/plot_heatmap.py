@@ -10,6 +10,11 @@ written in each cell.
 other maps are sliced: choose the two drawn axes with --x/--y and fix the rest with
 --slice AXIS=VALUE (nearest grid value; the first value by default). AXIS is an axis index,
 its path ("pushes[0].force") or its name ("push force"). --list prints the axes.
+
+A sampled map ("sample" in its config) or one with axis groups is a list of cells: it is drawn
+as a scatter, one dot per cell in its outcome's colour, over two of its axes (--x/--y, by
+default the first two); the legend gives each class's count and, for a sample, its basin
+stability with the 95 % Wilson interval.
 """
 
 import argparse
@@ -174,15 +179,82 @@ def fmt_num(v):
     return ("%.4g" % v).replace("-", "\u2212")
 
 
+def scatter_axes(m, args):
+    """(x, y) axis indices of a list map: --x/--y, else the first two (y None for one axis)."""
+    n = len(m.axes)
+    xk = m.find_axis(args.xaxis) if args.xaxis is not None else 0
+    if n == 1:
+        if args.yaxis is not None:
+            raise rp.InputError(m.path, "the map has one axis; --y does not apply")
+        return xk, None
+    yk = m.find_axis(args.yaxis) if args.yaxis is not None else next(k for k in range(n) if k != xk)
+    if yk == xk:
+        raise rp.InputError(m.path, "--x and --y name the same axis (%s)" % m.axes[xk]["name"])
+    return xk, yk
+
+
+def class_label(m, c, count):
+    """'walking: 245 (61.3 %, 95 % CI 56.4-65.9 %)' from the map's basin_stability."""
+    bs = m.doc.get("basin_stability")
+    entry = bs.get(c) if isinstance(bs, dict) else None
+    label = "%s: %d" % (rp.OUTCOME_LABELS.get(c, c), count)
+    if isinstance(entry, dict) and isinstance(entry.get("ci95"), list) and len(entry["ci95"]) == 2:
+        lo, hi = entry["ci95"]
+        label += " (%.1f %%, 95 %% CI %.1f–%.1f %%)" % (100 * entry["fraction"], 100 * lo, 100 * hi)
+    return label
+
+
+def draw_scatter(m, args, paths):
+    """A list map: one dot per cell in its outcome's colour over two axes."""
+    if args.slice:
+        raise rp.InputError(m.path, "--slice applies to grids; a sampled map's cells are drawn together")
+    if args.overlay != "none":
+        raise rp.InputError(m.path, "--overlay applies to grids; a sampled map has no cells to write in")
+    xk, yk = scatter_axes(m, args)
+    plt = rp.use_headless_backend()
+    outcome = m.result("outcome")
+    colors = rp.class_colors(m.classes, m.path)
+    present = [c for c in m.classes if (outcome == c).any()]
+    fig, ax = plt.subplots(figsize=(args.width, args.height))
+    x = m.cell_values[xk]
+    y = m.cell_values[yk] if yk is not None else np.zeros(len(x))
+    size = float(np.clip(3000.0 / max(len(x), 1), 4.0, 40.0))
+    for c in present:
+        sel = outcome == c
+        ax.scatter(x[sel], y[sel], s=size, c=colors[c], edgecolors="none", label=class_label(m, c, int(sel.sum())),
+                   zorder=3)
+    ax.set_xlabel(rp.axis_label(m.axes[xk]))
+    if yk is not None:
+        ax.set_ylabel(rp.axis_label(m.axes[yk]))
+    else:
+        ax.set_yticks([])
+    sample = m.doc.get("sample") if isinstance(m.doc.get("sample"), dict) else None
+    what = ("%d sampled cells (%s, seed %s)" % (len(x), sample.get("method", "?"), sample.get("seed", "?"))
+            if sample else "%d cells" % len(x))
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0, frameon=False, alignment="left",
+              title="outcome: cells" + (" (basin stability)" if sample else ""), markerscale=max(1.0, 6.0 / np.sqrt(size)))
+    settings = push_settings(m)
+    ax.set_title((args.title or "Survival map: " + what) + "".join("\n" + line for line in settings), loc="left")
+    prov = "reinit %s, commit %s, config %s" % (m.doc.get("reinit_version", "?"),
+                                               str(m.doc.get("git_commit", "?"))[:10],
+                                               str(m.doc.get("config_hash", "?"))[:12])
+    fig.text(0.995, 0.005, prov, ha="right", va="bottom", fontsize=6, color="#555555")
+    rp.save_figure(fig, args)
+    return 0
+
+
 def main(argv=None):
     args = parse_args(argv)
     m = rp.SurvivalMap(args.map)
     if args.list:
         for k, a in enumerate(m.axes):
+            v = m.cell_values[k] if m.is_list else a["values"]
             print("%d: %s  path=%s  unit=%s  %d values %g..%g" % (
-                k, a["name"], a["path"], a["unit"] or "-", len(a["values"]), a["values"][0], a["values"][-1]))
+                k, a["name"], a["path"], a["unit"] or "-", len(a["values"]), np.min(v), np.max(v)))
         return 0
     paths = rp.output_paths(args)  # fail on a bad extension before the work
+    if m.is_list:
+        return draw_scatter(m, args, paths)
     xk, yk = choose_axes(m, args)
     drawn = [k for k in (xk, yk) if k is not None]
     idx = slice_indices(m, args, drawn)

@@ -352,6 +352,10 @@ class SurvivalMap:
         axes = need(doc, "axes", path, list)
         if not axes:
             raise InputError(path, "field 'axes' is empty")
+        # a sampled map (or one with axis groups) is a list of cells: its axes give each cell's
+        # value, results stay flat and cell_values holds every axis's value per cell
+        self.sampled = "sample" in doc
+        self.is_list = self.sampled or any(isinstance(a, dict) and "group" in a for a in axes)
         self.axes = []
         for k, a in enumerate(axes):
             where = "axes[%d]" % k
@@ -364,15 +368,21 @@ class SurvivalMap:
             if not isinstance(vals, list) or not vals or not all(
                     isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals):
                 raise InputError(path, "field '%s.values' should be a non-empty list of numbers" % where)
-            check_axis_values(vals, where, path)
+            if not self.is_list:
+                check_axis_values(vals, where, path)
             self.axes.append({"name": str(a.get("name") or a["path"]), "path": str(a["path"]),
-                              "unit": str(a.get("unit", "")), "values": np.array(vals, float)})
+                              "unit": str(a.get("unit", "")), "values": np.array(vals, float),
+                              "group": a.get("group")})
         shape = need(doc, "shape", path, list)
-        if [len(a["values"]) for a in self.axes] != shape:
+        dims = self._dims()
+        if [len(self.axes[d[0]]["values"]) for d in dims] != shape:
             raise InputError(path, "field 'shape' %s does not match the axes' value counts %s"
-                             % (shape, [len(a["values"]) for a in self.axes]))
+                             % (shape, [len(self.axes[d[0]]["values"]) for d in dims]))
         self.shape = tuple(int(s) for s in shape)
         cells = int(np.prod(self.shape))
+        if self.is_list:
+            self.cell_values = self._cell_values(dims, cells)
+            self.shape = (cells,)
         if "cells" in doc and doc["cells"] != cells:
             raise InputError(path, "field 'cells' is %r, the shape has %d" % (doc["cells"], cells))
         self.classes = list(need(doc, "outcome_classes", path, list))
@@ -408,6 +418,35 @@ class SurvivalMap:
             raise InputError(path, "field 'results.outcome' holds %s, not in 'outcome_classes'"
                              % ", ".join(repr(u) for u in unknown))
         self.markers = doc.get("markers", {}) if isinstance(doc.get("markers", {}), dict) else {}
+
+    def _dims(self):
+        """The axes of each dimension: a sample's one, a grid's one per axis or group."""
+        if self.sampled:
+            return [list(range(len(self.axes)))]
+        dims, of_group = [], {}
+        for k, a in enumerate(self.axes):
+            g = a["group"]
+            if g is not None and g in of_group:
+                dims[of_group[g]].append(k)
+                continue
+            if g is not None:
+                of_group[g] = len(dims)
+            dims.append([k])
+        for d in dims:
+            if len({len(self.axes[k]["values"]) for k in d}) != 1:
+                raise InputError(self.path, "field 'axes': the axes of one %s have different value counts"
+                                 % ("sample" if self.sampled else "group"))
+        return dims
+
+    def _cell_values(self, dims, cells):
+        """Each axis's value in each cell (cells in row-major order of the dimensions)."""
+        sizes = [len(self.axes[d[0]]["values"]) for d in dims]
+        index = np.indices(sizes).reshape(len(sizes), -1) if cells else np.zeros((len(sizes), 0), int)
+        out = [None] * len(self.axes)
+        for j, d in enumerate(dims):
+            for k in d:
+                out[k] = self.axes[k]["values"][index[j]]
+        return out
 
     def result(self, field):
         if field not in self.results:

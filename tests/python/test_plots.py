@@ -106,6 +106,23 @@ SWEEP_WALKING = {
     "horizon": 10,
 }
 
+# the same region sampled: force and phi_c drawn per cell (a list of cells, drawn as a scatter)
+SWEEP_SAMPLED = {
+    "base": SWEEP_BASE,
+    "sample": {"n": 16, "seed": 4, "method": "sobol"},
+    "axes": [{"name": "phi_c after the push", "path": "phi_c_schedule.values[0]", "uniform": [-0.3, 0.0]},
+             {"name": "push force", "path": "pushes[0].force", "choice": [0.0, 60.0, 160.0]}],
+    "horizon": 10,
+}
+
+# a grid with an axis group: force and duration paired
+SWEEP_GROUPED = {
+    "base": SWEEP_BASE,
+    "axes": [{"paths": ["pushes[0].force", "pushes[0].duration"], "points": [[0.0, 0.1], [160.0, 0.1], [40.0, 0.05]]},
+             {"name": "phi_c after the push", "path": "phi_c_schedule.values[0]", "values": [-0.1, 0.0]}],
+    "horizon": 10,
+}
+
 FELL = ("fell_forward", "fell_backward")
 
 
@@ -332,7 +349,8 @@ class Heatmap(PlotTestBase):
     @classmethod
     def setUpClass(cls):
         super().setUpClass()
-        for name, cfg in (("mixed", SWEEP_MIXED), ("walking", SWEEP_WALKING)):
+        for name, cfg in (("mixed", SWEEP_MIXED), ("walking", SWEEP_WALKING), ("sampled", SWEEP_SAMPLED),
+                          ("grouped", SWEEP_GROUPED)):
             with open(cls.path("sweep_%s.json" % name), "w") as f:
                 json.dump(cfg, f)
             cls.reinit("sweep", cls.path("sweep_%s.json" % name), "-o", cls.path("map_%s.json" % name), "-j", "1")
@@ -347,6 +365,48 @@ class Heatmap(PlotTestBase):
         out = m.result("outcome")
         self.assertEqual(out[1, 0], "walking", "no push at phi_c_normal walks\n%s" % out)
         self.assertTrue(np.isin(out[:, 2], FELL).all(), "160 N: falls at every phi_c\n%s" % out)
+
+    def test_sampled_map_is_a_scatter_in_the_outcome_colours_with_basin_stability(self):
+        m = rp.SurvivalMap(self.path("map_sampled.json"))
+        self.assertTrue(m.is_list)
+        self.assertEqual(m.shape, (16,))
+        self.assertEqual(list(m.cell_values[1]), list(m.axes[1]["values"]))
+        self.assertTrue(set(m.cell_values[1]) <= {0.0, 60.0, 160.0})
+        out = m.result("outcome")
+        present = set(out)
+        self.assertIn("walking", present)
+        self.assertTrue(present & set(FELL), "160 N falls\n%s" % out)
+        png = self.path("scatter_sampled.png")
+        self.script("plot_heatmap.py", self.path("map_sampled.json"), "-o", png, "--x", "push force",
+                    "--y", "phi_c after the push")
+        self.assert_png(png)
+        for c in ("walking",) + FELL:
+            frac = color_fraction(png, rp.OUTCOME_COLORS[c])
+            if c in present:
+                self.assertGreater(frac, 0.0, c)
+            else:
+                self.assertEqual(frac, 0.0, c)
+        import plot_heatmap
+        bs = m.doc["basin_stability"]["walking"]
+        label = plot_heatmap.class_label(m, "walking", int((out == "walking").sum()))
+        self.assertIn("%.1f %%" % (100 * bs["fraction"]), label)
+        self.assertIn("%.1f\u2013%.1f %%" % (100 * bs["ci95"][0], 100 * bs["ci95"][1]), label)
+        r = self.script("plot_heatmap.py", self.path("map_sampled.json"), "-o", png, "--slice", "0=1", expect=2)
+        self.assertIn("--slice", r.stderr)
+        r = self.script("plot_heatmap.py", self.path("map_sampled.json"), "--list")
+        self.assertIn("16 values", r.stdout)
+
+    def test_grouped_grid_map_is_a_list_of_cells(self):
+        m = rp.SurvivalMap(self.path("map_grouped.json"))
+        self.assertTrue(m.is_list)
+        self.assertEqual(m.shape, (6,))
+        self.assertEqual(list(m.cell_values[0]), [0.0, 0.0, 160.0, 160.0, 40.0, 40.0])
+        self.assertEqual(list(m.cell_values[1]), [0.1, 0.1, 0.1, 0.1, 0.05, 0.05])
+        self.assertEqual(list(m.cell_values[2]), [-0.1, 0.0] * 3)
+        png = self.path("scatter_grouped.png")
+        self.script("plot_heatmap.py", self.path("map_grouped.json"), "-o", png, "--y", "2")
+        self.assert_png(png)
+        self.assertGreater(color_fraction(png, rp.OUTCOME_COLORS["walking"]), 0.0005)
 
     def test_every_outcome_class_of_a_map_has_a_colour_and_a_label(self):
         # the class list is core/outcome.h's table, written into every map by reinit
