@@ -50,6 +50,9 @@ int dry_run(const Json& doc, const Shard& shard, int nthreads) {
   const double snaps = e.snapshot_s / nthreads * static_cast<double>(mine) / static_cast<double>(cells);
   const double est = snaps + e.per_cell_s * static_cast<double>(mine) / nthreads;
   std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", cells, mine, shape.size(), e.snapshots);
+  if (probe.sampled)
+    std::printf("sample: %d cells drawn (%s, seed %d)\n", probe.sample.n,
+                probe.sample.method == SampleMethod::sobol ? "scrambled Sobol" : "random", probe.sample.seed);
   std::printf("calibration: %.1f ms per cell over %zu cells (%zu cut at the wall-time cap, their time extrapolated), "
               "snapshots %.2f s; took %.2f s\n",
               e.per_cell_s * 1e3, e.calibration_cells, e.capped, e.snapshot_s, e.calibration_s);
@@ -73,6 +76,11 @@ void write_map(const SweepConfig& cfg, const SweepArgs& a, const SweepOutcome& r
     std::fprintf(stderr, "reinit: warning: all %zu cells that kept walking ended undecided: stop.duration ran out before "
                  "the horizon (%d BSPs after the last push); give a longer stop.duration ('reinit sweep --dry-run' "
                  "says how long)\n", undecided, cfg.horizon);
+  if (cfg.sampled) {
+    const Json& w = map["basin_stability"]["walking"];
+    std::fprintf(stderr, "reinit: basin stability (walking) %.4f, 95 %% Wilson interval [%.4f, %.4f] over %zu cells\n",
+                 w["fraction"].get<double>(), w["ci95"][0].get<double>(), w["ci95"][1].get<double>(), total);
+  }
 }
 
 // the sweep itself, resumable from OUTPUT.journal; exit 130 when stopped by a signal
