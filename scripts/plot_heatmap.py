@@ -10,6 +10,11 @@ written in each cell.
 other maps are sliced: choose the two drawn axes with --x/--y and fix the rest with
 --slice AXIS=VALUE (nearest grid value; the first value by default). AXIS is an axis index,
 its path ("pushes[0].force") or its name ("push force"). --list prints the axes.
+
+A sampled map ("sample" in its config) or one with axis groups is a list of cells: it is drawn
+as a scatter, one dot per cell in its outcome's colour, over two of its axes (--x/--y, by
+default the first two); the legend gives each class's count and, for a sample, its basin
+stability with the 95 % Wilson interval.
 """
 
 import argparse
@@ -43,6 +48,12 @@ def parse_args(argv=None):
     p.add_argument("--no-threshold", action="store_true",
                    help="do not mark the unmodulated survival threshold")
     p.add_argument("--list", action="store_true", help="print the map's axes and exit")
+    p.add_argument("--critical", action="append", default=[], metavar="CURVE",
+                   help="draw a curve of 'reinit critical' over the map (repeatable): its critical axis and "
+                        "one of its other axes must be the map's drawn axes (matched by path)")
+    p.add_argument("--simulated", action="store_true",
+                   help="adaptive maps: draw the cells filled from their corners lighter, the simulated "
+                        "ones in full colour")
 
     rp.add_size_args(p, 7.0, 4.6)
     return p.parse_args(argv)
@@ -170,8 +181,110 @@ def push_settings(m):
     return lines
 
 
+def overlay_critical(ax, m, paths, xk, yk):
+    """Each curve over the map: legend handles; InputError naming the curve and the field when
+    its axes are not the map's drawn ones."""
+    drawn = {m.axes[k]["path"]: k for k in (xk, yk) if k is not None}
+    handles = []
+    for path in paths:
+        curve = rp.CriticalCurve(path)
+        cpath = curve.critical["path"]
+        if cpath not in drawn:
+            raise rp.InputError(path, "field 'critical_axis.path' is %r, not an axis the map draws (%s)"
+                                % (cpath, ", ".join(drawn)))
+        other = [k for k, a in enumerate(curve.axes) if a["path"] in drawn and a["path"] != cpath]
+        if not other:
+            raise rp.InputError(path, "field 'axes': none of %s is the map's other drawn axis (%s)"
+                                % ([a["path"] for a in curve.axes], ", ".join(p for p in drawn if p != cpath)))
+        handles += rp.draw_critical(ax, curve, other[0], critical_on_y=drawn[cpath] == yk)
+    return handles
+
+
+def shade_filled(ax, m, idx, xk, yk, xe, ye):
+    """Adaptive maps: a white veil over the filled cells; the legend handle."""
+    from matplotlib.patches import Patch
+    if "simulated" not in m.doc["results"]:
+        raise rp.InputError(m.path, "missing field 'results.simulated' (--simulated needs an adaptive map)")
+    sim = m.doc["results"]["simulated"]
+    if not isinstance(sim, list) or len(sim) != int(np.prod(m.shape)) or not all(isinstance(v, bool) for v in sim):
+        raise rp.InputError(m.path, "field 'results.simulated' should be a list of %d true/false values"
+                            % int(np.prod(m.shape)))
+    filled = take_2d(~np.array(sim, bool).reshape(m.shape), idx, xk, yk)
+    veil = np.ma.masked_where(~filled, np.ones(filled.shape))
+    from matplotlib.colors import ListedColormap
+    ax.pcolormesh(xe, ye, veil, cmap=ListedColormap(["white"]), alpha=0.55, shading="flat", antialiased=False,
+                  linewidth=0, zorder=1.5)
+    return Patch(facecolor="#dddddd", edgecolor="none",
+                 label="lighter: filled from corners (%d);\nfull colour: simulated (%d)"
+                       % (int(filled.sum()), int((~filled).sum())))
+
+
 def fmt_num(v):
     return ("%.4g" % v).replace("-", "\u2212")
+
+
+def scatter_axes(m, args):
+    """(x, y) axis indices of a list map: --x/--y, else the first two (y None for one axis)."""
+    n = len(m.axes)
+    xk = m.find_axis(args.xaxis) if args.xaxis is not None else 0
+    if n == 1:
+        if args.yaxis is not None:
+            raise rp.InputError(m.path, "the map has one axis; --y does not apply")
+        return xk, None
+    yk = m.find_axis(args.yaxis) if args.yaxis is not None else next(k for k in range(n) if k != xk)
+    if yk == xk:
+        raise rp.InputError(m.path, "--x and --y name the same axis (%s)" % m.axes[xk]["name"])
+    return xk, yk
+
+
+def class_label(m, c, count):
+    """'walking: 245 (61.3 %, 95 % CI 56.4-65.9 %)' from the map's basin_stability."""
+    bs = m.doc.get("basin_stability")
+    entry = bs.get(c) if isinstance(bs, dict) else None
+    label = "%s: %d" % (rp.OUTCOME_LABELS.get(c, c), count)
+    if isinstance(entry, dict) and isinstance(entry.get("ci95"), list) and len(entry["ci95"]) == 2:
+        lo, hi = entry["ci95"]
+        label += " (%.1f %%, 95 %% CI %.1f–%.1f %%)" % (100 * entry["fraction"], 100 * lo, 100 * hi)
+    return label
+
+
+def draw_scatter(m, args, paths):
+    """A list map: one dot per cell in its outcome's colour over two axes."""
+    if args.slice:
+        raise rp.InputError(m.path, "--slice applies to grids; a sampled map's cells are drawn together")
+    if args.overlay != "none":
+        raise rp.InputError(m.path, "--overlay applies to grids; a sampled map has no cells to write in")
+    xk, yk = scatter_axes(m, args)
+    plt = rp.use_headless_backend()
+    outcome = m.result("outcome")
+    colors = rp.class_colors(m.classes, m.path)
+    present = [c for c in m.classes if (outcome == c).any()]
+    fig, ax = plt.subplots(figsize=(args.width, args.height))
+    x = m.cell_values[xk]
+    y = m.cell_values[yk] if yk is not None else np.zeros(len(x))
+    size = float(np.clip(3000.0 / max(len(x), 1), 4.0, 40.0))
+    for c in present:
+        sel = outcome == c
+        ax.scatter(x[sel], y[sel], s=size, c=colors[c], edgecolors="none", label=class_label(m, c, int(sel.sum())),
+                   zorder=3)
+    ax.set_xlabel(rp.axis_label(m.axes[xk]))
+    if yk is not None:
+        ax.set_ylabel(rp.axis_label(m.axes[yk]))
+    else:
+        ax.set_yticks([])
+    sample = m.doc.get("sample") if isinstance(m.doc.get("sample"), dict) else None
+    what = ("%d sampled cells (%s, seed %s)" % (len(x), sample.get("method", "?"), sample.get("seed", "?"))
+            if sample else "%d cells" % len(x))
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0, frameon=False, alignment="left",
+              title="outcome: cells" + (" (basin stability)" if sample else ""), markerscale=max(1.0, 6.0 / np.sqrt(size)))
+    settings = push_settings(m)
+    ax.set_title((args.title or "Survival map: " + what) + "".join("\n" + line for line in settings), loc="left")
+    prov = "reinit %s, commit %s, config %s" % (m.doc.get("reinit_version", "?"),
+                                               str(m.doc.get("git_commit", "?"))[:10],
+                                               str(m.doc.get("config_hash", "?"))[:12])
+    fig.text(0.995, 0.005, prov, ha="right", va="bottom", fontsize=6, color="#555555")
+    rp.save_figure(fig, args)
+    return 0
 
 
 def main(argv=None):
@@ -179,10 +292,13 @@ def main(argv=None):
     m = rp.SurvivalMap(args.map)
     if args.list:
         for k, a in enumerate(m.axes):
+            v = m.cell_values[k] if m.is_list else a["values"]
             print("%d: %s  path=%s  unit=%s  %d values %g..%g" % (
-                k, a["name"], a["path"], a["unit"] or "-", len(a["values"]), a["values"][0], a["values"][-1]))
+                k, a["name"], a["path"], a["unit"] or "-", len(a["values"]), np.min(v), np.max(v)))
         return 0
     paths = rp.output_paths(args)  # fail on a bad extension before the work
+    if m.is_list:
+        return draw_scatter(m, args, paths)
     xk, yk = choose_axes(m, args)
     drawn = [k for k in (xk, yk) if k is not None]
     idx = slice_indices(m, args, drawn)
@@ -284,6 +400,10 @@ def main(argv=None):
                                       label="unmodulated survival threshold:\nlargest walking |%s|%s\n"
                                             "(grid value nearest \u03c6c_normal) = %s %s"
                                             % (m.axes[pk]["name"], at, fmt_num(force), unit)))
+
+    if args.simulated:
+        handles.append(shade_filled(ax, m, idx, xk, yk, xe, ye))
+    handles += overlay_critical(ax, m, args.critical, xk, yk)
 
     if over is not None:
         vals = take_2d(over, idx, xk, yk)

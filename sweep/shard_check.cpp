@@ -2,6 +2,7 @@
 
 #include "sweep/cell_check.h"
 #include "sweep/grid.h"
+#include "sweep/sample.h"
 #include "sweep/survival_map.h"
 
 namespace reinit {
@@ -23,17 +24,34 @@ void check_config(const Json& j, const std::string& nm) {
   const Json& cfg = j["config"];
   need(fnv1a_hex(cfg.dump()) == j["config_hash"].get<std::string>(), "config",
        "does not match config_hash " + j["config_hash"].get<std::string>() + " (the map was edited)");
-  need(cfg.contains("axes") && cfg["axes"].is_array() && j.contains("axes") && j["axes"] == cfg["axes"], "axes",
-       "differ from config.axes (the map was edited)");
-  Json shape = Json::array();
-  size_t cells = 1;
-  for (const Json& a : cfg["axes"]) {
-    need(a.is_object() && a.contains("values") && a["values"].is_array(), "config.axes", "an axis without values");
-    shape.push_back(a["values"].size());
-    cells *= a["values"].size();
+  need(cfg.contains("axes") && cfg["axes"].is_array() && !cfg["axes"].empty(), "config.axes", "missing or empty");
+  const bool sampled = cfg.contains("sample");
+  need(j.contains("sample") == sampled && (!sampled || j["sample"] == cfg["sample"]), "sample", "differs from config.sample (the map was edited)");
+  Json axes;
+  try {
+    axes = map_axes_of(cfg);  // a sample's values drawn again from its config
+  } catch (const std::exception& e) {
+    need(false, "config.axes", std::string("not a sweep's axes (") + e.what() + ")");
   }
+  need(j.contains("axes") && j["axes"] == axes, "axes",
+       sampled ? "differ from the values config.sample and config.axes draw (the map was edited)" : "differ from config.axes (the map was edited)");
+  const MapLayout lay = map_layout(axes, sampled, nm);
+  const Json shape = lay.shape;
   need(j.contains("shape") && j["shape"] == shape, "shape", "is not the axes' sizes " + shape.dump());
-  need(j["cells"] == Json(cells), "cells", "is not the product of the axes' sizes (" + std::to_string(cells) + ")");
+  need(j["cells"] == Json(lay.cells()), "cells", "is not the product of the axes' sizes (" + std::to_string(lay.cells()) + ")");
+}
+
+// a cell of an adaptive map filled from its face's corners (results.simulated false)
+bool filled_cell(const Json& res, size_t i) {
+  return res.contains("simulated") && res["simulated"].is_array() && i < res["simulated"].size() &&
+         res["simulated"][i] == Json(false);
+}
+
+// a filled cell holds its outcome (a class name, checked with the map) and nothing else
+void check_filled_cell(const Json& res, size_t i, const std::string& nm, const std::string& cell) {
+  for (auto it = res.begin(); it != res.end(); ++it)
+    if (it.key() != "outcome" && it.key() != "simulated" && !it.value()[i].is_null())
+      throw ConfigError(nm, cell + "results." + it.key() + ": a value in a filled cell (a filled cell has its outcome only)");
 }
 
 }  // namespace
@@ -61,6 +79,10 @@ void check_shard_content(const Json& j, const std::string& nm, int index,
     if (res["outcome"][i].is_null()) continue;  // not run: merge names it
     if (j["cell_checksums"][i] != Json(checksum_of(res, i)))
       throw ConfigError(nm, cell + "checksum mismatch (the cell was edited or damaged)");
+    if (filled_cell(res, i)) {
+      check_filled_cell(res, i, nm, cell);
+      continue;
+    }
     CellResult c;
     std::string problem = cell_from_map(res, i, c);
     if (problem.empty()) problem = cell_value_problem(c);

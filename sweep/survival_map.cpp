@@ -169,6 +169,20 @@ bool same_bits(const CellResult& a, const CellResult& b) {
   return true;
 }
 
+Json outcome_classes_json() {
+  Json names = Json::array();
+  for (const OutcomeInfo& o : kOutcomes) names.push_back(o.name);
+  return names;
+}
+
+void set_closing_blocks(Json& doc, const SweepConfig& grid, const std::vector<Json>& snapshots, const RunInfo& run,
+                        const Shard* shard, const Json& echo) {
+  doc["markers"] = {{"phi_c_normal", grid.base.model.posture.phi_c_normal}, {"horizon", grid.horizon}};
+  doc["snapshots"] = snapshots;
+  doc["run"] = run_info_json(run, grid.base.dt, shard);
+  doc["config"] = echo;
+}
+
 Json run_info_json(const RunInfo& run, double dt, const Shard* shard) {
   Json j = {{"dt", dt},
             {"threads", run.threads},
@@ -190,10 +204,11 @@ Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
   j["git_commit"] = git_commit();
   j["config_hash"] = cfg.hash;
   j["axes"] = cfg.echo["axes"];
+  if (cfg.sampled)  // a list of cells: each axis's value in each
+    for (size_t k = 0; k < cfg.axes.size(); ++k) j["axes"][k]["values"] = cfg.axes[k].values;
   j["shape"] = cfg.shape();
   j["cells"] = cfg.cells();
-  j["outcome_classes"] = Json::array();
-  for (const OutcomeInfo& o : kOutcomes) j["outcome_classes"].push_back(o.name);
+  j["outcome_classes"] = outcome_classes_json();
   Json results = Json::object();
   for (const Column& col : kColumns) {
     Json& a = results[col.name] = Json::array();
@@ -201,10 +216,11 @@ Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m) {
   }
   j["results"] = std::move(results);
   j["cell_checksums"] = cell_checksums(j["results"], cfg.cells());
-  j["markers"] = {{"phi_c_normal", cfg.base.model.posture.phi_c_normal}, {"horizon", cfg.horizon}};
-  j["snapshots"] = m.snapshots;
-  j["run"] = run_info_json(m.run, cfg.base.dt, m.sharded ? &m.shard : nullptr);
-  j["config"] = cfg.echo;
+  if (cfg.sampled) {
+    j["sample"] = cfg.echo["sample"];
+    j["basin_stability"] = basin_stability(j["results"]["outcome"]);
+  }
+  set_closing_blocks(j, cfg, m.snapshots, m.run, m.sharded ? &m.shard : nullptr, cfg.echo);
   return j;
 }
 
@@ -218,12 +234,10 @@ std::string map_json_to_csv(const Json& map) {
   const bool adaptive = res.contains("simulated");  // an adaptive map: run or filled
   o << (adaptive ? ",simulated\n" : "\n");
   const size_t n = map["cells"].get<size_t>();
-  Grid grid;
-  for (const Json& a : axes) grid.shape.push_back(a["values"].size());
+  const MapLayout lay = map_layout(axes, map.contains("sample"), "map");
   for (size_t i = 0; i < n; ++i) {
     o << i;
-    const std::vector<size_t> c = grid.coords(i);
-    for (size_t k = 0; k < c.size(); ++k) o << "," << axes[k]["values"][c[k]].dump();
+    for (size_t k = 0; k < axes.size(); ++k) o << "," << axes[k]["values"][lay.index(k, i)].dump();
     for (const Column& col : kColumns) o << "," << csv_value(res[col.name][i]);
     o << (adaptive ? "," + csv_value(res["simulated"][i]) + "\n" : "\n");
   }
@@ -281,6 +295,7 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
   merge_snapshots(out, shards);  // each shard computed the snapshots its cells use
   out["run"] = merged_run(shards, set.count);
   if (is_adaptive_map(out)) out["adaptive"] = adaptive_summary(out);
+  if (out.contains("sample")) out["basin_stability"] = basin_stability(out["results"]["outcome"]);
   return out;
 }
 

@@ -32,7 +32,7 @@ TEST_CASE("Philox4x32-10 gives Random123's known-answer vectors", "[push_process
 }
 
 TEST_CASE("process draws: uniforms in (0, 1) and the distributions' moments", "[push_process][rng]") {
-  Distribution uni, logu, normal, choice;
+  ProcessDistribution uni, logu, normal, choice;
   uni.uniform = {20, 80};
   logu.log_uniform = {10, 1000};
   normal.normal = {50, 10};

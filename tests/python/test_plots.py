@@ -106,6 +106,23 @@ SWEEP_WALKING = {
     "horizon": 10,
 }
 
+# the same region sampled: force and phi_c drawn per cell (a list of cells, drawn as a scatter)
+SWEEP_SAMPLED = {
+    "base": SWEEP_BASE,
+    "sample": {"n": 16, "seed": 4, "method": "sobol"},
+    "axes": [{"name": "phi_c after the push", "path": "phi_c_schedule.values[0]", "uniform": [-0.3, 0.0]},
+             {"name": "push force", "path": "pushes[0].force", "choice": [0.0, 60.0, 160.0]}],
+    "horizon": 10,
+}
+
+# a grid with an axis group: force and duration paired
+SWEEP_GROUPED = {
+    "base": SWEEP_BASE,
+    "axes": [{"paths": ["pushes[0].force", "pushes[0].duration"], "points": [[0.0, 0.1], [160.0, 0.1], [40.0, 0.05]]},
+             {"name": "phi_c after the push", "path": "phi_c_schedule.values[0]", "values": [-0.1, 0.0]}],
+    "horizon": 10,
+}
+
 FELL = ("fell_forward", "fell_backward")
 
 
@@ -332,7 +349,8 @@ class Heatmap(PlotTestBase):
     @classmethod
     def setUpClass(cls):
         super().setUpClass()
-        for name, cfg in (("mixed", SWEEP_MIXED), ("walking", SWEEP_WALKING)):
+        for name, cfg in (("mixed", SWEEP_MIXED), ("walking", SWEEP_WALKING), ("sampled", SWEEP_SAMPLED),
+                          ("grouped", SWEEP_GROUPED)):
             with open(cls.path("sweep_%s.json" % name), "w") as f:
                 json.dump(cfg, f)
             cls.reinit("sweep", cls.path("sweep_%s.json" % name), "-o", cls.path("map_%s.json" % name), "-j", "1")
@@ -347,6 +365,48 @@ class Heatmap(PlotTestBase):
         out = m.result("outcome")
         self.assertEqual(out[1, 0], "walking", "no push at phi_c_normal walks\n%s" % out)
         self.assertTrue(np.isin(out[:, 2], FELL).all(), "160 N: falls at every phi_c\n%s" % out)
+
+    def test_sampled_map_is_a_scatter_in_the_outcome_colours_with_basin_stability(self):
+        m = rp.SurvivalMap(self.path("map_sampled.json"))
+        self.assertTrue(m.is_list)
+        self.assertEqual(m.shape, (16,))
+        self.assertEqual(list(m.cell_values[1]), list(m.axes[1]["values"]))
+        self.assertTrue(set(m.cell_values[1]) <= {0.0, 60.0, 160.0})
+        out = m.result("outcome")
+        present = set(out)
+        self.assertIn("walking", present)
+        self.assertTrue(present & set(FELL), "160 N falls\n%s" % out)
+        png = self.path("scatter_sampled.png")
+        self.script("plot_heatmap.py", self.path("map_sampled.json"), "-o", png, "--x", "push force",
+                    "--y", "phi_c after the push")
+        self.assert_png(png)
+        for c in ("walking",) + FELL:
+            frac = color_fraction(png, rp.OUTCOME_COLORS[c])
+            if c in present:
+                self.assertGreater(frac, 0.0, c)
+            else:
+                self.assertEqual(frac, 0.0, c)
+        import plot_heatmap
+        bs = m.doc["basin_stability"]["walking"]
+        label = plot_heatmap.class_label(m, "walking", int((out == "walking").sum()))
+        self.assertIn("%.1f %%" % (100 * bs["fraction"]), label)
+        self.assertIn("%.1f\u2013%.1f %%" % (100 * bs["ci95"][0], 100 * bs["ci95"][1]), label)
+        r = self.script("plot_heatmap.py", self.path("map_sampled.json"), "-o", png, "--slice", "0=1", expect=2)
+        self.assertIn("--slice", r.stderr)
+        r = self.script("plot_heatmap.py", self.path("map_sampled.json"), "--list")
+        self.assertIn("16 values", r.stdout)
+
+    def test_grouped_grid_map_is_a_list_of_cells(self):
+        m = rp.SurvivalMap(self.path("map_grouped.json"))
+        self.assertTrue(m.is_list)
+        self.assertEqual(m.shape, (6,))
+        self.assertEqual(list(m.cell_values[0]), [0.0, 0.0, 160.0, 160.0, 40.0, 40.0])
+        self.assertEqual(list(m.cell_values[1]), [0.1, 0.1, 0.1, 0.1, 0.05, 0.05])
+        self.assertEqual(list(m.cell_values[2]), [-0.1, 0.0] * 3)
+        png = self.path("scatter_grouped.png")
+        self.script("plot_heatmap.py", self.path("map_grouped.json"), "-o", png, "--y", "2")
+        self.assert_png(png)
+        self.assertGreater(color_fraction(png, rp.OUTCOME_COLORS["walking"]), 0.0005)
 
     def test_every_outcome_class_of_a_map_has_a_colour_and_a_label(self):
         # the class list is core/outcome.h's table, written into every map by reinit
@@ -604,6 +664,176 @@ class Heatmap(PlotTestBase):
         import matplotlib.pyplot as plt
         plt.close(figs[0])
         self.assertIn("push 0: 0.1 s, 0.25 s after left BSP 2", title)
+
+
+# `reinit critical` on short runs: push force 20-180 N to 5 N at two onset delays (as in
+# tests/critical_test.cpp), the same lattice's survival map, phi_c bands at two forces, and a
+# small adaptive map
+CRITICAL_BASE = {"pushes": [{"force": 60, "onset": {"after": "left_bsp", "index": 1, "delay": 0.25}}],
+                 "phi_c_schedule": {"values": [-0.1]}, "stop": {"duration": 8}}
+CRITICAL = {"base": CRITICAL_BASE, "horizon": 4,
+            "axes": [{"name": "push delay", "path": "pushes[0].onset.delay", "values": [0.1, 0.3]},
+                     {"name": "push force", "path": "pushes[0].force", "critical": True,
+                      "linspace": {"start": 20, "stop": 180}, "tolerance": 5, "probes": 3}]}
+CRITICAL_MAP = {"base": CRITICAL_BASE, "horizon": 4,
+                "axes": [{"name": "push force", "path": "pushes[0].force", "linspace": {"start": 20, "stop": 180, "count": 9}},
+                         {"name": "push delay", "path": "pushes[0].onset.delay", "values": [0.1, 0.3]}]}
+BANDS = {"base": CRITICAL_BASE, "horizon": 4,
+         "axes": [{"path": "pushes[0].force", "values": [0, 60]},
+                  {"path": "phi_c_schedule.values[0]", "critical": True, "linspace": {"start": -0.7, "stop": 0.3},
+                   "tolerance": 0.05, "probes": 4, "bands": True}]}
+ADAPTIVE = {"base": CRITICAL_BASE, "horizon": 4, "adaptive": {"initial": [3, 3]},
+            "axes": [{"name": "push force", "path": "pushes[0].force", "linspace": {"start": 20, "stop": 180, "count": 9}},
+                     {"path": "phi_c_schedule.values[0]", "linspace": {"start": -0.4, "stop": 0.1, "count": 9}}]}
+
+
+class Critical(PlotTestBase):
+    """plot_critical.py and plot_heatmap.py --critical / --simulated on outputs of reinit."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        for name, cfg, cmd in (("curve", CRITICAL, "critical"), ("bands", BANDS, "critical"),
+                               ("lattice", CRITICAL_MAP, "sweep"), ("adaptive", ADAPTIVE, "sweep")):
+            with open(cls.path("cfg_%s.json" % name), "w") as f:
+                json.dump(cfg, f)
+            cls.reinit(cmd, cls.path("cfg_%s.json" % name), "-o", cls.path("%s.json" % name), "-j", "2")
+
+    def test_curve_reads_what_reinit_writes(self):
+        c = rp.CriticalCurve(self.path("curve.json"))
+        self.assertEqual(c.critical["path"], "pushes[0].force")
+        self.assertEqual(len(c.points), 2)
+        m = rp.SurvivalMap(self.path("lattice.json"))
+        for j, p in enumerate(c.points):  # the bracket is where the lattice map changes
+            self.assertEqual(p["status"], "boundary")
+            col = list(m.result("outcome")[:, j])
+            first_fall = col.index(next(o for o in col if o != "walking"))
+            self.assertLessEqual(p["fell"] - p["survived"], c.critical["tolerance"] + 1e-12)
+            self.assertLessEqual(m.axes[0]["values"][first_fall - 1], p["survived"])
+        b = rp.CriticalCurve(self.path("bands.json"))
+        self.assertTrue(b.bands)
+        self.assertTrue(any(p["bands"] for p in b.points))
+
+    def test_plot_curve_and_bands(self):
+        for name in ("curve", "bands"):
+            out = self.path("plot_%s.png" % name)
+            self.script("plot_critical.py", self.path("%s.json" % name), "-o", out)
+            self.assert_png(out)
+        self.script("plot_critical.py", self.path("curve.json"), "-o", self.path("plot_across.png"), "--across")
+        self.assert_png(self.path("plot_across.png"))
+
+    def test_curve_over_a_map_with_matching_axes(self):
+        out = self.path("heat_curve.png")
+        self.script("plot_heatmap.py", self.path("lattice.json"), "--critical", self.path("curve.json"), "-o", out)
+        self.assert_png(out)
+        r = self.script("plot_heatmap.py", self.path("adaptive.json"), "--critical", self.path("curve.json"),
+                        "-o", self.path("heat_mismatch.png"), expect=2)
+        self.assertIn("curve.json", r.stderr)
+        self.assertIn("axes", r.stderr)
+        self.assertFalse(os.path.exists(self.path("heat_mismatch.png")))
+
+    def test_simulated_and_filled_cells(self):
+        out = self.path("heat_simulated.png")
+        self.script("plot_heatmap.py", self.path("adaptive.json"), "--simulated", "-o", out)
+        self.assert_png(out)
+        doc = rp.load_json(self.path("adaptive.json"))
+        self.assertIn(False, doc["results"]["simulated"])
+        # the full colour stays on the simulated cells only: less of it than without --simulated
+        plain = self.path("heat_plain.png")
+        self.script("plot_heatmap.py", self.path("adaptive.json"), "-o", plain)
+        walk = rp.OUTCOME_COLORS["walking"]
+        self.assertLess(color_fraction(out, walk), color_fraction(plain, walk))
+        r = self.script("plot_heatmap.py", self.path("lattice.json"), "--simulated", "-o", self.path("x.png"),
+                        expect=2)
+        self.assertIn("lattice.json", r.stderr)
+        self.assertIn("results.simulated", r.stderr)
+
+    def test_bad_curves_are_exit_2(self):
+        good = rp.load_json(self.path("curve.json"))
+        cases = {
+            "format": ("format", lambda c: c.__setitem__("format", "reinit-survival-map")),
+            "no_axis": ("critical_axis.path", lambda c: c["critical_axis"].pop("path")),
+            "fell": ("results[0].fell", lambda c: c["results"][0].__setitem__("fell", "high")),
+            "status": ("results[1].status", lambda c: c["results"][1].__setitem__("status", "maybe")),
+            "unfinished": ("results[0]", lambda c: c["results"].__setitem__(0, None)),
+            "count": ("results", lambda c: c["results"].pop()),
+            "islands": ("results[0].islands", lambda c: c["results"][0].__setitem__("islands", 3)),
+            "at": ("results[0].pushes[0].onset.delay", lambda c: c["results"][0].pop("pushes[0].onset.delay")),
+        }
+        for name, (field, spoil) in cases.items():
+            c = copy.deepcopy(good)
+            spoil(c)
+            bad = self.path("bad_curve_%s.json" % name)
+            with open(bad, "w") as f:
+                json.dump(c, f)
+            for script, args in (("plot_critical.py", [bad]),
+                                 ("plot_heatmap.py", [self.path("lattice.json"), "--critical", bad])):
+                r = self.script(script, *args, "-o", self.path("bad_curve.png"), expect=2)
+                self.assertIn("bad_curve_%s.json" % name, r.stderr, name)
+                self.assertIn(field, r.stderr, name)
+        bands = rp.load_json(self.path("bands.json"))
+        point = next(p for p in bands["results"] if p["bands"])
+        point["bands"][0]["to"] = point["bands"][0]["from"] - 1
+        with open(self.path("bad_band.json"), "w") as f:
+            json.dump(bands, f)
+        r = self.script("plot_critical.py", self.path("bad_band.json"), "-o", self.path("bad_curve.png"), expect=2)
+        self.assertIn("bands[0].to", r.stderr)
+        self.assertFalse(os.path.exists(self.path("bad_curve.png")))
+
+
+def synthetic_branch(lost=True):
+    """A branch following the reinit-branch contract (what reinit branch writes)."""
+    rows = []
+    for i, v in enumerate([2000.0, 1500.0, 1000.0, 500.0]):
+        r = {"index": i, "value": v,
+             "walking": {"speed": 0.82 + 0.01 * i, "peak_torque_stance_per_weight": {"hip": 0.05, "knee": 0.07,
+                                                                                   "ankle": 0.05}},
+             "stability": {"dominant_modulus": 0.64 - 0.1 * i, "period": 1.03},
+             "critical": {"phase": 0.5, "survived_N": 79.0 + 50 * i, "fell_N": 80.0 + 50 * i}}
+        rows.append(r)
+    rows.append({"index": 4, "value": 350.0, "lost": "no gait: the walker fell on the way from the previous value's gait"})
+    doc = {"format": "reinit-branch", "param": "model.joints.k_r", "from": 2000, "to": 350, "steps": 4,
+           "values": rows if lost else rows[:-1],
+           "lost": {"value": 350.0, "reason": rows[-1]["lost"]} if lost else None,
+           "ended": {"value": 350.0, "reason": rows[-1]["lost"]} if lost else None}
+    return doc
+
+
+class Branch(PlotTestBase):
+    def test_branch_figure(self):
+        src = self.path("branch.json")
+        with open(src, "w") as f:
+            json.dump(synthetic_branch(), f)
+        out = self.path("branch.png")
+        self.script("plot_branch.py", src, "-o", out)
+        self.assert_png(out)
+
+    def test_branch_without_critical_push_and_not_lost(self):
+        doc = synthetic_branch(lost=False)
+        for r in doc["values"]:
+            del r["critical"]
+        src = self.path("branch_plain.json")
+        with open(src, "w") as f:
+            json.dump(doc, f)
+        out = self.path("branch_plain.svg")
+        self.script("plot_branch.py", src, "-o", out)
+        self.assertTrue(os.path.isfile(out))
+
+    def test_not_a_branch_is_exit_2(self):
+        src = self.path("not_branch.json")
+        with open(src, "w") as f:
+            json.dump(synthetic_map(["walking"], [{"name": "f", "path": "pushes[0].force", "values": [0.0]}]), f)
+        r = self.script("plot_branch.py", src, "-o", self.path("nb.png"), expect=2)
+        self.assertIn("not a branch file", r.stderr)
+
+    def test_bad_value_field_is_exit_2(self):
+        doc = synthetic_branch()
+        doc["values"][1]["walking"]["speed"] = "fast"
+        src = self.path("bad_branch.json")
+        with open(src, "w") as f:
+            json.dump(doc, f)
+        r = self.script("plot_branch.py", src, "-o", self.path("bb.png"), expect=2)
+        self.assertIn("walking.speed", r.stderr)
 
 
 if __name__ == "__main__":
