@@ -13,14 +13,14 @@ namespace {
 // the draws of one BSP, each from its own counter
 enum Slot : std::uint32_t { kArrive = 0, kDelay1, kDelay2, kPhase1, kPhase2, kForce1, kForce2, kDirection };
 
-double draw(const Distribution& d, const PushProcess& p, std::uint32_t k, std::uint32_t s1, std::uint32_t s2) {
+double draw(const ProcessDistribution& d, const PushProcess& p, std::uint32_t k, std::uint32_t s1, std::uint32_t s2) {
   if (!d.given()) return 0.0;
   const double u1 = process_uniform(p.seed, p.realisation, k, s1);
   const double u2 = d.normal.sd > 0 ? process_uniform(p.seed, p.realisation, k, s2) : 0.5;
   return d.at(u1, u2);
 }
 
-void check_distribution(const Distribution& d, const std::string& at, double lo, double hi, const char* unit) {
+void check_distribution(const ProcessDistribution& d, const std::string& at, double lo, double hi, const char* unit) {
   const int kinds = !d.uniform.empty() + !d.log_uniform.empty() + !d.choice.empty() + (d.normal.sd > 0);
   if (kinds > 1) throw ConfigError(at, "give one of uniform, normal, log_uniform, choice (got " + std::to_string(kinds) + ")");
   for (const auto* pair : {&d.uniform, &d.log_uniform}) {
@@ -43,7 +43,7 @@ void check_distribution(const Distribution& d, const std::string& at, double lo,
 
 }  // namespace
 
-double Distribution::at(double u1, double u2) const {
+double ProcessDistribution::at(double u1, double u2) const {
   if (!uniform.empty()) return uniform[0] + u1 * (uniform[1] - uniform[0]);
   if (!log_uniform.empty()) return log_uniform[0] * std::pow(log_uniform[1] / log_uniform[0], u1);
   if (!choice.empty()) {

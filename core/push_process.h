@@ -21,7 +21,7 @@ struct NormalDist {
 
 // one of: uniform [lo, hi], normal {mean, sd}, log_uniform [lo, hi] (0 < lo), choice [values]
 // (each equally likely); a plain number in a config is read as choice [number]. None given: 0.
-struct Distribution {
+struct ProcessDistribution {
   std::vector<double> uniform, log_uniform, choice;
   NormalDist normal;
   bool given() const { return !uniform.empty() || !log_uniform.empty() || !choice.empty() || normal.sd > 0; }
@@ -36,9 +36,9 @@ enum class PushShape { square, half_sine };  // a push's time course (also scena
 struct PushProcess {
   double probability = 0.0;  // chance of a push after each BSP of the kind (0: no process)
   ProcessAfter after = ProcessAfter::any_bsp;
-  Distribution delay;  // after the BSP [s]
-  Distribution phase;  // further delay in steady-gait step periods [1]
-  Distribution force;  // magnitude [N]
+  ProcessDistribution delay;  // after the BSP [s]
+  ProcessDistribution phase;  // further delay in steady-gait step periods [1]
+  ProcessDistribution force;  // magnitude [N]
   PushDirection direction = PushDirection::backward;
   double duration = 0.1;  // [s]
   PushShape shape = PushShape::square;
@@ -76,7 +76,7 @@ template <class V> void visit_fields(NormalDist& d, V& v) {
   v.num("sd", d.sd, "1", Range{0.0, 1e6});
 }
 
-template <class V> void visit_fields(Distribution& d, V& v) {
+template <class V> void visit_fields(ProcessDistribution& d, V& v) {
   v.numbers("uniform", d.uniform, "1", Range{-1e6, 1e6});
   v.object("normal", d.normal);
   v.numbers("log_uniform", d.log_uniform, "1", Range{0.0, 1e6, true, false});
