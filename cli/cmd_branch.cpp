@@ -124,6 +124,7 @@ int run(const BranchArgs& a) {
   if (a.out.empty()) throw ConfigError("--output", "a branch path is required");
   check_writable(a.out, "--output");
   const std::string journal = a.out + ".journal";
+  check_distinct(scenario_inputs(a.config, base), {{"--output", a.out}, {"--output (its journal)", journal}});
   const Json key = run_key(base, s);
   Journalled j = read_journal(journal, key);
   const size_t resumed = j.rows.size();

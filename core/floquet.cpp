@@ -40,7 +40,8 @@ FixedPoint newton_fixed_point(const SectionMap& f, const Eigen::VectorXd& y0, do
   fp.residual = r.cwiseAbs().maxCoeff();
   fp.outputs = out;
   for (; fp.iterations < max_iter && !(fp.residual < tol); ++fp.iterations) {
-    const Linearisation L = fd_jacobian(f, fp.y, h);
+    Linearisation L = fd_jacobian(f, fp.y, h);
+    if (!L.ok) L = fd_jacobian(f, fp.y, 0.1 * h);  // a perturbation met a failing stride: closer in
     if (!L.ok) {
       fp.failure = "the map fails near the iterate";
       return fp;
