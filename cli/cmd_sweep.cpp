@@ -49,7 +49,7 @@ int dry_run(const Json& doc, const Shard& shard, int nthreads) {
   const CostEstimate e = estimate_cost(probe, p, shape);
   const double snaps = e.snapshot_s / nthreads * static_cast<double>(mine) / static_cast<double>(cells);
   const double est = snaps + e.per_cell_s * static_cast<double>(mine) / nthreads;
-  std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", cells, mine, shape.size(), e.snapshots);
+  std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", cells, mine, probe.axes.size(), e.snapshots);
   if (probe.sampled)
     std::printf("sample: %d cells drawn (%s, seed %d)\n", probe.sample.n,
                 probe.sample.method == SampleMethod::sobol ? "scrambled Sobol" : "random", probe.sample.seed);

@@ -49,13 +49,13 @@ double number(const Json& obj, const char* key, const std::string& where) {
   return v.get<double>();
 }
 
-Distribution read_normal(const Json& v, const std::string& where) {
+AxisDistribution read_normal(const Json& v, const std::string& where) {
   if (!v.is_object()) throw ConfigError(where, "expected {\"mean\": m, \"sd\": s} (optionally \"bounds\": [lo, hi]), got " + v.dump());
   for (auto it = v.begin(); it != v.end(); ++it)
     if (it.key() != "mean" && it.key() != "sd" && it.key() != "bounds" && it.key().rfind('_', 0) != 0)
       throw ConfigError(where + "." + it.key(), "unknown key (normal has mean, sd and bounds)");
-  Distribution d;
-  d.kind = Distribution::normal;
+  AxisDistribution d;
+  d.kind = AxisDistribution::normal;
   d.mean = number(v, "mean", where);
   d.sd = number(v, "sd", where);
   if (!(d.sd > 0)) throw ConfigError(where + ".sd", "expected a number > 0, got " + format_number(d.sd));
@@ -70,10 +70,10 @@ Distribution read_normal(const Json& v, const std::string& where) {
   return d;
 }
 
-Distribution read_choice(const Json& v, const std::string& where) {
+AxisDistribution read_choice(const Json& v, const std::string& where) {
   if (!v.is_array() || v.empty()) throw ConfigError(where, "expected a non-empty array of numbers, got " + v.dump());
-  Distribution d;
-  d.kind = Distribution::choice;
+  AxisDistribution d;
+  d.kind = AxisDistribution::choice;
   for (size_t i = 0; i < v.size(); ++i) {
     if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
       throw ConfigError(where + "[" + std::to_string(i) + "]", "expected a number, got " + v[i].dump());
@@ -95,7 +95,7 @@ double inverse_normal_cdf(double p) {
   return x - u / (1 + x * u / 2);
 }
 
-double Distribution::value(double u) const {
+double AxisDistribution::value(double u) const {
   switch (kind) {
     case uniform: return std::clamp(lo + (hi - lo) * u, lo, hi);
     case log_uniform: return std::clamp(std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * u), lo, hi);
@@ -111,11 +111,11 @@ double Distribution::value(double u) const {
   return NAN;
 }
 
-size_t Distribution::index(double u) const {
+size_t AxisDistribution::index(double u) const {
   return std::min(count - 1, static_cast<size_t>(u * static_cast<double>(count)));
 }
 
-Json Distribution::to_json() const {
+Json AxisDistribution::to_json() const {
   switch (kind) {
     case uniform: return {{"uniform", {lo, hi}}};
     case log_uniform: return {{"log_uniform", {lo, hi}}};
@@ -134,7 +134,7 @@ bool has_distribution(const Json& entry) {
   return std::any_of(std::begin(kKinds), std::end(kKinds), [&](const char* k) { return entry.contains(k); });
 }
 
-Distribution distribution_from_json(const Json& entry, const std::string& where) {
+AxisDistribution distribution_from_json(const Json& entry, const std::string& where) {
   const char* kind = nullptr;
   for (const char* k : kKinds)
     if (entry.contains(k)) {
@@ -144,12 +144,12 @@ Distribution distribution_from_json(const Json& entry, const std::string& where)
   if (!kind) throw ConfigError(where, "expected one of uniform, normal, log_uniform, choice");
   const std::string w = where + "." + kind;
   const Json& v = entry[kind];
-  Distribution d;
+  AxisDistribution d;
   if (std::string(kind) == "normal") return read_normal(v, w);
   if (std::string(kind) == "choice") return read_choice(v, w);
   std::tie(d.lo, d.hi) = interval(v, w);
-  d.kind = std::string(kind) == "uniform" ? Distribution::uniform : Distribution::log_uniform;
-  if (d.kind == Distribution::log_uniform && !(d.lo > 0))
+  d.kind = std::string(kind) == "uniform" ? AxisDistribution::uniform : AxisDistribution::log_uniform;
+  if (d.kind == AxisDistribution::log_uniform && !(d.lo > 0))
     throw ConfigError(w, "expected 0 < lo < hi (a log-uniform range), got lo = " + format_number(d.lo));
   return d;
 }

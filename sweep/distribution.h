@@ -11,7 +11,7 @@
 
 namespace reinit {
 
-struct Distribution {
+struct AxisDistribution {
   enum Kind { uniform, normal, log_uniform, choice, points } kind = uniform;
   double lo = 0, hi = 0;            // uniform, log_uniform: the interval; normal: the bounds (+-inf: none)
   double mean = 0, sd = 1;          // normal
@@ -35,6 +35,6 @@ double inverse_normal_cdf(double p);
 // log_uniform, choice it holds); ConfigError naming `where` and the field. has: whether it
 // holds one at all (false: the entry gives values or linspace)
 bool has_distribution(const Json& entry);
-Distribution distribution_from_json(const Json& entry, const std::string& where);
+AxisDistribution distribution_from_json(const Json& entry, const std::string& where);
 
 }  // namespace reinit

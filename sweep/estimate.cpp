@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/config_io.h"
+#include "sweep/cell_combos.h"
 #include "sweep/runner.h"
 
 namespace reinit {
@@ -84,8 +85,9 @@ CostEstimate estimate_cost(const SweepConfig& probe, const Probe& p, const std::
   CostEstimate e;
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<int> snap_axes = probe.snapshot_axes();
-  e.snapshots = SubGrid(Grid{shape}, snap_axes).grid.cells();
-  const SubGrid combos(probe.grid(), snap_axes);
+  // a sample is made whole (its probe is the sweep): its snapshots are counted by value
+  const CellCombos combos(probe, snap_axes);
+  e.snapshots = probe.sampled ? combos.count() : SubGrid(Grid{shape}, probe.dims_of(snap_axes)).grid.cells();
   std::map<size_t, Snapshot> made;  // by combination of the probe's snapshot axes
   double snap_wall = 0, cell_wall = 0;
   e.calibration_cells = p.cells.size();
@@ -95,7 +97,7 @@ CostEstimate estimate_cost(const SweepConfig& probe, const Probe& p, const std::
     const Model m = make_model(sc.model);
     const Snapshot* start = nullptr;
     if (sc.start == StartKind::snapshot) {
-      const size_t k = combos.index_of(probe.coords(cell));
+      const size_t k = combos.of(cell);
       if (!made.count(k)) {
         const auto ts = std::chrono::steady_clock::now();
         made.emplace(k, make_snapshot(m, sc));

@@ -41,7 +41,7 @@ std::vector<SampledAxis> sampled_axes_from_echo(const Json& echo) {
     s.entry = entry;
     if (group >= 0) {
       s.column = a.at("points").get<std::vector<double>>();
-      s.dist.kind = Distribution::points;
+      s.dist.kind = AxisDistribution::points;
       s.dist.count = s.column.size();
     } else {
       s.dist = distribution_from_json(a, where);
@@ -55,7 +55,7 @@ std::vector<double> draw_values(const SampleSpec& s, const SampledAxis& a) {
   std::vector<double> v(static_cast<size_t>(s.n));
   for (size_t i = 0; i < v.size(); ++i) {
     const double u = sample_unit(s, i, a.entry);
-    v[i] = a.dist.kind == Distribution::points ? a.column[a.dist.index(u)] : a.dist.value(u);
+    v[i] = a.dist.kind == AxisDistribution::points ? a.column[a.dist.index(u)] : a.dist.value(u);
   }
   return v;
 }

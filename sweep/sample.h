@@ -37,7 +37,7 @@ double sample_unit(const SampleSpec& s, size_t i, size_t entry);
 // one axis of a sampled sweep as its echo gives it: its distribution, a group's column of
 // points, and the entry (generator stream or Sobol dimension) it draws from
 struct SampledAxis {
-  Distribution dist;
+  AxisDistribution dist;
   std::vector<double> column;  // points: this path's value at each point
   size_t entry = 0;
 };

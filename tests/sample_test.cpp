@@ -43,7 +43,7 @@ double ks_distance(std::vector<double> v, const F& cdf) {
 // D above which a sample of n from the distribution is refused at the 0.1 % level
 double ks_limit(size_t n) { return 1.95 / std::sqrt(static_cast<double>(n)); }
 
-std::vector<double> draws(const Distribution& d, SampleMethod m, size_t n, int seed = 7) {
+std::vector<double> draws(const AxisDistribution& d, SampleMethod m, size_t n, int seed = 7) {
   SampleSpec s;
   s.n = static_cast<int>(n);
   s.seed = seed;
@@ -54,7 +54,7 @@ std::vector<double> draws(const Distribution& d, SampleMethod m, size_t n, int s
   return draw_values(s, a);
 }
 
-Distribution dist(const char* text) { return distribution_from_json(Json::parse(text), "axes[0]"); }
+AxisDistribution dist(const char* text) { return distribution_from_json(Json::parse(text), "axes[0]"); }
 
 Json sampled_sweep(const std::string& sample, const std::string& axes) {
   return Json::parse(R"({"base": {"pushes": [{"force": 60, "onset": {"after": "left_bsp", "index": 1, "delay": 0.25}}],
