@@ -16,6 +16,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# the lanes: Highway (vectors, run-time choice of the instruction set) and SLEEF (sin/cos)
+find_package(hwy REQUIRED)
+find_library(SLEEF_LIBRARY sleef REQUIRED)
 
 # the commit the binary is built from (+dirty), stamped into every output; refreshed at every
 # build, the header changes only when the commit does
@@ -41,9 +44,11 @@ add_library(reinit_core
   core/model.cpp core/dynamics.cpp core/walker.cpp core/simulate.cpp core/scenario.cpp
   core/drive.cpp core/snapshot.cpp core/snapshot_io.cpp core/trajectory.cpp
   core/config_io.cpp core/file_io.cpp core/json_strict.cpp core/report.cpp
-  core/field_docs.cpp core/field_descriptions.cpp)
+  core/field_docs.cpp core/field_descriptions.cpp core/lanes.cpp)
+# the lanes for AVX-512, AVX2, SSE4 and the scalar fallback (SSSE3 only costs compile time)
+set_source_files_properties(core/lanes.cpp PROPERTIES COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=HWY_SSSE3")
 target_include_directories(reinit_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(reinit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(reinit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json hwy::hwy ${SLEEF_LIBRARY})
 target_compile_options(reinit_core PRIVATE ${REINIT_WARNINGS})
 add_dependencies(reinit_core reinit_version)
 
@@ -120,14 +125,14 @@ if(REINIT_BUILD_BENCH)
     # bench/check_recovery.py runs bench_recovery and tests the numbers of its JSON output
     set(REINIT_CHECK_RECOVERY /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/check_recovery.py)
     # the early-exit study keeps working on a small grid with a known near miss: the
-    # one-section rule must show a false recovery, the default rule (k = 2, tol 0.15) none
+    # one-section rule (tol 0.3) must show a false recovery, the default rule (k = 2, tol 0.15) none
     add_test(NAME bench_recovery_smoke
              COMMAND ${REINIT_CHECK_RECOVERY} near_miss -- $<TARGET_FILE:bench_recovery> --strides 20 -j 2
                      ${CMAKE_SOURCE_DIR}/tests/data/recovery_smoke.json)
     set_tests_properties(bench_recovery_smoke PROPERTIES TIMEOUT 300)
     # --check fails a rule that the grid shows to be wrong (the one-section rule above) ...
     add_test(NAME bench_recovery_check_fails
-             COMMAND ${REINIT_CHECK_RECOVERY} check_fails -- $<TARGET_FILE:bench_recovery> --check --rule 1,0.15
+             COMMAND ${REINIT_CHECK_RECOVERY} check_fails -- $<TARGET_FILE:bench_recovery> --check --rule 1,0.3
                      --strides 20 -j 2 ${CMAKE_SOURCE_DIR}/tests/data/recovery_smoke.json)
     set_tests_properties(bench_recovery_check_fails PROPERTIES TIMEOUT 300)
     # ... and the demo's own rule (tolerance 0.5, looser than the default) holds on the demo's

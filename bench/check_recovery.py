@@ -5,7 +5,7 @@ expectation on the numbers (not on the printed text).
   bench/check_recovery.py CHECK -- BENCH_RECOVERY ARGS...
 
 CHECK is one of
-  near_miss      the one-section rule (k 1, tol 0.15) shows a false recovery within the horizon
+  near_miss      the one-section rule (k 1, tol 0.3) shows a false recovery within the horizon
                  on every config; the default rule (k 2, tol 0.15) none, within the horizon or later
   check_fails    --check fails (exit status 1) on every config, with a false recovery
   check_passes   --check passes (exit status 0) on every config, without a false recovery
@@ -27,8 +27,8 @@ def rule(cfg, k, tol):
 
 
 def near_miss(cfg):
-    one, two = rule(cfg, 1, 0.15), rule(cfg, 2, 0.15)
-    return [("k 1 tol 0.15 false_in_horizon > 0", one["false_in_horizon"] > 0),
+    one, two = rule(cfg, 1, 0.3), rule(cfg, 2, 0.15)
+    return [("k 1 tol 0.3 false_in_horizon > 0", one["false_in_horizon"] > 0),
             ("k 2 tol 0.15 false_in_horizon == 0", two["false_in_horizon"] == 0),
             ("k 2 tol 0.15 false_any_time == 0", two["false_any_time"] == 0)]
 

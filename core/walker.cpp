@@ -86,13 +86,44 @@ Snapshot Walker::snapshot() const {
   return s;
 }
 
-StepEvents Walker::advance() {
-  StepEvents ev;
+void Walker::rk4(State& x, const Discrete& d, double h, Terms* terms) {
+  LaneDiscrete ld;
+  ld.set(0, d);
+  rk4_lanes(1, *m_, ld, x.data(), &h, work_, terms ? &terms->T_r[0] : nullptr);
+}
+
+void Walker::begin_step() {
   prev_ = x_;
   step_disc_ = disc_;
-  Sys sys{m_, &disc_, &terms_};
-  rk4_.step(sys, x_, dt_);
+}
+
+void Walker::stepped(const double* x, const double* terms, int lane, int width) {
+  for (int i = 0; i < kStateSize; ++i) x_[i] = x[i * width + lane];
+  double* t = &terms_.T_r[0];
+  for (int i = 0; i < kTermsSize; ++i) t[i] = terms[i * width + lane];
   ++n_;
+}
+
+StepEvents Walker::advance() {
+  begin_step();
+  rk4(x_, disc_, dt_, &terms_);
+  ++n_;
+  return events();
+}
+
+bool Walker::may_have_events(double clear_l, double clear_r, bool non_finite) const {
+  const FallParams& f = m_->params.fall;
+  if (non_finite || std::fabs(x_[ix::xd1]) > f.max_speed || std::fabs(x_[ix::xd2]) > f.max_speed) return true;
+  for (int i = ix::xd3; i <= ix::xd6; ++i)
+    if (std::fabs(x_[i]) > f.max_rate) return true;
+  if ((prev_[ix::up1] <= 0.0 && x_[ix::up1] > 0.0) || (prev_[ix::up2] <= 0.0 && x_[ix::up2] > 0.0)) return true;
+  // release (in contact, clearance >= 0) or touchdown (not in contact, clearance < 0)
+  if ((clear_l >= 0.0) == disc_.contact[kLeft] || (clear_r >= 0.0) == disc_.contact[kRight]) return true;
+  return x_[ix::x2] - terrain_height(m_->params.ground, x_[ix::x1]) < f.hip_height;
+}
+
+StepEvents Walker::events() {
+  StepEvents ev;
 
   // divergence: non-finite or runaway state is an outcome, never a crash
   const FallParams& f = m_->params.fall;
@@ -185,10 +216,9 @@ bool Walker::fell_forward() const {
 State Walker::left_bsp_section() {
   // the step's start state and discrete state reproduce the step; find the substep h in
   // (0, dt] where the left ankle height crosses 0
-  Sys sys{m_, &step_disc_, nullptr};
   auto height_after = [&](double h, State& out) {
     out = prev_;
-    if (h > 0) rk4_sub_.step(sys, out, h);
+    if (h > 0) rk4(out, step_disc_, h, nullptr);
     return clearance(*m_, out, kLeft);
   };
   State xa, xb;

@@ -9,7 +9,7 @@
 #include "core/dynamics.h"
 #include "core/model.h"
 #include "core/params.h"
-#include "core/rk4.h"
+#include "core/lanes.h"
 #include "core/state.h"
 
 namespace reinit {
@@ -65,6 +65,18 @@ class Walker {
   // one RK4 step with the discrete state as set, then the events
   StepEvents advance();
 
+  // advance() in parts, for a batch that integrates many walkers in lockstep (core/batch):
+  // begin_step(), then the batch's RK4 step of this walker's state and discrete state
+  // (stepped() receives the new state and the first stage's terms, lane `lane` of a
+  // structure-of-arrays batch of `width`), then events() exactly as advance() runs them
+  void begin_step();
+  void stepped(const double* x, const double* terms, int lane, int width);
+  StepEvents events();  // after the step (advance() or stepped())
+  // the events the step can have, from the batch's clearances: false when no event test
+  // (divergence, posture-neuron onset, touchdown, release, fall) can fire, so events() would
+  // return nothing and change nothing
+  bool may_have_events(double clear_l, double clear_r, bool non_finite) const;
+
   // right after a step with a left BSP: the state at the crossing, by RK4 substeps from the
   // step's start with the secant method on the ankle height
   State left_bsp_section();
@@ -87,21 +99,13 @@ class Walker {
   bool fell_forward() const;  // direction of a fall from the hip relative to the support
 
  private:
-  struct Sys {
-    const Model* m;
-    const Discrete* d;
-    mutable Terms* capture;
-    void operator()(const State& x, State& dx) const {
-      rhs(*m, *d, x, dx, capture);
-      capture = nullptr;
-    }
-  };
-
+  // one RK4 step of h from x with the discrete state d (the width-1 batch); terms of the first stage
+  void rk4(State& x, const Discrete& d, double h, Terms* terms);
   void touchdown_or_release(StepEvents& ev);
 
   const Model* m_;
   double dt_;
-  Rk4<State> rk4_, rk4_sub_;
+  double work_[rk4_work_size(1)];
   State x_, prev_;
   Discrete disc_, step_disc_;
   Terms terms_;

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "core/rk4.h"
 #include "core/simulate.h"
 
 namespace {

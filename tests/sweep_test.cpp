@@ -509,7 +509,8 @@ TEST_CASE("early exit on recovery agrees with running to the full horizon", "[sw
 TEST_CASE("the default recovery rule does not call the knee-stop near miss recovered, a looser one does",
           "[sweep][early_exit]") {
   // configs/sweep_knee_stop.json, k_r = 4000 and 20 N (cell 184): two successive left-BSP
-  // sections at 0.501 and 0.288 of the snapshot, then a forward fall (docs/performance.md)
+  // sections at 0.427 and 0.335 of the snapshot, then a forward fall (docs/performance.md;
+  // 0.501 and 0.288 with std::sin before the lanes' SLEEF sin/cos)
   const SweepConfig cfg = sweep_from_json(read_json_file(test::source_path("configs/sweep_knee_stop.json")));
   Scenario sc = cfg.cell_scenario(184);
   REQUIRE(sc.model.joints.k_r == 4000.0);
@@ -522,10 +523,10 @@ TEST_CASE("the default recovery rule does not call the knee-stop near miss recov
   const RunResult strict = simulate(m, sc, &snap);
   CHECK(strict.outcome == Outcome::fell_forward);
   REQUIRE(strict.section_distances.size() >= 4);
-  CHECK(strict.section_distances[2] > 0.5);  // the pair that looks recovered to a loose rule
-  CHECK(strict.section_distances[2] < 0.55);
-  CHECK(strict.section_distances[3] < 0.3);
-  sc.stop.recovery_tolerance = 0.55;
+  CHECK(strict.section_distances[2] > 0.4);  // the pair that looks recovered to a loose rule
+  CHECK(strict.section_distances[2] < 0.45);
+  CHECK(strict.section_distances[3] < 0.34);
+  sc.stop.recovery_tolerance = 0.45;
   const RunResult loose = simulate(m, sc, &snap);
   CHECK(loose.outcome == Outcome::walking);  // stopped as recovered: wrong
   CHECK(loose.stopped_early);

@@ -1,0 +1,61 @@
+// The physics over lanes (core/physics-inl.h) behind run-time dispatch: Highway picks the best
+// instruction set of the machine once (AVX-512, AVX2, SSE4, or scalar as the fallback) and
+// every call runs that one. A batch of `width` walkers (1, 2, 4 or 8) is structure-of-arrays,
+// component i of lane j at x[i * width + j]; width 1 is the layout of a State, so the scalar
+// walker is the batch of one. A walker's bits do not depend on its lane, the width or the
+// instruction set (tests/lanes_test.cpp).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/model.h"
+#include "core/state.h"
+
+namespace reinit {
+
+constexpr int kMaxLanes = 8;
+constexpr int kTermsSize = 17;  // the doubles of a Terms (T_r, T_p, T_bsp, F_g, u0), in order
+
+// the discrete state of a batch, per lane (contact as 0 or 1); for width w, index j < w
+struct LaneDiscrete {
+  double contact[2][kMaxLanes] = {};
+  double anchor[2][kMaxLanes] = {};
+  double phi_c[kMaxLanes] = {};
+  double push[kMaxLanes] = {};
+  void set(int lane, const Discrete& d);
+};
+
+// the name of the instruction set in use ("AVX3" is AVX-512, "AVX2", "SSE4", "SCALAR")
+const char* simd_target();
+// doubles per vector of that instruction set
+int simd_lanes();
+// use the named instruction set (of simd_targets_available(); "" = the best the machine has)
+// from now on, for comparisons and benchmarks; false if it is unknown or unsupported here
+bool force_simd_target(const std::string& name);
+std::vector<std::string> simd_targets_available();
+
+// dx/dt of `width` walkers; terms (kTermsSize x width, may be null) receives the torques
+void rhs_lanes(int width, const Model& m, const LaneDiscrete& d, const double* x, double* dx, double* terms);
+
+// the generalized forces Q (6 x width) of `width` walkers, and their terms (may be null)
+void forces_lanes(int width, const Model& m, const LaneDiscrete& d, const double* x, double* q, double* terms);
+
+// the doubles of stage buffers an RK4 step of `width` walkers needs
+constexpr size_t rk4_work_size(int width) { return 5 * static_cast<size_t>(kStateSize) * static_cast<size_t>(width); }
+
+// one RK4 step of `width` walkers in place, lane j with step dt[j]; terms (may be null) of the
+// first stage; work holds rk4_work_size(width) doubles
+void rk4_lanes(int width, const Model& m, const LaneDiscrete& d, double* x, const double* dt, double* work,
+               double* terms);
+
+// what the events between steps look at, per lane of `width` walkers after a step: each ankle's
+// clearance above the terrain (the touchdown and release test) and whether any component is
+// non-finite
+void clearances_lanes(int width, const Model& m, const double* x, double* clear_l, double* clear_r, double* bad);
+
+// sin and cos of n angles (n a multiple of width) as the lanes compute them, for tests and benchmarks
+void sincos_lanes(int width, const double* a, double* s, double* c, size_t n);
+
+}  // namespace reinit
