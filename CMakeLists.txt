@@ -44,7 +44,7 @@ add_library(reinit_core
   core/model.cpp core/dynamics.cpp core/walker.cpp core/simulate.cpp core/scenario.cpp
   core/drive.cpp core/snapshot.cpp core/snapshot_io.cpp core/trajectory.cpp
   core/config_io.cpp core/file_io.cpp core/json_strict.cpp core/report.cpp
-  core/field_docs.cpp core/field_descriptions.cpp core/lanes.cpp)
+  core/field_docs.cpp core/field_descriptions.cpp core/lanes.cpp core/batch.cpp)
 # the lanes for AVX-512, AVX2, SSE4 and the scalar fallback (SSSE3 only costs compile time)
 set_source_files_properties(core/lanes.cpp PROPERTIES COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=HWY_SSSE3")
 target_include_directories(reinit_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)

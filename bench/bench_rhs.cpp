@@ -1,6 +1,9 @@
 // Cost of the hot path: one right-hand side, one RK4 step, one walker step with events, and
 // one simulated second, for the default model on its steady gait at dt = 5e-4. Beside it the
-// baseline: the same right-hand side with a dense Eigen LLT solve of P(x) xdd = Q.
+// baseline: the same right-hand side with a dense Eigen LLT solve of P(x) xdd = Q. Then the
+// lanes: an RK4 step of widths 1, 2, 4 and 8 per walker, and the batch engine's cost per
+// walker-step over whole runs (events included) beside the scalar engine's, on the best
+// instruction set of the machine and on AVX2.
 //
 //   build/release/bench_rhs [seconds_per_measurement]
 //
@@ -8,10 +11,14 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
+#include "core/batch.h"
 #include "core/dynamics.h"
+#include "core/lanes.h"
 #include "core/rk4.h"
 #include "core/simulate.h"
 
@@ -32,6 +39,68 @@ double ns_per_call(F f, double budget_s) {
     if (s > budget_s) return s * 1e9 / static_cast<double>(reps);
     reps *= 2;
   }
+}
+
+// the engine's cost per walker-step over whole runs: `runs` runs of `seconds` from the snapshot
+// with a push each (events, drive and stop rules included)
+double engine_step_ns(const Model& m, const Scenario& sc, const Snapshot& snap, Engine e, int width, double budget_s) {
+  std::vector<BatchJob> jobs;
+  for (int k = 0; k < 32; ++k) {
+    BatchJob j;
+    j.sc = sc;
+    j.sc.stop.duration = 2.0;
+    Push p;
+    p.force = 2.0 * k;
+    p.onset.after = OnsetRef::time;
+    p.onset.time = 0.4;
+    j.sc.pushes.push_back(p);
+    j.m = m;
+    j.start = &snap;
+    jobs.push_back(j);
+  }
+  long steps = 0;
+  const auto t0 = Clock::now();
+  do {
+    for (const RunResult& r : run_jobs(jobs, e, width)) steps += r.rk4_steps;
+  } while (std::chrono::duration<double>(Clock::now() - t0).count() < budget_s);
+  return std::chrono::duration<double>(Clock::now() - t0).count() * 1e9 / static_cast<double>(steps);
+}
+
+// one RK4 step of `width` walkers in lanes, per walker
+double lanes_rk4_ns(const Model& m, const std::vector<State>& xs, const std::vector<Discrete>& ds, double dt,
+                    int width, double budget_s) {
+  std::vector<double> x(kStateSize * width), work(rk4_work_size(width)), terms(kTermsSize * width), dts(width, dt);
+  LaneDiscrete ld;
+  for (int j = 0; j < width; ++j) {
+    for (int i = 0; i < kStateSize; ++i) x[i * width + j] = xs[static_cast<size_t>(j)][i];
+    ld.set(j, ds[static_cast<size_t>(j)]);
+  }
+  const std::vector<double> x0 = x;
+  long n = 0;
+  const double ns = ns_per_call([&] {
+    if (++n % 1024 == 0) x = x0;  // stay on the gait
+    rk4_lanes(width, m, ld, x.data(), dts.data(), work.data(), terms.data());
+  }, budget_s);
+  sink = x[7];
+  return ns / width;
+}
+
+// the batch figures on the instruction set in use, as JSON members
+std::string batch_figures(const Model& m, const Scenario& sc, const Snapshot& snap, const std::vector<State>& xs,
+                          const std::vector<Discrete>& ds, double budget) {
+  std::string out;
+  char buf[160];
+  for (int w : {1, 2, 4, 8}) {
+    std::snprintf(buf, sizeof buf, "    \"rk4_step_ns_w%d\": %.1f,\n", w, lanes_rk4_ns(m, xs, ds, sc.dt, w, budget));
+    out += buf;
+  }
+  for (int w : {1, 2, 4, 8}) {
+    std::snprintf(buf, sizeof buf, "    \"batch_walker_step_ns_w%d\": %.1f,\n", w,
+                  engine_step_ns(m, sc, snap, Engine::batch, w, budget * 2));
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf, "    \"batch_walker_step_ns\": %.1f\n", engine_step_ns(m, sc, snap, Engine::batch, 0, budget * 2));
+  return out + buf;
 }
 
 }  // namespace
@@ -91,9 +160,20 @@ int main(int argc, char** argv) {
     ++runs;
   } while (std::chrono::duration<double>(Clock::now() - t0).count() < budget * 4);
   const double run_s = std::chrono::duration<double>(Clock::now() - t0).count() / runs;
-  std::printf("{\n  \"dt\": %g,\n  \"rhs_ns\": %.1f,\n  \"rhs_dense_llt_ns\": %.1f,\n"
+  const double scalar_engine_ns = engine_step_ns(m, sc, snap, Engine::scalar, 1, budget * 2);
+  std::string per_target;
+  for (const std::string& t : simd_targets_available()) {
+    if (t != simd_targets_available().front() && t != "AVX2") continue;  // the best, and AVX2
+    force_simd_target(t);
+    per_target += (per_target.empty() ? "" : ",\n") + std::string("  \"") + t + "\": {\n    \"lanes\": " +
+                  std::to_string(simd_lanes()) + ",\n" + batch_figures(m, sc, snap, xs, ds, budget) + "  }";
+  }
+  force_simd_target("");
+  std::printf("{\n  \"dt\": %g,\n  \"simd\": \"%s\",\n  \"rhs_ns\": %.1f,\n  \"rhs_dense_llt_ns\": %.1f,\n"
               "  \"rk4_step_ns\": %.1f,\n  \"walker_step_ns\": %.1f,\n"
-              "  \"ms_per_simulated_second\": %.3f\n}\n",
-              sc.dt, rhs_ns, llt_ns, rk4_ns, walker_ns, run_s / 20.0 * 1e3);
+              "  \"scalar_engine_walker_step_ns\": %.1f,\n"
+              "  \"ms_per_simulated_second\": %.3f,\n%s\n}\n",
+              sc.dt, simd_target(), rhs_ns, llt_ns, rk4_ns, walker_ns, scalar_engine_ns, run_s / 20.0 * 1e3,
+              per_target.c_str());
   return 0;
 }

@@ -12,6 +12,7 @@
 
 #include "cli/adaptive_cli.h"
 #include "cli/commands.h"
+#include "core/lanes.h"
 #include "cli/progress.h"
 #include "sweep/critical_curve.h"
 #include "sweep/estimate.h"
@@ -22,7 +23,7 @@ namespace reinit::cli {
 namespace {
 
 struct SweepArgs {
-  std::string config, out, csv, shard, cell;
+  std::string config, out, csv, shard, cell, engine = "batch", simd;
   int threads = 0;
   bool dry_run = false, no_prefix = false, no_adaptive = false;
 };
@@ -79,6 +80,7 @@ int run_map(const AdaptiveSweep& s, const SweepArgs& a, const Shard& shard, int 
   opt.sharded = !a.shard.empty();
   opt.threads = nthreads;
   opt.share_prefixes = !a.no_prefix;
+  opt.engine = a.engine == "scalar" ? Engine::scalar : Engine::batch;
   opt.stop = signals.flag();
   Progress bar;
   opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
@@ -100,6 +102,9 @@ int sweep_command(const SweepArgs& a) {
   if (a.threads < 0 || a.threads > 1024)
     throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(a.threads));
   const int nthreads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  if (a.engine != "batch" && a.engine != "scalar")
+    throw ConfigError("--engine", "expected batch or scalar, got '" + a.engine + "'");
+  if (!force_simd_target(a.simd)) throw ConfigError("--simd", "not an instruction set of this machine: '" + a.simd + "'");
   if (!a.cell.empty()) return print_cell(cfg, a.cell);
   if (a.dry_run) return s.adaptive ? adaptive_dry_run(s, shard, !a.shard.empty(), nthreads) : dry_run(cfg, shard, nthreads);
   return run_map(s, a, shard, nthreads);
@@ -138,6 +143,10 @@ Subcommand add_sweep(CLI::App& app) {
   sub->add_flag("--no-prefix", a->no_prefix, "walk every cell from its start instead of resuming the run "
                                              "prefix cells share up to the first push (same results; for benchmarks)");
   sub->add_flag("--no-adaptive", a->no_adaptive, "run every cell of a config with \"adaptive\" (the full grid, as a plain sweep)");
+  sub->add_option("--engine", a->engine, "batch (default: walkers in SIMD lanes) or scalar (one walker at a "
+                                         "time); the same results bit for bit");
+  sub->add_option("--simd", a->simd, "instruction set for the lanes (AVX3, AVX2, SSE4, SCALAR; default the best "
+                                     "this machine has), for comparisons");
   sub->add_option("--cell", a->cell, "print the scenario JSON of cell K (replay it with 'reinit simulate')");
   return {sub, [a] { return sweep_command(*a); }};
 }

@@ -9,6 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/lanes.h"
+
 namespace reinit::cli {
 
 namespace {
@@ -91,7 +93,7 @@ void write_finished(const Json& doc, const std::string& out, const std::string& 
 }
 
 Json metadata() {
-  return Json{{"reinit_version", version()}, {"git_commit", git_commit()}};
+  return Json{{"reinit_version", version()}, {"git_commit", git_commit()}, {"simd", simd_target()}};
 }
 
 }  // namespace reinit::cli

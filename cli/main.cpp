@@ -7,13 +7,14 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/lanes.h"
 #include "core/report.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"reinit: batch simulation of the Ohgane & Ei walker under pushes, with per-step "
                "knee-target (phi_c) reinitialization"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(reinit::version()) + " (" + reinit::git_commit() + ")");
+  app.set_version_flag("--version", std::string(reinit::version()) + " (" + reinit::git_commit() + "), SIMD " + reinit::simd_target());
   namespace cli = reinit::cli;
   const std::vector<cli::Subcommand> subs = {cli::add_simulate(app), cli::add_snapshot(app), cli::add_defaults(app),
                                              cli::add_sweep(app),    cli::add_merge(app),    cli::add_critical(app),

@@ -36,6 +36,8 @@ struct CellLoop {
   std::atomic<bool> failed{false};  // the journal cannot be written: stop taking cells
 
   void run(const std::vector<size_t>& todo, int threads);
+  // the same with the batch engine: on each thread a batch whose lanes take the next cells
+  void run_batch(const std::vector<size_t>& todo, int threads);
   void record(size_t cell, const CellResult& c, long steps, const std::string& err);
   // throws the first error: the journal's (runtime_error), else the first cell's (ConfigError)
   void finish() const;

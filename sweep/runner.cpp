@@ -9,6 +9,7 @@
 #include <omp.h>
 #include <sys/resource.h>
 
+#include "core/lanes.h"
 #include "sweep/cell_loop.h"
 #include "sweep/journal.h"
 
@@ -38,31 +39,34 @@ void validate_cells(const SweepConfig& cfg, const Shard& shard, int threads) {
   if (first < n) throw ConfigError("", msg);
 }
 
-CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell, PrefixCache* cache,
-                    long* steps) {
-  const Scenario sc = cfg.cell_scenario(cell);
-  const Model m = make_model(sc.model);
-  const Snapshot* start = nullptr;
-  if (sc.start == StartKind::snapshot) {
-    start = &snaps.snaps[snaps.index_of(cfg, cell)];
-    if (!start->converged) {
-      CellResult c;
+bool cell_job(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell, PrefixCache* cache, BatchJob& job,
+              CellResult& c) {
+  job.id = cell;
+  job.sc = cfg.cell_scenario(cell);
+  job.m = make_model(job.sc.model);
+  job.start = nullptr;
+  job.prefix.reset();
+  if (job.sc.start == StartKind::snapshot) {
+    job.start = &snaps.snaps[snaps.index_of(cfg, cell)];
+    if (!job.start->converged) {
+      c = CellResult{};
       c.done = true;
       c.outcome = CellOutcome::no_gait;
-      c.no_gait_reason = no_gait_reason_of(*start, sc.snapshot);
-      return c;
+      c.no_gait_reason = no_gait_reason_of(*job.start, job.sc.snapshot);
+      return false;
     }
   }
-  if (cache) {
-    const std::shared_ptr<const RunPrefix> p = cache->get(cell, sc, start);
-    if (p) {
-      const RunResult r = simulate_from(*p, m, sc);
-      if (steps) *steps = r.rk4_steps - prefix_steps(*p);
-      return cell_result_from(r, cfg.horizon);
-    }
-  }
-  const RunResult r = simulate(m, sc, start);
-  if (steps) *steps = r.rk4_steps;
+  if (cache) job.prefix = cache->get(cell, job.sc, job.start);
+  return true;
+}
+
+CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell, PrefixCache* cache,
+                    long* steps) {
+  BatchJob job;
+  CellResult c;
+  if (!cell_job(cfg, snaps, cell, cache, job, c)) return c;
+  const RunResult r = job.prefix ? simulate_from(*job.prefix, job.m, job.sc) : simulate(job.m, job.sc, job.start);
+  if (steps) *steps = r.rk4_steps - (job.prefix ? prefix_steps(*job.prefix) : 0);
   return cell_result_from(r, cfg.horizon);
 }
 
@@ -114,6 +118,8 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
 
   out.interrupted = loop.done < p.mine;
   map.run.threads = threads;
+  map.run.engine = engine_name(opt.engine);
+  map.run.simd = simd_target();
   map.run.cells_resumed = loaded;
   map.run.cells_run = loop.done - resumed;
   map.run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 
+#include "core/batch.h"
 #include "sweep/grid.h"
 #include "sweep/prefix_cache.h"
 #include "sweep/snapshot_set.h"
@@ -19,6 +20,8 @@ struct SweepOptions {
   bool sharded = false;
   int threads = 0;           // 0 = OpenMP's default
   bool share_prefixes = true;  // resume shared run prefixes (off: every cell from its start)
+  Engine engine = Engine::batch;  // batch: walkers in SIMD lanes (core/batch); scalar: one at a time
+  int width = 0;               // lanes of the batch engine (0: the instruction set's)
   // called (serialised) after each finished cell with done/total counts
   std::function<void(size_t done, size_t total)> progress;
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT/SIGTERM) to stop early
@@ -33,6 +36,11 @@ struct SweepOutcome {
 // *steps (when given): the RK4 steps the cell integrated beyond its shared prefix
 CellResult run_cell(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell,
                     PrefixCache* cache = nullptr, long* steps = nullptr);
+
+// a cell as a run for the batch engine (scenario, model, start or shared prefix); false, with
+// c its result, when it needs no run (its snapshot found no steady gait)
+bool cell_job(const SweepConfig& cfg, const SnapshotSet& snaps, size_t cell, PrefixCache* cache, BatchJob& job,
+              CellResult& c);
 
 // parse every cell of the shard (cross-field checks included) before anything runs or is
 // written; ConfigError names the first bad cell, its axis values and the field

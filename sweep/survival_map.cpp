@@ -177,7 +177,9 @@ Json run_info_json(const RunInfo& run, double dt, const Shard* shard) {
             {"cells_resumed", run.cells_resumed},
             {"cells_per_s", run.wall_time_s > 0 ? static_cast<double>(run.cells_run) / run.wall_time_s : 0.0},
             {"peak_rss_mb", run.peak_rss_mb},
-            {"rk4_steps", run.rk4_steps}};
+            {"rk4_steps", run.rk4_steps},
+            {"engine", run.engine},
+            {"simd", run.simd}};
   j["shard"] = shard ? Json{{"index", shard->index}, {"count", shard->count}} : Json(nullptr);
   return j;
 }

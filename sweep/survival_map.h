@@ -55,6 +55,8 @@ struct RunInfo {
   // RK4 steps this process integrated: snapshots, shared prefixes (each once) and cells. The
   // sweep's work, independent of timing noise and thread count (a benchmark's cost measure)
   long rk4_steps = 0;
+  std::string engine = "scalar";  // the engine that ran the cells (core/batch.h) and its
+  std::string simd;               // instruction set (core/lanes.h)
 };
 
 struct SurvivalMap {
