@@ -94,6 +94,11 @@ run fast 1
 run fast 2
 run fast_tol0.15 2
 run fast_tol0.3 2
+# the engines: the fast sweep with the scalar engine (one walker at a time; every run above
+# uses the default batch engine, walkers in SIMD lanes) and the batch engine on AVX2 (4 lanes)
+run fast 1 --engine scalar
+run fast 2 --engine scalar
+run fast 2 --simd AVX2
 run mem20 2
 run mem200 2
 # the naive and the fast sweep must agree on the outcome of every cell they share a meaning for
@@ -105,6 +110,18 @@ for tag in ("fast", "fast_tol0.15"):
     a = load(tag)
     differ = [i for i, (x, y) in enumerate(zip(a, b)) if x != y]
     print(json.dumps({"outcome_agreement_vs_naive": tag, "cells": len(a), "same": len(a) - len(differ), "differ": differ}))
+PY
+# the batch engine against the scalar one: the same map bit for bit, and the speed-up
+$py - "$work" "$repeat" <<'PY'
+import json, sys
+w, reps = sys.argv[1], int(sys.argv[2])
+def maps(tag, t):
+    return [json.load(open(f"{w}/{tag}.{t}.map.json.{i}")) for i in range(reps)]
+for t in (1, 2):
+    b, s = maps("fast", t), maps("fast_--engine_scalar", t)
+    bw, sw = min(m["run"]["wall_time_s"] for m in b), min(m["run"]["wall_time_s"] for m in s)
+    print(json.dumps({"batch_vs_scalar_engine": "fast", "threads": t, "same_results": b[0]["results"] == s[0]["results"],
+                      "speedup_wall": round(sw / bw, 2), "simd": b[0]["run"].get("simd")}))
 PY
 # the speed-up two ways: wall time (fastest runs, 2 threads) and work (RK4 steps integrated,
 # deterministic: the same on any machine and thread count)

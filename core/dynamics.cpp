@@ -13,19 +13,13 @@ struct Trig {
   double s3, c3, s4, c4, s5, c5, s6, c6;
 };
 
-// SLEEF's deterministic scalar sincos: the same bits as the lanes' vector one (core/lanes.h)
-inline void sincos(double a, double& s, double& c) {
-  const sleef::D1x2 r = Sleef_cinz_sincosd1_u10purec(a);
-  s = r.x;
-  c = r.y;
-}
-
 inline Trig trig(const State& x) {
   Trig t;
-  sincos(x[ix::x3], t.s3, t.c3);
-  sincos(x[ix::x4], t.s4, t.c4);
-  sincos(x[ix::x5], t.s5, t.c5);
-  sincos(x[ix::x6], t.s6, t.c6);
+  // SLEEF's deterministic sincos: the bits of the lanes' vector one (core/sleef_decl.h)
+  sincos1(x[ix::x3], t.s3, t.c3);
+  sincos1(x[ix::x4], t.s4, t.c4);
+  sincos1(x[ix::x5], t.s5, t.c5);
+  sincos1(x[ix::x6], t.s6, t.c6);
   return t;
 }
 

@@ -35,3 +35,12 @@ reinit::sleef::D8x2 Sleef_cinz_sincosd8_u10avx512fnofma(__m512d);
 }
 #pragma GCC diagnostic pop
 #pragma GCC pop_options
+
+namespace reinit {
+// sin and cos of one angle, the bits of every width of the lanes (core/lanes.h)
+inline void sincos1(double a, double& s, double& c) {
+  const sleef::D1x2 r = Sleef_cinz_sincosd1_u10purec(a);
+  s = r.x;
+  c = r.y;
+}
+}  // namespace reinit
