@@ -10,6 +10,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/lanes.h"
+
 namespace reinit::cli {
 
 namespace {
@@ -69,6 +71,10 @@ void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& doc, cons
   sub->add_flag("--no-prefix", a.no_prefix,
                 "walk every run from its start instead of resuming the run prefix runs share up to the first "
                 "push (same results; for benchmarks)");
+  sub->add_option("--engine", a.engine, "batch (default: walkers in SIMD lanes) or scalar (one walker at a "
+                                        "time); the same results bit for bit");
+  sub->add_option("--simd", a.simd, "instruction set of the lanes (AVX3, AVX2, SSE4, SCALAR; default the best "
+                                    "this machine has), for comparisons");
 }
 
 int batch_threads(const BatchArgs& a) {
@@ -93,6 +99,10 @@ SweepOptions batch_run_options(const BatchArgs& a, int threads, const StopSignal
   opt.threads = threads;
   opt.share_prefixes = !a.no_prefix;
   opt.stop = signals.flag();
+  if (a.engine != "batch" && a.engine != "scalar")
+    throw ConfigError("--engine", "expected batch or scalar, got '" + a.engine + "'");
+  opt.engine = a.engine == "scalar" ? Engine::scalar : Engine::batch;
+  if (!force_simd_target(a.simd)) throw ConfigError("--simd", "not an instruction set of this machine: '" + a.simd + "'");
   return opt;
 }
 
@@ -151,7 +161,7 @@ int thread_count(int requested) {
 }
 
 Json metadata() {
-  return Json{{"reinit_version", version()}, {"git_commit", git_commit()}};
+  return Json{{"reinit_version", version()}, {"git_commit", git_commit()}, {"simd", simd_target()}};
 }
 
 }  // namespace reinit::cli

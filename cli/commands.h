@@ -53,7 +53,7 @@ class StopSignals {
 // the options of the long batch commands (sweep, critical): the config, where results go, the
 // shard, the threads, --dry-run and --no-prefix
 struct BatchArgs {
-  std::string config, out, csv, shard;
+  std::string config, out, csv, shard, engine = "batch", simd;
   int threads = 0;
   bool dry_run = false, no_prefix = false;
 };

@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "core/sleef_decl.h"
+
 namespace reinit {
 
 namespace {
@@ -30,10 +32,11 @@ Ankle ankle_at(const BodyParams& b, const State& x, double sa, double ca, double
 
 Geo geometry(const Model& m, const State& x) {
   Geo g;
-  g.s3 = std::sin(x[ix::x3]), g.c3 = std::cos(x[ix::x3]);
-  g.s4 = std::sin(x[ix::x4]), g.c4 = std::cos(x[ix::x4]);
-  g.s5 = std::sin(x[ix::x5]), g.c5 = std::cos(x[ix::x5]);
-  g.s6 = std::sin(x[ix::x6]), g.c6 = std::cos(x[ix::x6]);
+  // the lanes' sin/cos (SLEEF, core/sleef_decl.h), as rhs() computes them
+  sincos1(x[ix::x3], g.s3, g.c3);
+  sincos1(x[ix::x4], g.s4, g.c4);
+  sincos1(x[ix::x5], g.s5, g.c5);
+  sincos1(x[ix::x6], g.s6, g.c6);
   const ModelParams& p = m.params;
   g.al = ankle_at(p.body, x, g.s3, g.c3, g.s4, g.c4, kLeft);
   g.ar = ankle_at(p.body, x, g.s5, g.c5, g.s6, g.c6, kRight);
