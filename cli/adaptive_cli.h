@@ -14,8 +14,9 @@ struct MapPaths {
   std::string config, out, csv;
 };
 
-// the level-0 cells and an upper bound on the cells run (every cell of the grid), with times
-int adaptive_dry_run(const AdaptiveSweep& s, const Shard& shard, bool sharded, int threads);
+// the level-0 cells and an upper bound on the cells run (every cell of the grid), with times;
+// counted from the axes' sizes, only the calibration cells' values made
+int adaptive_dry_run(const Json& doc, const Shard& shard, bool sharded, int threads);
 // output paths checked by the caller; exit 130 when stopped (the journal keeps the cells run)
 int run_adaptive_map(const AdaptiveSweep& s, const MapPaths& paths, const SweepOptions& opt, Progress& bar);
 

@@ -22,31 +22,37 @@ int ceil_log2(size_t n) {
   return k;
 }
 
-// the scan and the bisections bound a point's runs; the cost per run is measured
-int dry_run(const CriticalConfig& cfg, size_t mine, int threads) {
-  const CriticalSpec& s = cfg.spec;
-  const Axis& ca = cfg.lattice.axes[s.axis];
+// the scan and the bisections bound a point's runs; the cost per run is measured. The lattice is
+// counted from the axes' sizes; only the calibration cells' values are made
+int dry_run(const Json& doc, const Shard& shard, int threads) {
+  CriticalSpec s;
+  const SweepProbe d = sweep_probe(critical_lattice_doc(doc, s));
+  check_lattice(d.probe, s, d.cells);
+  const size_t points = d.cells / (s.intervals + 1), mine = shard_share(points, shard);
+  const Axis& ca = d.probe.axes[s.axis];
   const std::vector<long> scan = scan_indices(s);
   long widest = 1;
   for (size_t i = 0; i + 1 < scan.size(); ++i) widest = std::max(widest, scan[i + 1] - scan[i]);
   const int per_bracket = ceil_log2(static_cast<size_t>(widest));
   const size_t brackets = s.bands ? scan.size() - 1 : 1;
   const size_t most = scan.size() + brackets * static_cast<size_t>(per_bracket);
-  std::printf("points: %zu (this shard: %zu); %s searched on [%g, %g] %s: %zu values, step %g (tolerance %g)\n", cfg.points(),
+  std::printf("points: %zu (this shard: %zu); %s searched on [%g, %g] %s: %zu values, step %g (tolerance %g)\n", points,
               mine, ca.path.c_str(), s.start, s.stop, ca.unit.c_str(), s.intervals + 1,
               (s.stop - s.start) / static_cast<double>(s.intervals), s.tolerance);
   std::printf("runs per point: %zu scan values (%d probes) + at most %d per bisected bracket (%s): at most %zu\n", scan.size(),
               s.probes, per_bracket, s.bands ? "bands: every scan interval may hold one" : "one bracket", most);
-  const CostEstimate e = estimate_cost(cfg.lattice, threads);
+  CostEstimate e = estimate_cost(d);
+  e.snapshot_s /= threads;
   std::printf("calibration: %.1f ms per run over %zu runs, snapshots (%zu) %.2f s\n", e.per_cell_s * 1e3, e.calibration_cells,
               e.snapshots, e.snapshot_s);
   const double est = e.snapshot_s + e.per_cell_s * static_cast<double>(mine * most) / threads;
   std::printf("estimated wall time with %d thread(s): at most %s\n", threads, fmt_duration(est).c_str());
+  print_dry_run_warnings(d.probe, e);
   return 0;
 }
 
-void print_summary(const CriticalRun& r, const std::string& out) {
-  size_t counts[4] = {0, 0, 0, 0}, points = 0, islands = 0, bands = 0;
+void print_summary(const CriticalRun& r, const std::string& out, int horizon) {
+  size_t counts[4] = {0, 0, 0, 0}, points = 0, islands = 0, bands = 0, walking = 0, undecided = 0;
   long runs = 0;
   for (const CriticalPoint& p : r.points) {
     if (!p.done) continue;
@@ -55,6 +61,8 @@ void print_summary(const CriticalRun& r, const std::string& out) {
     islands += p.islands.empty() ? 0 : 1;
     bands += p.bands.size();
     runs += p.runs;
+    walking += p.survived >= 0 || !p.bands.empty() ? 1 : 0;
+    undecided += p.fell >= 0 && p.outcome == CellOutcome::undecided ? 1 : 0;
   }
   std::fprintf(stderr, "reinit: %zu points in %.1f s with %d thread(s), %.1f runs per point: ", points, r.run.wall_time_s,
                r.run.threads, points ? static_cast<double>(runs) / static_cast<double>(points) : 0.0);
@@ -65,15 +73,15 @@ void print_summary(const CriticalRun& r, const std::string& out) {
                  counts[static_cast<int>(PointStatus::boundary)], counts[static_cast<int>(PointStatus::all_walk)],
                  counts[static_cast<int>(PointStatus::fails_at_start)], islands);
   std::fprintf(stderr, "; curve %s\n", out.c_str());
+  warn_if_all_undecided(walking, undecided, horizon, "critical");
 }
 
 int run(const CriticalArgs& a) {
-  const CriticalConfig cfg = critical_from_json(read_json_file(a.config));
+  const Json doc = read_json_file(a.config);
   const Shard shard = batch_shard(a);
   const int threads = batch_threads(a);
-  size_t mine = 0;
-  for (size_t p = 0; p < cfg.points(); ++p) mine += shard.owns(p) ? 1 : 0;
-  if (a.dry_run) return dry_run(cfg, mine, threads);
+  if (a.dry_run) return dry_run(doc, shard, threads);
+  const CriticalConfig cfg = critical_from_json(doc);
   check_distinct(scenario_inputs(a.config, cfg.lattice.base),
                  {{"--output", a.out}, {"the curve's journal", a.out + ".journal"}, {"--csv", a.csv}});
   check_batch_outputs(a, "curve", "--dry-run");
@@ -86,7 +94,7 @@ int run(const CriticalArgs& a) {
   Json curve = curve_to_json(cfg, r);
   curve["run"]["config_file"] = a.config;
   write_finished(curve, a.out, a.csv, a.csv.empty() ? "" : curve_json_to_csv(curve), opt.journal_path);
-  print_summary(r, a.out);
+  print_summary(r, a.out, cfg.lattice.horizon);
   return 0;
 }
 

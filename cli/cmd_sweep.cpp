@@ -39,21 +39,17 @@ int print_cell(const SweepConfig& cfg, const std::string& cell) {
 // --dry-run: counts from the axes' sizes (no axis made whole) and an estimated wall time,
 // calibrated on a few cells spread over the grid, one thread, under a wall-time cap
 int dry_run(const Json& doc, const Shard& shard, int nthreads) {
-  const std::vector<size_t> shape = sweep_shape(doc);
-  const Probe p = calibration_probe(shape);
-  const SweepConfig probe = sweep_from_json(doc, &p.keep);
-  const size_t cells = Grid{shape}.cells();
-  const auto n = static_cast<size_t>(shard.count), i = static_cast<size_t>(shard.index);
-  const size_t mine = cells > i ? (cells - i - 1) / n + 1 : 0;
-  const CostEstimate e = estimate_cost(probe, p, shape);
-  const double snaps = e.snapshot_s / nthreads * static_cast<double>(mine) / static_cast<double>(cells);
+  const SweepProbe d = sweep_probe(doc);
+  const size_t mine = shard_share(d.cells, shard);
+  const CostEstimate e = estimate_cost(d);
+  const double snaps = e.snapshot_s / nthreads * static_cast<double>(mine) / static_cast<double>(d.cells);
   const double est = snaps + e.per_cell_s * static_cast<double>(mine) / nthreads;
-  std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", cells, mine, shape.size(), e.snapshots);
+  std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", d.cells, mine, d.shape.size(), e.snapshots);
   std::printf("calibration: %.1f ms per cell over %zu cells (%zu cut at the wall-time cap, their time extrapolated), "
               "snapshots %.2f s; took %.2f s\n",
               e.per_cell_s * 1e3, e.calibration_cells, e.capped, e.snapshot_s, e.calibration_s);
   std::printf("estimated wall time with %d thread(s): %s%s\n", nthreads, e.capped ? "at most " : "", fmt_duration(est).c_str());
-  for (const std::string& w : dry_run_warnings(probe, e)) std::printf("warning: %s\n", w.c_str());
+  print_dry_run_warnings(d.probe, e);
   return 0;
 }
 
@@ -68,10 +64,7 @@ void write_map(const SweepConfig& cfg, const SweepArgs& a, const SweepOutcome& r
   std::fprintf(stderr, "reinit: %zu cells (%zu resumed) in %.1f s with %d thread(s): %zu walking, %zu not; map %s\n",
                total, r.map.run.cells_resumed, r.map.run.wall_time_s, r.map.run.threads, walking, total - walking,
                a.out.c_str());
-  if (walking == 0 && undecided > 0)
-    std::fprintf(stderr, "reinit: warning: all %zu cells that kept walking ended undecided: stop.duration ran out before "
-                 "the horizon (%d BSPs after the last push); give a longer stop.duration ('reinit sweep --dry-run' "
-                 "says how long)\n", undecided, cfg.horizon);
+  warn_if_all_undecided(walking, undecided, cfg.horizon, "sweep");
 }
 
 // the sweep itself, resumable from OUTPUT.journal; exit 130 when stopped by a signal
@@ -96,10 +89,10 @@ int sweep_command(const SweepArgs& a) {
   const Shard shard = batch_shard(a);
   const int nthreads = batch_threads(a);
   const bool adaptive = !a.no_adaptive && doc.is_object() && doc.contains("adaptive");
-  if (a.dry_run && a.cell.empty() && !adaptive) return dry_run(doc, shard, nthreads);
+  if (a.dry_run && a.cell.empty())
+    return adaptive ? adaptive_dry_run(doc, shard, !a.shard.empty(), nthreads) : dry_run(doc, shard, nthreads);
   const AdaptiveSweep s = adaptive_sweep_from_json(doc, a.no_adaptive);
   if (!a.cell.empty()) return print_cell(s.cfg, a.cell);
-  if (a.dry_run) return adaptive_dry_run(s, shard, !a.shard.empty(), nthreads);
   return run_map(s, a, nthreads);
 }
 

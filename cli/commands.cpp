@@ -148,4 +148,15 @@ Json metadata() {
   return Json{{"reinit_version", version()}, {"git_commit", git_commit()}};
 }
 
+void print_dry_run_warnings(const SweepConfig& probe, const CostEstimate& e) {
+  for (const std::string& w : dry_run_warnings(probe, e)) std::printf("warning: %s\n", w.c_str());
+}
+
+void warn_if_all_undecided(size_t walking, size_t undecided, int horizon, const char* command) {
+  if (walking == 0 && undecided > 0)
+    std::fprintf(stderr, "reinit: warning: all %zu cells that kept walking ended undecided: stop.duration ran out before "
+                 "the horizon (%d BSPs after the last push); give a longer stop.duration ('reinit %s --dry-run' "
+                 "says how long)\n", undecided, horizon, command);
+}
+
 }  // namespace reinit::cli

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/report.h"
+#include "sweep/estimate.h"
 #include "sweep/runner.h"
 #include "sweep/survival_map.h"
 
@@ -84,5 +85,11 @@ std::vector<NamedPath> scenario_inputs(const std::string& config, const Scenario
 // journal removed: the document holds every result
 void write_finished(const Json& doc, const std::string& out, const std::string& csv_path, const std::string& csv,
                     const std::string& journal);
+
+// --dry-run's warnings (dry_run_warnings) on standard output: sweep, adaptive map, critical
+void print_dry_run_warnings(const SweepConfig& probe, const CostEstimate& e);
+// the end message of a run none of whose cells walks while `undecided` ended undecided
+// (stop.duration ran out before the horizon); `command` is the one whose --dry-run says how long
+void warn_if_all_undecided(size_t walking, size_t undecided, int horizon, const char* command);
 
 }  // namespace reinit::cli

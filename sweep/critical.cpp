@@ -93,11 +93,10 @@ std::vector<size_t> CriticalConfig::point_axes() const {
   return out;
 }
 
-CriticalConfig critical_from_json(const Json& j) {
+Json critical_lattice_doc(const Json& j, CriticalSpec& spec) {
   if (!j.is_object()) throw ConfigError("(top level)", "expected an object, got " + json_type_name(j));
   if (!j.contains("axes") || !j["axes"].is_array() || j["axes"].empty())
     throw ConfigError("axes", "expected a non-empty array of axes, one of them marked \"critical\": true");
-  CriticalConfig c;
   Json sweep = j;
   int marked = 0;
   for (size_t k = 0; k < j["axes"].size(); ++k) {
@@ -110,25 +109,34 @@ CriticalConfig critical_from_json(const Json& j) {
       continue;
     }
     if (marked++) throw ConfigError(where + ".critical", "a second critical axis (one axis is searched, the others are a grid)");
-    c.spec.axis = k;
-    sweep["axes"][k] = read_critical_axis(a, where, c.spec);
+    spec.axis = k;
+    sweep["axes"][k] = read_critical_axis(a, where, spec);
   }
   if (!marked) throw ConfigError("axes", "no axis is marked \"critical\": true (the one searched for the boundary)");
   for (size_t k = 0; k < j["axes"].size(); ++k)
     for (const char* f : {"tolerance", "probes", "bands"})
-      if (k != c.spec.axis && j["axes"][k].is_object() && j["axes"][k].contains(f))
+      if (k != spec.axis && j["axes"][k].is_object() && j["axes"][k].contains(f))
         throw ConfigError("axes[" + std::to_string(k) + "]." + f, "only the critical axis takes this");
-  c.lattice = sweep_from_json(sweep);
-  const std::string where = "axes[" + std::to_string(c.spec.axis) + "]";
-  const std::vector<int> snap = c.lattice.snapshot_axes();
-  if (std::find(snap.begin(), snap.end(), static_cast<int>(c.spec.axis)) != snap.end())
-    throw ConfigError(where + ".path", "'" + c.lattice.axes[c.spec.axis].path +
+  return sweep;
+}
+
+void check_lattice(const SweepConfig& lattice, const CriticalSpec& spec, size_t cells) {
+  const std::string where = "axes[" + std::to_string(spec.axis) + "]";
+  const std::vector<int> snap = lattice.snapshot_axes();
+  if (std::find(snap.begin(), snap.end(), static_cast<int>(spec.axis)) != snap.end())
+    throw ConfigError(where + ".path", "'" + lattice.axes[spec.axis].path +
                                            "' changes the steady gait (a model, dt, initial or snapshot field): each value tried would need its own "
                                            "snapshot; search a push or schedule field, or sweep this one as a grid");
-  if (c.lattice.cells() > kMaxLatticeCells)
-    throw ConfigError(where + ".tolerance", "the lattice (" + std::to_string(c.spec.intervals + 1) + " values at each of " +
-                                                std::to_string(c.points()) + " points) has more than " + std::to_string(kMaxLatticeCells) +
-                                                " cells; raise the tolerance or split the grid");
+  if (cells > kMaxLatticeCells)
+    throw ConfigError(where + ".tolerance", "the lattice (" + std::to_string(spec.intervals + 1) + " values at each of " +
+                                                std::to_string(cells / (spec.intervals + 1)) + " points) has more than " +
+                                                std::to_string(kMaxLatticeCells) + " cells; raise the tolerance or split the grid");
+}
+
+CriticalConfig critical_from_json(const Json& j) {
+  CriticalConfig c;
+  c.lattice = sweep_from_json(critical_lattice_doc(j, c.spec));
+  check_lattice(c.lattice, c.spec, c.lattice.cells());
   c.echo = c.lattice.echo;
   c.echo["critical"] = {{"axis", c.spec.axis}, {"path", c.lattice.axes[c.spec.axis].path}, {"start", c.spec.start},
                         {"stop", c.spec.stop}, {"tolerance", c.spec.tolerance}, {"intervals", c.spec.intervals},

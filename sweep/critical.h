@@ -37,6 +37,11 @@ struct CriticalConfig {
 // parse: a sweep config with exactly one axis marked "critical": true, given by linspace
 // {start, stop}, "tolerance" [its unit], optional "probes" and "bands"; ConfigError names the field
 CriticalConfig critical_from_json(const Json& j);
+// its parts, for a dry run that makes no lattice whole: the lattice's sweep document (the
+// critical axis as its linspace) with the search settings, and the checks of the lattice
+// (cells: the whole lattice's, counted from the axes' sizes)
+Json critical_lattice_doc(const Json& j, CriticalSpec& spec);
+void check_lattice(const SweepConfig& lattice, const CriticalSpec& spec, size_t cells);
 
 enum class PointStatus {
   boundary,        // walking from start up to `survived`, not at `fell`

@@ -119,18 +119,20 @@ CostEstimate estimate_cost(const SweepConfig& probe, const Probe& p, const std::
   return e;
 }
 
-CostEstimate estimate_cost(const SweepConfig& cfg, int threads, size_t calibration_cells) {
-  const std::vector<size_t> shape = cfg.shape();
-  const Probe p = calibration_probe(shape, calibration_cells);
-  SweepConfig probe = cfg;
-  for (size_t k = 0; k < probe.axes.size(); ++k) {
-    std::vector<double> v;
-    for (const size_t i : p.keep[k]) v.push_back(cfg.axes[k].values[i]);
-    probe.axes[k].values = std::move(v);
-  }
-  CostEstimate e = estimate_cost(probe, p, shape);
-  e.snapshot_s /= std::max(1, threads);
-  return e;
+SweepProbe sweep_probe(const Json& doc) {
+  SweepProbe s;
+  s.shape = sweep_shape(doc);
+  s.cells = Grid{s.shape}.cells();
+  s.p = calibration_probe(s.shape);
+  s.probe = sweep_from_json(doc, &s.p.keep);
+  return s;
+}
+
+CostEstimate estimate_cost(const SweepProbe& s, double cap_s) { return estimate_cost(s.probe, s.p, s.shape, cap_s); }
+
+size_t shard_share(size_t total, const Shard& shard) {
+  const auto n = static_cast<size_t>(shard.count), i = static_cast<size_t>(shard.index);
+  return total > i ? (total - i - 1) / n + 1 : 0;
 }
 
 std::vector<std::string> dry_run_warnings(const SweepConfig& probe, const CostEstimate& e) {

@@ -10,6 +10,7 @@
 
 #include "core/simulate.h"
 #include "sweep/grid.h"
+#include "sweep/survival_map.h"
 
 namespace reinit {
 
@@ -46,8 +47,21 @@ Probe calibration_probe(const std::vector<size_t>& shape, size_t calibration_cel
 // cap_s bounds the calibration's cell runs in all (each cell cap_s / cells)
 CostEstimate estimate_cost(const SweepConfig& probe, const Probe& p, const std::vector<size_t>& shape,
                            double cap_s = 1.0);
-// a sweep already made whole (adaptive and critical dry runs)
-CostEstimate estimate_cost(const SweepConfig& cfg, int threads, size_t calibration_cells = 8);
+
+// a dry run's sweep from its document alone (a plain sweep, an adaptive map's grid, a critical
+// search's lattice): the full grid's shape and cell count from the axes' sizes, the calibration
+// cells, and the sweep made with only their values (ConfigError as sweep_from_json)
+struct SweepProbe {
+  std::vector<size_t> shape;
+  size_t cells = 0;
+  Probe p;
+  SweepConfig probe;
+};
+SweepProbe sweep_probe(const Json& doc);
+CostEstimate estimate_cost(const SweepProbe& s, double cap_s = 1.0);
+
+// how many of `total` cells (or points) a shard owns (index % count == its index)
+size_t shard_share(size_t total, const Shard& shard);
 
 // what --dry-run warns about ("" = nothing): a stop.duration that ends walking cells before
 // their horizon (they come out undecided), and model axes without a continuation start

@@ -7,6 +7,7 @@
 
 #include "core/model.h"
 #include "sweep/axis_values.h"
+#include "sweep/critical.h"
 #include "sweep/estimate.h"
 #include "tests/test_util.h"
 
@@ -23,7 +24,50 @@ Json huge_sweep(double duration) {
              {"path": "pushes[0].duration", "values": [0.05, 0.1, 0.2]}]})");
 }
 
+// a critical search over pushes[0].force (10 lattice values) at each of 10^6 durations: a
+// lattice of 10^7 cells, the most a search takes
+Json huge_critical() {
+  return Json::parse(R"({"base": {"pushes": [{"force": 10, "duration": 0.1}], "stop": {"duration": 2}}, "horizon": -1,
+    "axes": [{"path": "pushes[0].force", "critical": true, "linspace": {"start": 0, "stop": 9}, "tolerance": 1},
+             {"path": "pushes[0].duration", "linspace": {"start": 0.05, "stop": 0.2, "count": 1000000}}]})");
+}
+
+// an adaptive map of 10^7 forces (initial 4: 10^7 - 1 is a multiple of 3) at 3 durations
+Json huge_adaptive() {
+  Json j = huge_sweep(2);
+  j["adaptive"] = {{"initial", {4, 2}}};
+  return j;
+}
+
 }  // namespace
+
+TEST_CASE("critical and adaptive dry runs make only the calibration cells' values", "[estimate]") {
+  CriticalSpec s;
+  const SweepProbe c = sweep_probe(critical_lattice_doc(huge_critical(), s));
+  CHECK(c.cells == 10000000);
+  CHECK(c.shape == std::vector<size_t>{10, 1000000});
+  CHECK(c.probe.axes[1].values.size() <= 8);  // not 10^6
+  CHECK(c.probe.cells() <= 64);
+  CHECK_NOTHROW(check_lattice(c.probe, s, c.cells));
+  CHECK_THROWS_AS(check_lattice(c.probe, s, c.cells + 1), ConfigError);  // counted, not the probe's
+  Json plain = huge_adaptive();
+  plain.erase("adaptive");
+  const SweepProbe a = sweep_probe(plain);
+  CHECK(a.cells == 30000000);
+  CHECK(a.probe.axes[0].values.size() <= 8);  // not 10^7
+}
+
+TEST_CASE("reinit critical and adaptive --dry-run of a 10^7-value lattice count it", "[estimate][cli]") {
+  const std::string crit = test::write_temp("dry_huge_critical.json", huge_critical().dump());
+  const test::Ran c = test::run_reinit("critical " + crit + " --dry-run -j 1 --shard 2/4");
+  REQUIRE(c.code == 0);
+  CHECK_THAT(c.out, Contains("points: 1000000 (this shard: 250000)"));
+  const std::string ad = test::write_temp("dry_huge_adaptive.json", huge_adaptive().dump());
+  const test::Ran a = test::run_reinit("sweep " + ad + " --dry-run -j 1");
+  REQUIRE(a.code == 0);
+  CHECK_THAT(a.out, Contains("cells: 30000000 in the full grid (this shard covers 30000000)"));
+  CHECK_THAT(a.out, Contains("level 0 runs 8 cells"));
+}
 
 TEST_CASE("the calibration probe makes only the values of the cells it runs", "[estimate]") {
   const std::vector<size_t> shape{10000000, 3};
@@ -94,4 +138,29 @@ TEST_CASE("a dry run warns of a stop.duration short of the horizon and of model 
   REQUIRE(m.code == 0);
   CHECK_THAT(m.out, Contains("warning: axis model.joints.k_r changes the model but snapshot.continuation is off"));
   CHECK_THAT(r.out, !Contains("continuation"));
+}
+
+// the dry run of `command CONFIG` warns of the short stop.duration and its run says so at the end
+static void check_short_duration(const std::string& command, const std::string& cfg, const std::string& out) {
+  const test::Ran d = test::run_reinit(command + " " + cfg + " --dry-run -j 1");
+  REQUIRE(d.code == 0);
+  CHECK_THAT(d.out, Contains("warning: stop.duration 3 s cannot reach the horizon"));
+  const test::Ran r = test::run_reinit(command + " " + cfg + " -j 1 -o " + test::temp_dir() + "/" + out);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.err, Contains("ended undecided"));
+  CHECK_THAT(r.err, Contains("'reinit " + command + " --dry-run'"));
+}
+
+TEST_CASE("critical and adaptive runs warn of a stop.duration short of the horizon as sweeps do", "[estimate][cli]") {
+  const Json base = Json::parse(R"({"base": {"start": "snapshot",
+    "pushes": [{"force": 10, "duration": 0.1, "onset": {"after": "any_bsp", "index": 2, "delay": 0.1}}],
+    "stop": {"duration": 3}}, "horizon": 20, "early_exit": false})");
+  Json crit = base;
+  crit["axes"] = Json::parse(R"([{"path": "pushes[0].force", "critical": true, "linspace": {"start": 0, "stop": 10},
+    "tolerance": 5, "probes": 1}])");
+  check_short_duration("critical", test::write_temp("dry_short_critical.json", crit.dump()), "dry_short_curve.json");
+  Json ad = base;
+  ad["axes"] = Json::parse(R"([{"path": "pushes[0].force", "linspace": {"start": 0, "stop": 10, "count": 3}}])");
+  ad["adaptive"] = {{"initial", {2}}};
+  check_short_duration("sweep", test::write_temp("dry_short_adaptive.json", ad.dump()), "dry_short_adaptive_map.json");
 }
