@@ -12,20 +12,10 @@ using namespace reinit;
 
 namespace {
 
-struct Steady {
-  Scenario sc;
-  Model m;
-  Snapshot snap;
-};
+using Steady = test::SteadyGait;
 
 const Steady& steady() {
-  static const Steady s = [] {
-    Steady g;
-    g.sc.stop.duration = 6.0;
-    g.m = make_model(g.sc.model);
-    g.snap = make_snapshot(g.m, g.sc);
-    return g;
-  }();
+  const Steady& s = test::steady_gait(6.0);
   REQUIRE(s.snap.converged);
   return s;
 }

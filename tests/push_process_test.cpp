@@ -66,20 +66,10 @@ TEST_CASE("process draws: uniforms in (0, 1) and the distributions' moments", "[
 
 namespace {
 
-struct Steady {
-  Scenario sc;
-  Model m;
-  Snapshot snap;
-};
+using Steady = test::SteadyGait;
 
 const Steady& steady() {
-  static const Steady s = [] {
-    Steady g;
-    g.sc.stop.duration = 30.0;
-    g.m = make_model(g.sc.model);
-    g.snap = make_snapshot(g.m, g.sc);
-    return g;
-  }();
+  const Steady& s = test::steady_gait(30.0);
   REQUIRE(s.snap.converged);
   return s;
 }

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -17,6 +18,8 @@
 #include "core/config_io.h"
 #include "core/report.h"
 #include "core/scenario.h"
+#include "core/simulate.h"
+#include "core/snapshot.h"
 
 namespace reinit::test {
 
@@ -126,6 +129,26 @@ inline bool kill_when_journalled(std::vector<std::string> args, const std::strin
   int st = 0;
   ::waitpid(pid, &st, 0);
   return WIFSIGNALED(st);
+}
+
+// the default scenario with this stop.duration, its model and its steady gait, made once per
+// duration (Catch runs tests on one thread)
+struct SteadyGait {
+  Scenario sc;
+  Model m;
+  Snapshot snap;
+};
+inline const SteadyGait& steady_gait(double duration) {
+  static std::map<double, SteadyGait> made;
+  auto it = made.find(duration);
+  if (it == made.end()) {
+    SteadyGait g;
+    g.sc.stop.duration = duration;
+    g.m = make_model(g.sc.model);
+    g.snap = make_snapshot(g.m, g.sc);
+    it = made.emplace(duration, std::move(g)).first;
+  }
+  return it->second;
 }
 
 }  // namespace reinit::test
