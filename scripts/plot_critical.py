@@ -62,10 +62,7 @@ def main(argv=None):
     ax.set_title(args.title or "%s against %s\n%s" % (what[0].upper() + what[1:], xa["name"], summary(curve)), loc="left")
     if handles:
         ax.legend(handles=handles, loc="best", frameon=True, framealpha=0.85)
-    prov = "reinit %s, commit %s, config %s" % (curve.doc.get("reinit_version", "?"),
-                                               str(curve.doc.get("git_commit", "?"))[:10],
-                                               str(curve.doc.get("config_hash", "?"))[:12])
-    fig.text(0.995, 0.005, prov, ha="right", va="bottom", fontsize=6, color="#555555")
+    rp.provenance_footer(fig, curve.doc)
     rp.save_figure(fig, args)
     return 0
 

@@ -279,10 +279,7 @@ def draw_scatter(m, args, paths):
               title="outcome: cells" + (" (basin stability)" if sample else ""), markerscale=max(1.0, 6.0 / np.sqrt(size)))
     settings = push_settings(m)
     ax.set_title((args.title or "Survival map: " + what) + "".join("\n" + line for line in settings), loc="left")
-    prov = "reinit %s, commit %s, config %s" % (m.doc.get("reinit_version", "?"),
-                                               str(m.doc.get("git_commit", "?"))[:10],
-                                               str(m.doc.get("config_hash", "?"))[:12])
-    fig.text(0.995, 0.005, prov, ha="right", va="bottom", fontsize=6, color="#555555")
+    rp.provenance_footer(fig, m.doc)
     rp.save_figure(fig, args)
     return 0
 
@@ -444,10 +441,7 @@ def main(argv=None):
     title = args.title or ("Survival map" + what)
     settings = push_settings(m)
     ax.set_title(title + "".join("\n" + line for line in ([", ".join(fixed)] if fixed else []) + settings), loc="left")
-    prov = "reinit %s, commit %s, config %s" % (m.doc.get("reinit_version", "?"),
-                                               str(m.doc.get("git_commit", "?"))[:10],
-                                               str(m.doc.get("config_hash", "?"))[:12])
-    fig.text(0.995, 0.005, prov, ha="right", va="bottom", fontsize=6, color="#555555")
+    rp.provenance_footer(fig, m.doc)
     rp.save_figure(fig, args)
     return 0
 

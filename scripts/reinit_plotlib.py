@@ -338,16 +338,7 @@ class SurvivalMap:
 
     def __init__(self, path):
         self.path = path
-        doc = load_json(path)
-        if not isinstance(doc, dict):
-            raise InputError(path, "expected a JSON object (a survival map of 'reinit sweep')")
-        fmt = need(doc, "format", path)
-        if fmt != MAP_FORMAT:
-            raise InputError(path, "field 'format' is %r, expected %r" % (fmt, MAP_FORMAT))
-        ver = need(doc, "format_version", path)
-        if ver not in MAP_VERSIONS:
-            raise InputError(path, "field 'format_version' is %r; this script reads version %s"
-                             % (ver, ", ".join(map(str, MAP_VERSIONS))))
+        doc = load_document(path, MAP_FORMAT, MAP_VERSIONS, "a survival map of 'reinit sweep'")
         self.doc = doc
         axes = need(doc, "axes", path, list)
         if not axes:
@@ -603,6 +594,30 @@ def output_paths(args):
     return paths
 
 
+def load_document(path, fmt, versions, what):
+    """A reinit JSON document of format `fmt` at one of `versions`; InputError naming the field
+    that is off (`what` says what the file should be)."""
+    doc = load_json(path)
+    if not isinstance(doc, dict):
+        raise InputError(path, "expected a JSON object (%s)" % what)
+    got = need(doc, "format", path)
+    if got != fmt:
+        raise InputError(path, "field 'format' is %r, expected %r" % (got, fmt))
+    ver = need(doc, "format_version", path)
+    if ver not in versions:
+        raise InputError(path, "field 'format_version' is %r; this script reads version %s"
+                         % (ver, ", ".join(map(str, versions))))
+    return doc
+
+
+def provenance_footer(fig, doc):
+    """The document's reinit version, commit and config hash in small print at the figure's foot."""
+    prov = "reinit %s, commit %s, config %s" % (doc.get("reinit_version", "?"),
+                                               str(doc.get("git_commit", "?"))[:10],
+                                               str(doc.get("config_hash", "?"))[:12])
+    fig.text(0.995, 0.005, prov, ha="right", va="bottom", fontsize=6, color="#555555")
+
+
 def save_figure(fig, args):
     """Write the figure to -o and every --also format; prints the paths; returns them."""
     paths = output_paths(args)
@@ -725,15 +740,7 @@ class CriticalCurve:
 
     def __init__(self, path):
         self.path = path
-        doc = load_json(path)
-        if not isinstance(doc, dict):
-            raise InputError(path, "expected a JSON object (a curve of 'reinit critical')")
-        fmt = need(doc, "format", path)
-        if fmt != CURVE_FORMAT:
-            raise InputError(path, "field 'format' is %r, expected %r" % (fmt, CURVE_FORMAT))
-        if need(doc, "format_version", path) not in CURVE_VERSIONS:
-            raise InputError(path, "field 'format_version' is %r; this script reads version %s"
-                             % (doc["format_version"], ", ".join(map(str, CURVE_VERSIONS))))
+        doc = load_document(path, CURVE_FORMAT, CURVE_VERSIONS, "a curve of 'reinit critical'")
         self.doc = doc
         ca = need(doc, "critical_axis", path, dict)
         self.critical = {"name": str(ca.get("name") or need(doc, "critical_axis.path", path, str)),
