@@ -181,15 +181,7 @@ TEST_CASE("phi_c policy config: the checks name the field", "[policy][config]") 
       {"unknown gain", R"({"phi_c_policy": {"type": "linear", "gains": {"trunk": 1}}})", "phi_c_policy.gains.trunk"},
       {"phi_c out of range", R"({"phi_c_policy": {"type": "table", "impulse": [0], "phi_c": [3]}})", "phi_c_policy.phi_c[0]"},
   };
-  for (const auto& b : bad) {
-    INFO(b.name);
-    try {
-      scenario_from_json(Json::parse(b.text));
-      FAIL("accepted");
-    } catch (const ConfigError& e) {
-      CHECK(e.path() == b.field);
-    }
-  }
+  test::check_refused(bad, [](const Json& j) { return scenario_from_json(j); });
   const Scenario rows = scenario_from_json(Json::parse(
       R"({"phi_c_policy": {"type": "table", "impulse": [0, 1], "phase": [0, 1], "phi_c": [[0, 0.1], [0.2, 0.3]]}})"));
   CHECK(rows.phi_c_policy.phi_c == std::vector<double>{0, 0.1, 0.2, 0.3});

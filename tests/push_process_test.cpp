@@ -158,13 +158,5 @@ TEST_CASE("push process config: short forms and the checks name the field", "[pu
        "push_process.delay.uniform"},
       {"initial start", R"({"start": "initial", "push_process": {"probability": 0.3, "force": 3}})", "push_process"},
   };
-  for (const auto& b : bad) {
-    INFO(b.name);
-    try {
-      scenario_from_json(Json::parse(b.text));
-      FAIL("accepted");
-    } catch (const ConfigError& e) {
-      CHECK(e.path() == b.field);
-    }
-  }
+  test::check_refused(bad, [](const Json& j) { return scenario_from_json(j); });
 }

@@ -1,6 +1,8 @@
 // Shared helpers of the test suite.
 #pragma once
 
+#include <catch2/catch.hpp>
+
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -29,6 +31,20 @@ struct BadConfig {
   const char* text;
   const char* field;
 };
+
+// each bad config, read by parse(Json), is refused with a ConfigError naming its field
+template <size_t N, class Parse>
+void check_refused(const BadConfig (&bad)[N], Parse parse) {
+  for (const BadConfig& b : bad) {
+    INFO(b.name);
+    try {
+      parse(Json::parse(b.text));
+      FAIL("accepted");
+    } catch (const ConfigError& e) {
+      CHECK(e.path() == b.field);
+    }
+  }
+}
 
 // a push `delay` after the index-th BSP of that kind
 inline Push push_after(OnsetRef after, int index, double delay, double force = 0.0) {
