@@ -15,13 +15,12 @@ int adaptive_dry_run(const Json& doc, const Shard& shard, bool sharded, int thre
   const SweepProbe d = sweep_probe(plain);
   const AdaptiveSpec spec = adaptive_spec_from_json(doc["adaptive"], d.shape);
   const Refinement ref(d.shape, spec.initial);
-  const std::vector<size_t> level0 = ref.cells_at(0);
-  size_t first = level0.size(), covered = d.cells;
-  if (sharded) {  // the cells in (the closure of) the shard's boxes
+  size_t first = 1, covered = d.cells;
+  for (size_t n : spec.initial) first *= n;
+  if (sharded) {  // the cells in (the closure of) the shard's boxes, counted by class
     const std::function<bool(size_t)> owns = [shard](size_t box) { return shard.owns(box); };
-    first = covered = 0;
-    for (size_t c : level0) first += ref.in_owned_box(c, owns) ? 1 : 0;
-    for (size_t c = 0; c < d.cells; ++c) covered += ref.in_owned_box(c, owns) ? 1 : 0;
+    first = ref.count_covered(owns, true);
+    covered = ref.count_covered(owns, false);
   }
   std::printf("cells: %zu in the full grid (this shard covers %zu), axes: %zu; adaptive: levels 0-%d\n", d.cells, covered,
               d.shape.size(), ref.levels());

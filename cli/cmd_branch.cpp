@@ -122,6 +122,7 @@ int run(const BranchArgs& a) {
   const BranchSpec s = spec_of(a);
   check_branch_spec(base, s);
   if (a.out.empty()) throw ConfigError("--output", "a branch path is required");
+  check_file_output(a.out, "--output");
   check_writable(a.out, "--output");
   const std::string journal = a.out + ".journal";
   check_distinct(scenario_inputs(a.config, base), {{"--output", a.out}, {"--output (its journal)", journal}});

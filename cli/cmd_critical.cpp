@@ -62,7 +62,7 @@ void print_summary(const CriticalRun& r, const std::string& out, int horizon) {
     bands += p.bands.size();
     runs += p.runs;
     walking += p.survived >= 0 || !p.bands.empty() ? 1 : 0;
-    undecided += p.fell >= 0 && p.outcome == CellOutcome::undecided ? 1 : 0;
+    undecided += p.undecided_runs > 0 ? 1 : 0;  // in bands mode too, where no run is "fell"
   }
   std::fprintf(stderr, "reinit: %zu points in %.1f s with %d thread(s), %.1f runs per point: ", points, r.run.wall_time_s,
                r.run.threads, points ? static_cast<double>(runs) / static_cast<double>(points) : 0.0);

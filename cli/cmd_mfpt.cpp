@@ -66,6 +66,9 @@ int run(const MfptArgs& a) {
   for (int i = 0; i < cfg.realisations; ++i) mine += shard.owns(static_cast<size_t>(i)) ? 1 : 0;
   if (a.dry_run) return dry_run(cfg, mine, threads);
   if (a.out.empty()) throw ConfigError("--output", "a report path is required (or use --dry-run)");
+  check_file_output(a.out, "--output");
+  check_distinct(scenario_inputs(a.config, cfg.sc),
+                 {{"--output", a.out}, {"--output (its journal)", a.out + ".journal"}, {"--csv", a.csv}});
   check_writable(a.out, "--output");
   check_writable(a.csv, "--csv");
   const StopSignals signals;

@@ -14,6 +14,7 @@ struct PolicyArgs {
 };
 
 int fit(const PolicyArgs& a) {
+  check_distinct({{"the map", a.map}}, {{"--output", a.out}});
   check_writable(a.out, "--output");
   const Json map = read_json_file(a.map);
   Json p = fit_table_policy(map, a.map);

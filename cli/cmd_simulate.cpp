@@ -59,7 +59,7 @@ int simulate_command(const SimulateArgs& a) {
   // the trajectory first: a failure then leaves no summary that claims a finished run
   if (want_traj) {
     const bool traj_json = a.traj.size() > 5 && a.traj.substr(a.traj.size() - 5) == ".json";
-    write_file_atomic(a.traj, traj_json ? tr.to_json() : tr.to_csv());
+    write_output(a.traj, traj_json ? tr.to_json() : tr.to_csv());
   }
   write_output(a.out, j.dump(2) + "\n");
   std::fprintf(stderr,

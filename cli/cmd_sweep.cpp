@@ -121,15 +121,15 @@ int merge_command(const MergeArgs& a) {
   for (const std::string& p : a.inputs) docs.push_back(read_json_file(p));
   if (!docs.empty() && is_mfpt(docs[0])) {  // shards of `reinit mfpt`
     const Json whole = merge_mfpt(docs, a.inputs, a.mixed);
-    write_file_atomic(a.out, whole.dump() + "\n");
-    if (!a.csv.empty()) write_file_atomic(a.csv, mfpt_csv(whole));
+    write_output(a.out, whole.dump() + "\n");
+    if (!a.csv.empty()) write_output(a.csv, mfpt_csv(whole));
     std::fprintf(stderr, "reinit: merged %zu shards into %s\n", a.inputs.size(), a.out.c_str());
     return 0;
   }
   const bool curves = !docs.empty() && is_curve(docs[0]);  // shards of `reinit critical`
   const Json map = curves ? merge_curves(docs, a.inputs, a.mixed) : merge_shards(docs, a.inputs, a.mixed);
-  write_file_atomic(a.out, map.dump() + "\n");
-  if (!a.csv.empty()) write_file_atomic(a.csv, curves ? curve_json_to_csv(map) : map_json_to_csv(map));
+  write_output(a.out, map.dump() + "\n");
+  if (!a.csv.empty()) write_output(a.csv, curves ? curve_json_to_csv(map) : map_json_to_csv(map));
   std::fprintf(stderr, "reinit: merged %zu shards into %s\n", a.inputs.size(), a.out.c_str());
   return 0;
 }

@@ -87,6 +87,7 @@ Shard batch_shard(const BatchArgs& a) { return a.shard.empty() ? Shard{} : parse
 
 void check_batch_outputs(const BatchArgs& a, const std::string& doc, const std::string& alternatives) {
   if (a.out.empty()) throw ConfigError("--output", "a " + doc + " path is required (or use " + alternatives + ")");
+  check_file_output(a.out, "--output");
   check_writable(a.out, "--output");
   check_writable(a.csv, "--csv");
 }
@@ -125,6 +126,12 @@ void write_output(const std::string& path, const std::string& text) {
   }
 }
 
+void check_file_output(const std::string& path, const std::string& option) {
+  if (path == "-")
+    throw ConfigError(option, "'-' (standard output) cannot hold a result that is resumed from its journal (written beside "
+                              "it): give a file path");
+}
+
 void check_writable(const std::string& path, const std::string& option) {
   if (path.empty() || path == "-") return;
   struct stat st {};
@@ -144,7 +151,7 @@ void check_writable(const std::string& path, const std::string& option) {
 void write_finished(const Json& doc, const std::string& out, const std::string& csv_path, const std::string& csv,
                     const std::string& journal) {
   write_file_atomic(out, doc.dump() + "\n");
-  if (!csv_path.empty()) write_file_atomic(csv_path, csv);
+  if (!csv_path.empty()) write_output(csv_path, csv);  // "-": standard output
   ::unlink(journal.c_str());
 }
 

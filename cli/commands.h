@@ -81,6 +81,9 @@ void write_output(const std::string& path, const std::string& text);  // "-" = s
 // before a long run: a file can be created beside `path` (ConfigError naming the option if
 // not), so that a bad output path fails at once instead of after the work; "" and "-" pass
 void check_writable(const std::string& path, const std::string& option);
+// the output of a run resumed from a journal beside it (sweep, critical, mfpt, branch) is a
+// file: "-" (standard output) is refused, ConfigError naming the option
+void check_file_output(const std::string& path, const std::string& option);
 Json metadata();
 // what a run of this scenario reads: the config file and the snapshot file it names, if any
 std::vector<NamedPath> scenario_inputs(const std::string& config, const Scenario& sc);

@@ -151,6 +151,11 @@ bool is_char_device(const std::string& path) {
 void check_distinct(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs) {
   for (size_t i = 0; i < outputs.size(); ++i) {
     const NamedPath& o = outputs[i];
+    if (o.path == "-")
+      for (size_t k = 0; k < i; ++k)
+        if (outputs[k].path == "-")
+          throw ConfigError(o.role, "'-' (standard output) is also " + outputs[k].role +
+                                        "'s: only one output can go to standard output; give a file for one of them");
     if (o.path.empty() || o.path == "-") continue;
     for (const NamedPath& in : inputs)
       if (in.path == "-" ? stdin_is(o.path) : same_file(o.path, in.path)) refuse_same(o, in);

@@ -43,7 +43,7 @@ struct NamedPath {
 // before anything runs: ConfigError (exit 2, naming both) when an output is the same file as an
 // input (an input "-" is the standard input) or as another output, by same_file. An output
 // that does not exist yet equals no input; two outputs that are one character device
-// (/dev/null) may be.
+// (/dev/null) may be. Two outputs "-" (both the standard output) are refused.
 void check_distinct(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs);
 
 // write all of text to fd (retrying short writes and EINTR); IoError naming path on failure

@@ -237,6 +237,7 @@ CriticalPoint search_point(const CriticalSpec& s, const std::function<CellOutcom
     for (long k : scan)
       if (k > p.fell && p.fell >= 0 && walks(k)) p.islands.push_back(k);
   p.runs = static_cast<int>(seen.size());
+  for (const auto& [k, o] : seen) p.undecided_runs += o == CellOutcome::undecided ? 1 : 0;
   return p;
 }
 

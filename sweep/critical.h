@@ -66,6 +66,7 @@ struct CriticalPoint {
   std::vector<Band> bands;
   int runs = 0;        // distinct values tried [1]
   int probe_runs = 0;  // of which interior scan values [1]
+  int undecided_runs = 0;  // of the runs, those that ended undecided [1]
 };
 
 // the lattice indices of the scan: both ends and `probes` evenly spaced values between

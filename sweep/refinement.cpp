@@ -4,30 +4,29 @@
 
 namespace reinit {
 
+namespace {
+
+// the levels needed to halve an interval of len grid steps down to steps of one
+int depth(size_t len) { return len < 2 ? 0 : 1 + depth(len - len / 2); }
+
+}  // namespace
+
 Refinement::Refinement(std::vector<size_t> shape, std::vector<size_t> initial)
     : shape_(std::move(shape)), initial_(std::move(initial)) {
   for (size_t k = 0; k < shape_.size(); ++k) {
-    const size_t n = shape_[k];
-    ratio_.push_back(initial_[k] < 2 ? 1 : (n - 1) / (initial_[k] - 1));
-    born_.emplace_back(n, -1);
-    parent_.emplace_back(n, std::make_pair(size_t{0}, size_t{0}));
-    std::vector<size_t> points;  // this level's breakpoints, ascending
-    for (size_t j = 0; j < initial_[k]; ++j) points.push_back(j * ratio_[k]);
-    for (size_t p : points) born_[k][p] = 0;
-    for (int level = 1;; ++level) {
-      std::vector<size_t> next;
-      for (size_t i = 0; i < points.size(); ++i) {
-        next.push_back(points[i]);
-        if (i + 1 == points.size() || points[i + 1] - points[i] < 2) continue;
-        const size_t mid = points[i] + (points[i + 1] - points[i]) / 2;
-        born_[k][mid] = level;
-        parent_[k][mid] = {points[i], points[i + 1]};
-        next.push_back(mid);
-      }
-      if (next.size() == points.size()) break;
-      levels_ = std::max(levels_, level);
-      points = std::move(next);
-    }
+    ratio_.push_back(initial_[k] < 2 ? 1 : (shape_[k] - 1) / (initial_[k] - 1));
+    levels_ = std::max(levels_, depth(ratio_[k]));
+  }
+}
+
+Refinement::Birth Refinement::born(size_t axis, size_t value) const {
+  const size_t r = ratio_[axis], q = value % r, base = value - q;
+  if (q == 0) return {};
+  size_t lo = 0, hi = r;  // bisect the box's interval down to the value
+  for (int level = 1;; ++level) {
+    const size_t mid = lo + (hi - lo) / 2;
+    if (q == mid) return {level, base + lo, base + hi};
+    (q < mid ? hi : lo) = mid;
   }
 }
 
@@ -55,7 +54,7 @@ size_t Refinement::index(const std::vector<size_t>& c) const {
 int Refinement::level_of(size_t cell) const {
   const std::vector<size_t> c = coords(cell);
   int level = 0;
-  for (size_t k = 0; k < c.size(); ++k) level = std::max(level, born_[k][c[k]]);
+  for (size_t k = 0; k < c.size(); ++k) level = std::max(level, born(k, c[k]).level);
   return level;
 }
 
@@ -64,13 +63,13 @@ std::vector<size_t> Refinement::cells_at(int level) const {
   std::vector<std::vector<size_t>> present(shape_.size());
   for (size_t k = 0; k < shape_.size(); ++k)
     for (size_t i = 0; i < shape_[k]; ++i)
-      if (born_[k][i] <= level) present[k].push_back(i);
+      if (born(k, i).level <= level) present[k].push_back(i);
   std::vector<size_t> out, at(shape_.size(), 0), c(shape_.size());
   for (;;) {
     int newest = 0;
     for (size_t k = 0; k < c.size(); ++k) {
       c[k] = present[k][at[k]];
-      newest = std::max(newest, born_[k][c[k]]);
+      newest = std::max(newest, born(k, c[k]).level);
     }
     if (newest == level) out.push_back(index(c));
     size_t k = c.size();
@@ -87,22 +86,20 @@ void Refinement::corners(size_t cell, std::vector<size_t>& out) const {
   const std::vector<size_t> c = coords(cell);
   const int level = level_of(cell);
   std::vector<size_t> spanning;  // the axes whose value is new at this level
+  std::vector<Birth> birth;
   for (size_t k = 0; k < c.size(); ++k)
-    if (born_[k][c[k]] == level) spanning.push_back(k);
+    if (const Birth b = born(k, c[k]); b.level == level) spanning.push_back(k), birth.push_back(b);
   out.clear();
   std::vector<size_t> corner = c;
   for (size_t bits = 0; bits < (size_t{1} << spanning.size()); ++bits) {
-    for (size_t s = 0; s < spanning.size(); ++s) {
-      const auto& [lo, hi] = parent_[spanning[s]][c[spanning[s]]];
-      corner[spanning[s]] = (bits >> s) & 1 ? hi : lo;
-    }
+    for (size_t s = 0; s < spanning.size(); ++s) corner[spanning[s]] = (bits >> s) & 1 ? birth[s].hi : birth[s].lo;
     out.push_back(index(corner));
   }
 }
 
 size_t Refinement::boxes() const {
   size_t n = 1;
-  for (size_t v : initial_) n *= v < 2 ? 1 : v - 1;
+  for (size_t k = 0; k < initial_.size(); ++k) n *= boxes_on(k);
   return n;
 }
 
@@ -110,28 +107,27 @@ size_t Refinement::box_of(size_t cell) const {
   const std::vector<size_t> c = coords(cell);
   size_t box = 0;
   for (size_t k = 0; k < c.size(); ++k) {
-    const size_t per = initial_[k] < 2 ? 1 : initial_[k] - 1;
+    const size_t per = boxes_on(k);
     box = box * per + std::min(c[k] / ratio_[k], per - 1);
   }
   return box;
 }
 
-bool Refinement::in_owned_box(size_t cell, const std::function<bool(size_t)>& owns) const {
-  const std::vector<size_t> c = coords(cell);
-  // per axis the one or two boxes whose closure holds the value; try every combination
-  std::vector<std::pair<size_t, size_t>> range(c.size());
-  for (size_t k = 0; k < c.size(); ++k) {
-    if (initial_[k] < 2) continue;
-    const size_t last = initial_[k] - 2, b = c[k] / ratio_[k];
-    range[k] = {c[k] % ratio_[k] == 0 && b > 0 ? b - 1 : b, std::min(b, last)};
-  }
-  std::vector<size_t> at(c.size());
-  for (size_t k = 0; k < c.size(); ++k) at[k] = range[k].first;
+namespace {
+
+using BoxRange = std::pair<size_t, size_t>;  // the boxes, first to last, one axis's value lies in
+
+// whether any box of the product of per-axis ranges is owned (box numbers row-major, per[k]
+// boxes on axis k)
+bool any_owned(const std::vector<BoxRange>& range, const std::vector<size_t>& per,
+               const std::function<bool(size_t)>& owns) {
+  std::vector<size_t> at(range.size());
+  for (size_t k = 0; k < range.size(); ++k) at[k] = range[k].first;
   for (;;) {
     size_t box = 0;
-    for (size_t k = 0; k < c.size(); ++k) box = box * (initial_[k] < 2 ? 1 : initial_[k] - 1) + at[k];
+    for (size_t k = 0; k < range.size(); ++k) box = box * per[k] + at[k];
     if (owns(box)) return true;
-    size_t k = c.size();
+    size_t k = range.size();
     for (;;) {
       if (k == 0) return false;
       --k;
@@ -140,6 +136,60 @@ bool Refinement::in_owned_box(size_t cell, const std::function<bool(size_t)>& ow
         break;
       }
       at[k] = range[k].first;
+    }
+  }
+}
+
+}  // namespace
+
+bool Refinement::in_owned_box(size_t cell, const std::function<bool(size_t)>& owns) const {
+  const std::vector<size_t> c = coords(cell);
+  // per axis the one or two boxes whose closure holds the value
+  std::vector<BoxRange> range(c.size());
+  std::vector<size_t> per(c.size());
+  for (size_t k = 0; k < c.size(); ++k) {
+    per[k] = boxes_on(k);
+    if (initial_[k] < 2) continue;
+    const size_t last = initial_[k] - 2, b = c[k] / ratio_[k];
+    range[k] = {c[k] % ratio_[k] == 0 && b > 0 ? b - 1 : b, std::min(b, last)};
+  }
+  return any_owned(range, per, owns);
+}
+
+size_t Refinement::count_covered(const std::function<bool(size_t)>& owns, bool level0_only) const {
+  // per axis, its values in classes that lie in the same boxes: each breakpoint of the initial
+  // grid (one value, in the boxes on either side) and each box's inside (ratio - 1 values)
+  struct Class {
+    BoxRange boxes;
+    size_t values;
+  };
+  const size_t d = shape_.size();
+  std::vector<std::vector<Class>> classes(d);
+  std::vector<size_t> per(d);
+  for (size_t k = 0; k < d; ++k) {
+    per[k] = boxes_on(k);
+    if (initial_[k] < 2) {
+      classes[k].push_back({{0, 0}, 1});
+      continue;
+    }
+    for (size_t j = 0; j <= per[k]; ++j) {
+      classes[k].push_back({{j > 0 ? j - 1 : 0, std::min(j, per[k] - 1)}, 1});
+      if (j < per[k] && !level0_only && ratio_[k] > 1) classes[k].push_back({{j, j}, ratio_[k] - 1});
+    }
+  }
+  size_t covered = 0;
+  std::vector<size_t> at(d, 0);
+  std::vector<BoxRange> range(d);
+  for (;;) {
+    size_t values = 1;
+    for (size_t k = 0; k < d; ++k) values *= classes[k][at[k]].values, range[k] = classes[k][at[k]].boxes;
+    if (any_owned(range, per, owns)) covered += values;
+    size_t k = d;
+    for (;;) {
+      if (k == 0) return covered;
+      --k;
+      if (++at[k] < classes[k].size()) break;
+      at[k] = 0;
     }
   }
 }

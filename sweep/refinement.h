@@ -8,6 +8,8 @@
 // filled with their common outcome when they agree. A face lies in every box that holds it,
 // so the decision is the same seen from either side, and the cells inside one box of the
 // initial grid depend only on cells inside it: boxes can be split among shards.
+// Nothing here is tabulated per axis value: a value's level and the interval it halves follow
+// from its place in its box by bisection, so a 10^7-value axis costs no memory.
 #pragma once
 
 #include <cstddef>
@@ -39,13 +41,20 @@ class Refinement {
   size_t box_of(size_t cell) const;
   // whether the cell lies in (the closure of) a box for which owns(box) holds
   bool in_owned_box(size_t cell, const std::function<bool(size_t box)>& owns) const;
+  // how many cells lie in the closure of an owned box (all cells, or level 0's only), counted
+  // over classes of axis values, not cell by cell: a dry run's count of a shard's cells
+  size_t count_covered(const std::function<bool(size_t box)>& owns, bool level0_only) const;
 
  private:
+  struct Birth {
+    int level = 0;                 // the level the value first appears at
+    size_t lo = 0, hi = 0;         // the interval it halves (level >= 1)
+  };
+  Birth born(size_t axis, size_t value) const;
   std::vector<size_t> coords(size_t cell) const;
   size_t index(const std::vector<size_t>& c) const;
+  size_t boxes_on(size_t axis) const { return initial_[axis] < 2 ? 1 : initial_[axis] - 1; }
   std::vector<size_t> shape_, initial_, ratio_;
-  std::vector<std::vector<int>> born_;  // per axis and value: the level it first appears at
-  std::vector<std::vector<std::pair<size_t, size_t>>> parent_;  // the interval it halves
   int levels_ = 0;
 };
 

@@ -137,6 +137,89 @@ TEST_CASE("an adaptive map whose initial grid is the full grid is the full grid'
   CHECK(a["results"] == f["results"]);
 }
 
+namespace {
+
+// the levels as the definition states them, tabulated per axis value: each level halves every
+// interval of the level before that is two or more grid steps long, at its integer midpoint
+struct LevelTable {
+  std::vector<std::vector<int>> born;
+  std::vector<std::vector<std::pair<size_t, size_t>>> parent;
+  int levels = 0;
+};
+
+LevelTable level_table(const std::vector<size_t>& shape, const std::vector<size_t>& initial) {
+  LevelTable t;
+  for (size_t k = 0; k < shape.size(); ++k) {
+    const size_t ratio = initial[k] < 2 ? 1 : (shape[k] - 1) / (initial[k] - 1);
+    t.born.emplace_back(shape[k], -1);
+    t.parent.emplace_back(shape[k]);
+    std::vector<size_t> points;
+    for (size_t j = 0; j < initial[k]; ++j) points.push_back(j * ratio), t.born[k][j * ratio] = 0;
+    for (int level = 1;; ++level) {
+      std::vector<size_t> next;
+      for (size_t i = 0; i < points.size(); ++i) {
+        next.push_back(points[i]);
+        if (i + 1 == points.size() || points[i + 1] - points[i] < 2) continue;
+        const size_t mid = points[i] + (points[i + 1] - points[i]) / 2;
+        t.born[k][mid] = level, t.parent[k][mid] = {points[i], points[i + 1]};
+        next.push_back(mid);
+      }
+      if (next.size() == points.size()) break;
+      t.levels = std::max(t.levels, level);
+      points = std::move(next);
+    }
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("refinement levels, faces and a shard's cell counts equal a per-value table's", "[adaptive]") {
+  const std::vector<std::pair<std::vector<size_t>, std::vector<size_t>>> cases = {
+      {{33, 33}, {9, 9}}, {{13, 7}, {4, 4}}, {{10, 1, 9}, {4, 1, 2}}, {{21}, {21}}, {{25, 5}, {2, 5}}, {{64}, {4}}};
+  for (const auto& [shape, initial] : cases) {
+    CAPTURE(shape, initial);
+    const Refinement ref(shape, initial);
+    const LevelTable t = level_table(shape, initial);
+    CHECK(ref.levels() == t.levels);
+    std::vector<size_t> corners;
+    for (size_t cell = 0; cell < ref.cells(); ++cell) {
+      size_t rest = cell;
+      std::vector<size_t> c(shape.size());
+      int level = 0;
+      for (size_t k = shape.size(); k-- > 0;) c[k] = rest % shape[k], rest /= shape[k];
+      for (size_t k = 0; k < c.size(); ++k) level = std::max(level, t.born[k][c[k]]);
+      REQUIRE(ref.level_of(cell) == level);
+      if (level == 0) continue;
+      ref.corners(cell, corners);
+      for (size_t corner : corners) REQUIRE(ref.level_of(corner) < level);
+      // the face's corners bracket the cell on every axis new at its level, per the table
+      for (size_t k = 0; k < c.size(); ++k)
+        if (t.born[k][c[k]] == level) {
+          const size_t stride = [&] { size_t s = 1; for (size_t j = k + 1; j < shape.size(); ++j) s *= shape[j]; return s; }();
+          CHECK(corners.front() / stride % shape[k] == t.parent[k][c[k]].first);
+          CHECK(corners.back() / stride % shape[k] == t.parent[k][c[k]].second);
+        }
+    }
+    size_t total = 0;
+    for (int level = 0; level <= ref.levels(); ++level) {
+      const std::vector<size_t> at = ref.cells_at(level);
+      total += at.size();
+      for (size_t cell : at) REQUIRE(ref.level_of(cell) == level);
+    }
+    CHECK(total == ref.cells());
+    for (int n = 1; n <= 4; ++n)
+      for (int i = 0; i < n; ++i) {
+        const std::function<bool(size_t)> owns = [&](size_t box) { return static_cast<int>(box % n) == i; };
+        size_t covered = 0, first = 0;
+        for (size_t cell = 0; cell < ref.cells(); ++cell)
+          if (ref.in_owned_box(cell, owns)) ++covered, first += ref.level_of(cell) == 0;
+        CHECK(ref.count_covered(owns, false) == covered);
+        CHECK(ref.count_covered(owns, true) == first);
+      }
+  }
+}
+
 TEST_CASE("refinement does not skip an island the initial grid resolves, and misses one strictly inside a box",
           "[adaptive]") {
   // 33 x 33 cells, initial grid 9 x 9: boxes of 4 x 4 steps; falling everywhere but the island

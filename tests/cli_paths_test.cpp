@@ -108,3 +108,52 @@ TEST_CASE("optimize refuses an output that is its config", "[cli][paths]") {
   const std::string cfg = write_temp("same_opt/opt.json", text);
   check_refused("optimize " + cfg + " -o " + cfg, cfg, text, cfg, "--output");
 }
+
+TEST_CASE("two outputs on the standard output are refused before anything runs", "[cli][paths]") {
+  fresh_dir("two_stdout");
+  const std::string text = read_text(test::source_path("configs/optimize_constant.json"));
+  const std::string cfg = write_temp("two_stdout/opt.json", text);
+  // -o defaults to '-': --scenario - would interleave the two documents on stdout
+  for (const std::string& args : {"optimize " + cfg + " --scenario -", "optimize " + cfg + " -o - --scenario -"}) {
+    INFO(args);
+    const Ran r = run(args);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Contains("--scenario") && Contains("--output") && Contains("standard output"));
+    CHECK(r.out.empty());
+  }
+  // a result resumed from its journal is a file: '-' is refused, and no file named '-' is made
+  const std::string d = fresh_dir("two_stdout"), sw = write_temp("two_stdout/sweep.json", kSweep);
+  const std::vector<std::string> commands = {
+      "sweep " + sw, "critical " + write_temp("two_stdout/critical.json", kCritical),
+      "mfpt " + test::source_path("configs/mfpt_example.json"),
+      "branch " + test::source_path("configs/steady_walking.json") + " --param model.joints.k_r --from 2000 --to 1900 --steps 1"};
+  for (const std::string& cmd : commands) {
+    INFO(cmd);
+    const Ran r = test::run_reinit(cmd + " -o -", "cd " + d + " &&");
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Contains("--output") && Contains("standard output"));
+    CHECK_FALSE(std::filesystem::exists(d + "/-"));
+  }
+  // a merge goes to the standard output when asked, but only one of its outputs can
+  const std::string shards = d + "/s0.json " + d + "/s1.json";
+  REQUIRE(run("sweep " + sw + " -o " + d + "/m.json").code == 0);
+  REQUIRE(run("sweep " + sw + " --shard 0/2 -o " + d + "/s0.json").code == 0);
+  REQUIRE(run("sweep " + sw + " --shard 1/2 -o " + d + "/s1.json").code == 0);
+  const Ran m = test::run_reinit("merge -o - " + shards, "cd " + d + " &&");
+  CHECK(m.code == 0);
+  CHECK(Json::parse(m.out)["results"] == Json::parse(read_text(d + "/m.json"))["results"]);
+  CHECK_FALSE(std::filesystem::exists(d + "/-"));
+  const Ran two = run("merge -o - --csv - " + shards);
+  CHECK(two.code == 2);
+  CHECK_THAT(two.err, Contains("--csv") && Contains("standard output"));
+}
+
+TEST_CASE("mfpt and policy fit refuse an output that is their input", "[cli][paths]") {
+  fresh_dir("same_mfpt");
+  const std::string text = read_text(test::source_path("configs/mfpt_example.json"));
+  const std::string cfg = write_temp("same_mfpt/m.json", text);
+  check_refused("mfpt " + cfg + " -o " + cfg, cfg, text, cfg, "--output");
+  check_refused("mfpt " + cfg + " -o " + temp_dir() + "/same_mfpt/r.json --csv " + cfg, cfg, text, cfg, "--csv");
+  const std::string map = write_temp("same_mfpt/map.json", "{}");
+  check_refused("policy fit " + map + " -o " + map, map, "{}", map, "--output");
+}

@@ -67,6 +67,12 @@ TEST_CASE("reinit critical and adaptive --dry-run of a 10^7-value lattice count 
   REQUIRE(a.code == 0);
   CHECK_THAT(a.out, Contains("cells: 30000000 in the full grid (this shard covers 30000000)"));
   CHECK_THAT(a.out, Contains("level 0 runs 8 cells"));
+  // shard 2 of 4 owns box 2 of the 3 x 1 boxes: forces [2r, 3r], r = (10^7 - 1) / 3, at all 3
+  // durations; its level 0 is 2 forces x 2 durations
+  const test::Ran s = test::run_reinit("sweep " + ad + " --dry-run -j 1 --shard 2/4");
+  REQUIRE(s.code == 0);
+  CHECK_THAT(s.out, Contains("cells: 30000000 in the full grid (this shard covers 10000002)"));
+  CHECK_THAT(s.out, Contains("level 0 runs 4 cells"));
 }
 
 TEST_CASE("the calibration probe makes only the values of the cells it runs", "[estimate]") {
@@ -159,6 +165,8 @@ TEST_CASE("critical and adaptive runs warn of a stop.duration short of the horiz
   crit["axes"] = Json::parse(R"([{"path": "pushes[0].force", "critical": true, "linspace": {"start": 0, "stop": 10},
     "tolerance": 5, "probes": 1}])");
   check_short_duration("critical", test::write_temp("dry_short_critical.json", crit.dump()), "dry_short_curve.json");
+  crit["axes"][0]["bands"] = true;  // bands mode: no band, every walking run undecided
+  check_short_duration("critical", test::write_temp("dry_short_bands.json", crit.dump()), "dry_short_bands_curve.json");
   Json ad = base;
   ad["axes"] = Json::parse(R"([{"path": "pushes[0].force", "linspace": {"start": 0, "stop": 10, "count": 3}}])");
   ad["adaptive"] = {{"initial", {2}}};
