@@ -17,11 +17,7 @@ namespace {
 
 using Steady = test::SteadyGait;
 
-const Steady& steady() {
-  const Steady& s = test::steady_gait(6.0);
-  REQUIRE(s.snap.converged);
-  return s;
-}
+const Steady& steady() { return test::steady_gait(6.0); }
 
 }  // namespace
 

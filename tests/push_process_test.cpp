@@ -68,11 +68,7 @@ namespace {
 
 using Steady = test::SteadyGait;
 
-const Steady& steady() {
-  const Steady& s = test::steady_gait(30.0);
-  REQUIRE(s.snap.converged);
-  return s;
-}
+const Steady& steady() { return test::steady_gait(30.0); }
 
 Scenario with_process(const char* json) {
   Json j = Json::parse(json);

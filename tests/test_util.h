@@ -148,7 +148,7 @@ inline bool kill_when_journalled(std::vector<std::string> args, const std::strin
 }
 
 // the default scenario with this stop.duration, its model and its steady gait, made once per
-// duration (Catch runs tests on one thread)
+// duration (Catch runs tests on one thread); the test stops unless the gait converged
 struct SteadyGait {
   Scenario sc;
   Model m;
@@ -164,6 +164,7 @@ inline const SteadyGait& steady_gait(double duration) {
     g.snap = make_snapshot(g.m, g.sc);
     it = made.emplace(duration, std::move(g)).first;
   }
+  REQUIRE(it->second.snap.converged);
   return it->second;
 }
 
