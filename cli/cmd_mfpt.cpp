@@ -15,7 +15,7 @@ namespace reinit::cli {
 namespace {
 
 struct MfptArgs {
-  std::string config, out, csv, shard;
+  std::string config, out, csv, shard, engine = "batch", simd;
   int threads = 0;
   bool dry_run = false;
 };
@@ -25,7 +25,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // the snapshot, then a few realisations timed on all threads: an estimate of the whole run
-int dry_run(const MfptConfig& cfg, size_t mine, int threads) {
+int dry_run(const MfptConfig& cfg, size_t mine, int threads, RunEngine e) {
   const auto t0 = std::chrono::steady_clock::now();
   const Model m = make_model(cfg.sc.model);
   const Snapshot snap = make_snapshot(m, cfg.sc);
@@ -37,7 +37,7 @@ int dry_run(const MfptConfig& cfg, size_t mine, int threads) {
   prepare_policy(prepared.phi_c_policy, m, snap, prepared.dt);
   for (Scenario& s : list) s.phi_c_policy = prepared.phi_c_policy;
   const auto t1 = std::chrono::steady_clock::now();
-  const std::vector<RunResult> res = run_scenarios(m, list, &snap, threads);
+  const std::vector<RunResult> res = run_scenarios(m, list, &snap, threads, e);
   const double per_batch = seconds_since(t1);
   const double rate = static_cast<double>(list.size()) / per_batch;
   std::printf("realisations: %d (this shard: %zu), up to %d steps each, seed %d\n", cfg.realisations, mine,
@@ -64,7 +64,8 @@ int run(const MfptArgs& a) {
   const int threads = thread_count(a.threads);
   size_t mine = 0;
   for (int i = 0; i < cfg.realisations; ++i) mine += shard.owns(static_cast<size_t>(i)) ? 1 : 0;
-  if (a.dry_run) return dry_run(cfg, mine, threads);
+  const Engine engine = engine_from_options(a.engine, a.simd);
+  if (a.dry_run) return dry_run(cfg, mine, threads, RunEngine{engine, 0});
   if (a.out.empty()) throw ConfigError("--output", "a report path is required (or use --dry-run)");
   check_writable(a.out, "--output");
   check_writable(a.csv, "--csv");
@@ -75,6 +76,7 @@ int run(const MfptArgs& a) {
   opt.sharded = sharded;
   opt.threads = threads;
   opt.stop = signals.flag();
+  opt.engine = engine;
   Progress bar("realisations", "mfpt");
   opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
   const MfptRun r = run_mfpt(cfg, opt);
@@ -102,6 +104,7 @@ Subcommand add_mfpt(CLI::App& app) {
   sub->add_option("--shard", a->shard, "run only shard I of N (realisations with index % N == I), e.g. 0/4; join with reinit merge");
   sub->add_option("-j,--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
   sub->add_flag("--dry-run", a->dry_run, "print the realisations and an estimated wall time from a few timed runs, write nothing");
+  add_engine_options(sub, a->engine, a->simd);
   return {sub, [a] { return run(*a); }};
 }
 

@@ -23,6 +23,7 @@ struct OptimizeArgs {
   std::string config;
   std::string out = "-";
   std::string scenario;  // --scenario: the found schedule as a runnable scenario
+  std::string engine = "batch", simd;
   bool quiet = false, dry_run = false;
 };
 
@@ -87,6 +88,7 @@ int dry_run(const OptimizeConfig& c) {
 
 int optimize_command(const OptimizeArgs& a) {
   const OptimizeConfig c = optimize_config_from_json(read_json_file(a.config));
+  const Engine engine = engine_from_options(a.engine, a.simd);
   if (a.dry_run) return dry_run(c);
   check_distinct(scenario_inputs(a.config, c.scenario), {{"--output", a.out}, {"--scenario", a.scenario}});
   check_writable(a.out, "--output");
@@ -97,7 +99,7 @@ int optimize_command(const OptimizeArgs& a) {
     Progress bar("evaluations", "optimize");
     EvaluationProgress show;
     if (!a.quiet) show = [&bar](size_t d, size_t t) { bar(d, t); };
-    o = run_optimize(c, signals.flag(), !a.quiet, show);
+    o = run_optimize(c, signals.flag(), !a.quiet, show, RunEngine{engine, 0});
     bar.end();
   }
   Json j = metadata();
@@ -131,6 +133,7 @@ Subcommand add_optimize(CLI::App& app) {
                                              "('reinit simulate' of it gives the result's \"verified\" run)");
   sub->add_flag("--dry-run", a->dry_run, "print what the search would run and an estimated wall time, run nothing");
   sub->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
+  add_engine_options(sub, a->engine, a->simd);
   return {sub, [a] { return optimize_command(*a); }};
 }
 

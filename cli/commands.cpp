@@ -71,10 +71,21 @@ void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& doc, cons
   sub->add_flag("--no-prefix", a.no_prefix,
                 "walk every run from its start instead of resuming the run prefix runs share up to the first "
                 "push (same results; for benchmarks)");
-  sub->add_option("--engine", a.engine, "batch (default: walkers in SIMD lanes) or scalar (one walker at a "
-                                        "time); the same results bit for bit");
-  sub->add_option("--simd", a.simd, "instruction set of the lanes (AVX3, AVX2, SSE4, SCALAR; default the best "
-                                    "this machine has), for comparisons");
+  add_engine_options(sub, a.engine, a.simd);
+}
+
+void add_engine_options(CLI::App* sub, std::string& engine, std::string& simd) {
+  sub->add_option("--engine", engine, "batch (default: walkers in SIMD lanes) or scalar (one walker at a "
+                                      "time); the same results bit for bit");
+  sub->add_option("--simd", simd, "instruction set of the lanes (AVX3, AVX2, SSE4, SCALAR; default the best "
+                                  "this machine has), for comparisons");
+}
+
+Engine engine_from_options(const std::string& engine, const std::string& simd) {
+  if (engine != "batch" && engine != "scalar")
+    throw ConfigError("--engine", "expected batch or scalar, got '" + engine + "'");
+  if (!force_simd_target(simd)) throw ConfigError("--simd", "not an instruction set of this machine: '" + simd + "'");
+  return engine == "scalar" ? Engine::scalar : Engine::batch;
 }
 
 int batch_threads(const BatchArgs& a) {
@@ -99,10 +110,7 @@ SweepOptions batch_run_options(const BatchArgs& a, int threads, const StopSignal
   opt.threads = threads;
   opt.share_prefixes = !a.no_prefix;
   opt.stop = signals.flag();
-  if (a.engine != "batch" && a.engine != "scalar")
-    throw ConfigError("--engine", "expected batch or scalar, got '" + a.engine + "'");
-  opt.engine = a.engine == "scalar" ? Engine::scalar : Engine::batch;
-  if (!force_simd_target(a.simd)) throw ConfigError("--simd", "not an instruction set of this machine: '" + a.simd + "'");
+  opt.engine = engine_from_options(a.engine, a.simd);
   return opt;
 }
 

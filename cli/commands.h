@@ -62,6 +62,11 @@ struct BatchArgs {
 // ("cells"), `dry` what --dry-run prints
 void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& doc, const std::string& unit,
                        const std::string& dry);
+// --engine and --simd alone (add_batch_options declares them too)
+void add_engine_options(CLI::App* sub, std::string& engine, std::string& simd);
+// --engine and --simd checked (ConfigError naming the option) and applied: the engine, with the
+// lanes' instruction set forced as --simd asks
+Engine engine_from_options(const std::string& engine, const std::string& simd);
 // --threads checked (ConfigError naming it, 0..1024) and resolved: 0 = all cores
 int batch_threads(const BatchArgs& a);
 // --shard parsed (the whole run when not given)

@@ -26,8 +26,7 @@ class Batch {
   Batch(int width, const BatchNext& next, const BatchDone& done)
       : w_(width), next_(next), done_(done), lanes_(static_cast<size_t>(width)),
         x_(static_cast<size_t>(kStateSize * width)), terms_(static_cast<size_t>(kTermsSize * width)),
-        work_(rk4_work_size(width)), dt_(static_cast<size_t>(width)), cl_(dt_.size()), cr_(dt_.size()),
-        bad_(dt_.size()) {}
+        x0_(x_.size()), work_(rk4_work_size(width)), dt_(static_cast<size_t>(width)), fire_(dt_.size()) {}
 
   void run() {
     for (int j = 0; j < w_; ++j) refill(j);
@@ -55,15 +54,18 @@ class Batch {
   const BatchNext& next_;
   const BatchDone& done_;
   std::vector<Lane> lanes_;
-  std::vector<double> x_, terms_, work_, dt_, cl_, cr_, bad_;
+  std::vector<double> x_, terms_, x0_, work_, dt_, fire_;
   LaneDiscrete disc_;
+  LaneTrack track_;  // the lanes' peaks and lowest hip heights (a run's, while it is in the lane)
   std::optional<BatchJob> waiting_;  // a job with another model, until the lanes are free
   Json model_json_;                  // the running lanes' model parameters
   int n_active_ = 0;
   bool exhausted_ = false;  // next() had no job left
 };
 
-// one lockstep step: each lane's drive, the batch RK4 step, each lane's events and rules
+// one lockstep step: each lane's drive, the batch RK4 step, the lanes' event guards and
+// bookkeeping as vectors (guards_lanes), then the events and rules of the lanes whose guard fired
+// (the others only count the step; the stop rules need an event or the step count)
 void Batch::step() {
   for (int j = 0; j < w_; ++j) {
     Lane& l = lanes_[static_cast<size_t>(j)];
@@ -71,23 +73,28 @@ void Batch::step() {
     while (l.active && !l.run->begin_step()) finish(j);  // finish() refills the lane
     if (!l.active) continue;
     Walker& wk = l.run->walker();
-    wk.begin_step();
+    wk.begin_lane_step();
     disc_.set(j, wk.disc());
   }
   if (n_active_ == 0) return;
   for (int j = 0; j < w_; ++j)
     if (!lanes_[static_cast<size_t>(j)].active) fill_idle(j);
   const Model& m = model();
+  x0_ = x_;
   rk4_lanes(w_, m, disc_, x_.data(), dt_.data(), work_.data(), terms_.data());
-  clearances_lanes(w_, m, x_.data(), cl_.data(), cr_.data(), bad_.data());
+  guards_lanes(w_, m, disc_, x0_.data(), x_.data(), terms_.data(), track_, fire_.data());
   for (int j = 0; j < w_; ++j) {
     Lane& l = lanes_[static_cast<size_t>(j)];
     if (!l.active) continue;
     Walker& wk = l.run->walker();
-    wk.stepped(x_.data(), terms_.data(), j, w_);
-    const size_t u = static_cast<size_t>(j);
-    const StepEvents ev = wk.may_have_events(cl_[u], cr_[u], bad_[u] != 0.0) ? wk.events() : StepEvents{};
-    if (!l.run->end_step(ev)) finish(j);
+    StepEvents ev;
+    if (fire_[static_cast<size_t>(j)] != 0.0) {
+      wk.stepped_from(x0_.data(), x_.data(), j, w_);
+      ev = wk.events();
+    } else {
+      wk.counted();
+    }
+    if (!l.run->end_step(ev, true)) finish(j);
   }
 }
 
@@ -104,6 +111,10 @@ void Batch::finish(int j) {
   Lane& l = lanes_[static_cast<size_t>(j)];
   l.active = false;
   --n_active_;
+  l.run->walker().sync(x_.data(), j, w_);
+  double peak[6];
+  for (int k = 0; k < 6; ++k) peak[k] = track_.peak[k][j];
+  l.run->set_track(peak, track_.min_h[j]);
   try {
     const RunResult r = l.run->finish();
     done_(l.job, &r, nullptr);
@@ -162,6 +173,9 @@ bool Batch::start(int j) {
   }
   const State& x = l.run->walker().state();
   for (int i = 0; i < kStateSize; ++i) x_[static_cast<size_t>(i * w_ + j)] = x[i];
+  double peak[6];
+  l.run->get_track(peak, track_.min_h[j]);
+  for (int k = 0; k < 6; ++k) track_.peak[k][j] = peak[k];
   dt_[static_cast<size_t>(j)] = l.job.sc.dt;
   l.active = true;
   ++n_active_;
@@ -176,6 +190,13 @@ void run_batch(int width, const BatchNext& next, const BatchDone& done) {
   while (width & (width - 1)) --width;  // 1, 2, 4 or 8
   Batch b(width, next, done);
   b.run();
+}
+
+int width_for(size_t jobs, int threads, int width) {
+  int w = width > 0 ? width : simd_lanes();
+  const size_t share = (jobs + static_cast<size_t>(std::max(threads, 1)) - 1) / static_cast<size_t>(std::max(threads, 1));
+  while (w > 1 && static_cast<size_t>(w / 2) >= share) w /= 2;
+  return w;
 }
 
 std::vector<RunResult> run_jobs(std::vector<BatchJob> jobs, Engine engine, int width) {

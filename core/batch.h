@@ -39,6 +39,10 @@ using BatchDone = std::function<void(const BatchJob& job, const RunResult* resul
 // running lanes' waits until they have finished
 void run_batch(int width, const BatchNext& next, const BatchDone& done);
 
+// the lanes for `jobs` runs over `threads` batches: `width` (0: the instruction set's), halved
+// while half of it still holds each thread's share (a short list runs no idle lanes)
+int width_for(size_t jobs, int threads, int width);
+
 // the entry point for lists of runs (mfpt, critical, optimize): every job run, the results in
 // the jobs' order; the first error is thrown (as ConfigError or runtime_error) after all ran
 std::vector<RunResult> run_jobs(std::vector<BatchJob> jobs, Engine engine = Engine::batch, int width = 0);

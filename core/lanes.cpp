@@ -69,20 +69,64 @@ void Rk4Lanes(int width, const Model& m, const LaneDiscrete& ld, double* x, cons
   });
 }
 
-void ClearancesLanes(int width, const Model& m, const double* x, double* clear_l, double* clear_r, double* bad) {
+// std::max(a, b) and std::min(a, b) as the scalar code takes them (a NaN b keeps a)
+template <class VD>
+HWY_INLINE VD MaxAs(VD a, VD b) {
+  return hn::IfThenElse(hn::Lt(a, b), b, a);
+}
+template <class VD>
+HWY_INLINE VD MinAs(VD a, VD b) {
+  return hn::IfThenElse(hn::Lt(b, a), b, a);
+}
+
+// Run::end_step's bookkeeping of every step: accumulate_peaks with the step's contacts, then the
+// lowest hip height unless the step diverged
+template <class D>
+HWY_INLINE void Track(D d, const Model& m, const DiscV<D>& dv, const SoaIn<D>& xs, const SoaIn<D>& ts,
+                      hn::Mask<D> diverged, LaneTrack& tr, size_t off) {
+  const V<D> bw = hn::Set(d, m.body_weight());
+  V<D> a[6];
+  for (int i = 0; i < 6; ++i) a[i] = hn::Abs(ts[i]) / bw;
+  for (int k = 0; k < 3; ++k) {
+    const V<D> pk = hn::LoadU(d, tr.peak[k] + off);
+    hn::StoreU(MaxAs(MaxAs(pk, a[k]), a[k + 3]), d, tr.peak[k] + off);
+  }
+  for (int leg = 0; leg < 2; ++leg) {
+    const hn::Mask<D> on = leg == 0 ? dv.contact_l : dv.contact_r;
+    for (int k = 0; k < 3; ++k) {
+      const V<D> pk = hn::LoadU(d, tr.peak[3 + k] + off);
+      hn::StoreU(hn::IfThenElse(on, MaxAs(pk, a[3 * leg + k]), pk), d, tr.peak[3 + k] + off);
+    }
+  }
+  const V<D> mh = hn::LoadU(d, tr.min_h + off);
+  hn::StoreU(hn::IfThenElse(diverged, mh, MinAs(mh, xs[ix::x2])), d, tr.min_h + off);
+}
+
+void GuardsLanes(int width, const Model& m, const LaneDiscrete& ld, const double* x0, const double* x,
+                 const double* terms, LaneTrack& tr, double* fire) {
   const size_t w = static_cast<size_t>(width);
   WithWidth<kMaxLanes>(width, [&](auto d, size_t off) {
     using D = decltype(d);
-    const SoaIn<D> xs{d, x + off, w};
-    const TrigV<D> t = Trig(d, xs);
+    const SoaIn<D> xs{d, x + off, w}, ps{d, x0 + off, w}, ts{d, terms + off, w};
+    const DiscV<D> dv = LoadDisc(d, ld, off);
     const ModelParams& p = m.params;
-    const AnkleV<D> al = AnkleOf(d, p.body, xs, t, kLeft), ar = AnkleOf(d, p.body, xs, t, kRight);
-    hn::StoreU(al.y - TerrainHeight(d, p.ground, al.x), d, clear_l + off);
-    hn::StoreU(ar.y - TerrainHeight(d, p.ground, ar.x), d, clear_r + off);
-    // x - x is 0 for a finite x and NaN for an infinite or NaN one
-    V<D> acc = hn::Zero(d);
+    const FallParams& f = p.fall;
+    const V<D> zero = hn::Zero(d), ms = hn::Set(d, f.max_speed), mr = hn::Set(d, f.max_rate);
+    V<D> acc = zero;  // x - x is 0 for a finite x and NaN for an infinite or NaN one
     for (int i = 0; i < kStateSize; ++i) acc = acc + (xs[i] - xs[i]);
-    hn::StoreU(hn::IfThenElseZero(hn::Ne(acc, hn::Zero(d)), hn::Set(d, 1.0)), d, bad + off);
+    hn::Mask<D> div = hn::Or(hn::Ne(acc, zero), hn::Or(hn::Gt(hn::Abs(xs[ix::xd1]), ms), hn::Gt(hn::Abs(xs[ix::xd2]), ms)));
+    for (int i = ix::xd3; i <= ix::xd6; ++i) div = hn::Or(div, hn::Gt(hn::Abs(xs[i]), mr));
+    hn::Mask<D> ev = div;
+    for (int iu : {ix::up1, ix::up2}) ev = hn::Or(ev, hn::And(hn::Le(ps[iu], zero), hn::Gt(xs[iu], zero)));
+    const TrigV<D> t = Trig(d, xs);
+    const AnkleV<D> al = AnkleOf(d, p.body, xs, t, kLeft), ar = AnkleOf(d, p.body, xs, t, kRight);
+    const V<D> cl = al.y - TerrainHeight(d, p.ground, al.x), cr = ar.y - TerrainHeight(d, p.ground, ar.x);
+    // release (in contact, clearance >= 0) or touchdown (not in contact, clearance < 0)
+    ev = hn::Or(ev, hn::Not(hn::Xor(hn::Ge(cl, zero), dv.contact_l)));
+    ev = hn::Or(ev, hn::Not(hn::Xor(hn::Ge(cr, zero), dv.contact_r)));
+    ev = hn::Or(ev, hn::Lt(xs[ix::x2] - TerrainHeight(d, p.ground, xs[ix::x1]), hn::Set(d, f.hip_height)));
+    hn::StoreU(hn::IfThenElseZero(ev, hn::Set(d, 1.0)), d, fire + off);
+    Track(d, m, dv, xs, ts, div, tr, off);
   });
 }
 
@@ -114,8 +158,8 @@ namespace reinit {
 HWY_EXPORT(RhsLanes);
 HWY_EXPORT(Rk4Lanes);
 HWY_EXPORT(ForcesLanes);
-HWY_EXPORT(ClearancesLanes);
 HWY_EXPORT(SinCosLanes);
+HWY_EXPORT(GuardsLanes);
 HWY_EXPORT(TargetNameHere);
 HWY_EXPORT(LanesHere);
 
@@ -161,8 +205,9 @@ void rk4_lanes(int width, const Model& m, const LaneDiscrete& d, double* x, cons
   HWY_DYNAMIC_DISPATCH(Rk4Lanes)(width, m, d, x, dt, work, terms);
 }
 
-void clearances_lanes(int width, const Model& m, const double* x, double* clear_l, double* clear_r, double* bad) {
-  HWY_DYNAMIC_DISPATCH(ClearancesLanes)(width, m, x, clear_l, clear_r, bad);
+void guards_lanes(int width, const Model& m, const LaneDiscrete& d, const double* x0, const double* x,
+                  const double* terms, LaneTrack& track, double* fire) {
+  HWY_DYNAMIC_DISPATCH(GuardsLanes)(width, m, d, x0, x, terms, track, fire);
 }
 
 void sincos_lanes(int width, const double* a, double* s, double* c, size_t n) {

@@ -50,10 +50,21 @@ constexpr size_t rk4_work_size(int width) { return 5 * static_cast<size_t>(kStat
 void rk4_lanes(int width, const Model& m, const LaneDiscrete& d, double* x, const double* dt, double* work,
                double* terms);
 
-// what the events between steps look at, per lane of `width` walkers after a step: each ankle's
-// clearance above the terrain (the touchdown and release test) and whether any component is
-// non-finite
-void clearances_lanes(int width, const Model& m, const double* x, double* clear_l, double* clear_r, double* bad);
+// what the batch engine keeps per lane between steps (lane j at [j]), as Run::end_step keeps it
+// for one run: the running maxima of |active torque| per body weight (hip, knee, ankle over both
+// legs; then the same over the legs whose foot was on the ground in the step) and the lowest
+// hip height (x2) of the steps that did not diverge
+struct LaneTrack {
+  double peak[6][kMaxLanes] = {};
+  double min_h[kMaxLanes] = {};
+};
+
+// after an RK4 step of `width` walkers from x0 to x with the discrete state d (terms: its first
+// stage's): fire[j] = 1 where one of the events between steps can fire (divergence, a posture
+// neuron's onset, touchdown, release, fall: Walker::may_have_events), else 0; and the track
+// updated as Run::end_step updates a run's peaks and lowest hip height
+void guards_lanes(int width, const Model& m, const LaneDiscrete& d, const double* x0, const double* x,
+                  const double* terms, LaneTrack& track, double* fire);
 
 // sin and cos of n angles (n a multiple of width) as the lanes compute them, for tests and benchmarks
 void sincos_lanes(int width, const double* a, double* s, double* c, size_t n);

@@ -53,10 +53,11 @@ class Run {
     d_step_ = w_.disc();
     return true;
   }
-  bool end_step(const StepEvents& ev) {
-    accumulate_peaks(w_.terms(), d_step_, bw_, res_);
+  // (tracked: the batch's lanes keep the peaks and the lowest hip height, core/lanes.h LaneTrack)
+  bool end_step(const StepEvents& ev, bool tracked = false) {
+    if (!tracked) accumulate_peaks(w_.terms(), d_step_, bw_, res_);
     if (ev.diverged) return diverge();
-    min_h_ = std::min(min_h_, w_.state()[ix::x2]);
+    if (!tracked) min_h_ = std::min(min_h_, w_.state()[ix::x2]);
     for (Leg leg : {kLeft, kRight})
       if (ev.t1[leg]) drv_.on_t1(leg);
     for (int k = 0; k < ev.n_bsp; ++k) drv_.on_bsp(step_bsp(ev, k));
@@ -72,6 +73,18 @@ class Run {
     return true;
   }
   Walker& walker() { return w_; }
+  // the peaks (hip, knee, ankle; the same in stance) and the lowest hip height so far, out to a
+  // batch's lanes when it takes the run and back before it ends it
+  void get_track(double peak[6], double& min_h) const {
+    const Peaks* p[2] = {&res_.peak_torque, &res_.peak_torque_stance};
+    for (int k = 0; k < 2; ++k) peak[3 * k] = p[k]->hip, peak[3 * k + 1] = p[k]->knee, peak[3 * k + 2] = p[k]->ankle;
+    min_h = min_h_;
+  }
+  void set_track(const double peak[6], double min_h) {
+    Peaks* p[2] = {&res_.peak_torque, &res_.peak_torque_stance};
+    for (int k = 0; k < 2; ++k) p[k]->hip = peak[3 * k], p[k]->knee = peak[3 * k + 1], p[k]->ankle = peak[3 * k + 2];
+    min_h_ = min_h;
+  }
 
   RunResult finish() const;
 

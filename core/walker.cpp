@@ -97,11 +97,14 @@ void Walker::begin_step() {
   step_disc_ = disc_;
 }
 
-void Walker::stepped(const double* x, const double* terms, int lane, int width) {
-  for (int i = 0; i < kStateSize; ++i) x_[i] = x[i * width + lane];
-  double* t = &terms_.T_r[0];
-  for (int i = 0; i < kTermsSize; ++i) t[i] = terms[i * width + lane];
+void Walker::stepped_from(const double* x0, const double* x, int lane, int width) {
+  for (int i = 0; i < kStateSize; ++i) prev_[i] = x0[i * width + lane];
+  sync(x, lane, width);
   ++n_;
+}
+
+void Walker::sync(const double* x, int lane, int width) {
+  for (int i = 0; i < kStateSize; ++i) x_[i] = x[i * width + lane];
 }
 
 StepEvents Walker::advance() {
@@ -109,17 +112,6 @@ StepEvents Walker::advance() {
   rk4(x_, disc_, dt_, &terms_);
   ++n_;
   return events();
-}
-
-bool Walker::may_have_events(double clear_l, double clear_r, bool non_finite) const {
-  const FallParams& f = m_->params.fall;
-  if (non_finite || std::fabs(x_[ix::xd1]) > f.max_speed || std::fabs(x_[ix::xd2]) > f.max_speed) return true;
-  for (int i = ix::xd3; i <= ix::xd6; ++i)
-    if (std::fabs(x_[i]) > f.max_rate) return true;
-  if ((prev_[ix::up1] <= 0.0 && x_[ix::up1] > 0.0) || (prev_[ix::up2] <= 0.0 && x_[ix::up2] > 0.0)) return true;
-  // release (in contact, clearance >= 0) or touchdown (not in contact, clearance < 0)
-  if ((clear_l >= 0.0) == disc_.contact[kLeft] || (clear_r >= 0.0) == disc_.contact[kRight]) return true;
-  return x_[ix::x2] - terrain_height(m_->params.ground, x_[ix::x1]) < f.hip_height;
 }
 
 StepEvents Walker::events() {

@@ -67,16 +67,19 @@ class Walker {
   StepEvents advance();
 
   // advance() in parts, for a batch that integrates many walkers in lockstep (core/batch):
-  // begin_step(), then the batch's RK4 step of this walker's state and discrete state
-  // (stepped() receives the new state and the first stage's terms, lane `lane` of a
-  // structure-of-arrays batch of `width`), then events() exactly as advance() runs them
+  // begin_step() (the state before the step kept), the step, then events() exactly as advance()
+  // runs them
   void begin_step();
-  void stepped(const double* x, const double* terms, int lane, int width);
-  StepEvents events();  // after the step (advance() or stepped())
-  // the events the step can have, from the batch's clearances: false when no event test
-  // (divergence, posture-neuron onset, touchdown, release, fall) can fire, so events() would
-  // return nothing and change nothing
-  bool may_have_events(double clear_l, double clear_r, bool non_finite) const;
+  StepEvents events();  // after the step
+  // the same for a batch that keeps the walkers' states in its lanes between events (core/batch):
+  // begin_lane_step() before the batch's step; then a step no event test can fire on
+  // (guards_lanes) is only counted(), and one where they may takes its start and end states from
+  // the lanes (stepped_from(), then events()); sync() takes the lane's state before anything
+  // else reads the walker's (the run's end)
+  void begin_lane_step() { step_disc_ = disc_; }
+  void counted() { ++n_; }
+  void stepped_from(const double* x0, const double* x, int lane, int width);
+  void sync(const double* x, int lane, int width);
 
   // right after a step with a left BSP: the state at the crossing, by RK4 substeps from the
   // step's start with the secant method on the ankle height

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <omp.h>
+
 #include "core/error.h"
 #include "core/report.h"
 
@@ -105,15 +107,48 @@ Evaluation WalkerObjective::evaluate_schedule(const std::vector<double>& values)
   return evaluate_schedule(values, sc_);
 }
 
-Evaluation WalkerObjective::evaluate_schedule(const std::vector<double>& values, const Scenario& sc) const {
+Scenario WalkerObjective::scheduled(const std::vector<double>& values, const Scenario& sc) const {
   Scenario s = sc;
   s.phi_c_schedule.values = values;
+  return s;
+}
+
+namespace {
+
+Evaluation scored(const WalkerObjective& obj, const RunResult& r) {
   Evaluation e;
-  e.run = simulate(model_, s, snapshot());
-  e.objective = score(e.run);
+  e.run = r;
+  e.objective = obj.score(e.run);
   e.survives = e.run.outcome == Outcome::walking;
   e.recovered = e.survives && e.run.steps_to_recover >= 0;
   return e;
+}
+
+}  // namespace
+
+Evaluation WalkerObjective::evaluate_schedule(const std::vector<double>& values, const Scenario& sc) const {
+  return scored(*this, simulate(model_, scheduled(values, sc), snapshot()));
+}
+
+std::vector<Evaluation> WalkerObjective::evaluate_all(const std::vector<Scenario>& list, RunEngine e,
+                                                      std::vector<char>* ok, const std::function<bool()>& stop) const {
+  std::vector<Evaluation> out(list.size());
+  std::vector<char> ran(list.size(), 0);
+  std::exception_ptr first;
+  size_t first_at = list.size();
+  stream_scenarios(
+      model_, list.size(), [&](size_t k) { return list[k]; }, snapshot(), omp_get_max_threads(), e,
+      [&](size_t k, const RunResult* r, std::exception_ptr err) {
+        if (r) out[k] = scored(*this, *r), ran[k] = 1;
+        if (err && k < first_at) first = err, first_at = k;
+      },
+      stop);
+  if (ok) {
+    *ok = std::move(ran);
+  } else if (first) {
+    std::rethrow_exception(first);
+  }
+  return out;
 }
 
 // ---- the run
@@ -130,28 +165,55 @@ Json evaluation_json(const Evaluation& e, bool with_bsps) {
   return j;
 }
 
-// constant mode: survival over a grid of constant phi_c values, edges refined by bisection
-Json constant_scan(const WalkerObjective& obj, const SearchParams& s, const std::atomic<bool>* interrupt) {
-  const int n = s.scan_points;
-  std::vector<double> grid(n), f(n, NAN);
-  std::vector<char> surv(n, 0), done(n, 0);
-  for (int i = 0; i < n; ++i) grid[i] = s.lower + (s.upper - s.lower) * i / (n - 1);
-  const auto stopped = [&] { return interrupt && interrupt->load(); };
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int i = 0; i < n; ++i) {
-    if (stopped()) continue;
-    try {
-      const Evaluation e = obj.evaluate({grid[i]});
-      f[i] = e.objective;
-      surv[i] = e.survives;
-      done[i] = 1;
-    } catch (...) {  // leaves the point as not evaluated
+// the edges' bisections in rounds, one midpoint of every open edge per round as one list; an
+// edge whose run fails (or is not run after an interrupt) keeps the last value seen to survive
+struct Edge {
+  double in, out;  // survives at `in`, falls at `out`
+};
+
+std::vector<double> bisect_edges(const WalkerObjective& obj, std::vector<Edge> edges, double tol, RunEngine e,
+                                 const std::function<bool()>& stopped) {
+  std::vector<char> open(edges.size(), 1);
+  for (;;) {
+    std::vector<size_t> at;
+    std::vector<Scenario> list;
+    for (size_t k = 0; k < edges.size(); ++k) {
+      if (!open[k] || !(std::fabs(edges[k].out - edges[k].in) > tol)) continue;
+      at.push_back(k);
+      list.push_back(obj.scheduled(obj.schedule({0.5 * (edges[k].in + edges[k].out)}), obj.scenario()));
+    }
+    if (list.empty() || stopped()) break;
+    std::vector<char> ok;
+    const std::vector<Evaluation> ev = obj.evaluate_all(list, e, &ok, stopped);
+    for (size_t i = 0; i < at.size(); ++i) {
+      Edge& g = edges[at[i]];
+      if (!ok[i]) {
+        open[at[i]] = 0;
+        continue;
+      }
+      (ev[i].survives ? g.in : g.out) = 0.5 * (g.in + g.out);
     }
   }
+  std::vector<double> edge_at;
+  for (const Edge& g : edges) edge_at.push_back(g.in);
+  return edge_at;
+}
+
+// constant mode: survival over a grid of constant phi_c values (one list), edges refined by
+// bisection
+Json constant_scan(const WalkerObjective& obj, const SearchParams& s, const std::atomic<bool>* interrupt, RunEngine e) {
+  const int n = s.scan_points;
+  std::vector<double> grid(n), f(n, NAN);
+  std::vector<char> surv(n, 0), done;
+  const auto stopped = [&] { return interrupt && interrupt->load(); };
+  std::vector<Scenario> list;
+  for (int i = 0; i < n; ++i) {
+    grid[i] = s.lower + (s.upper - s.lower) * i / (n - 1);
+    list.push_back(obj.scheduled(obj.schedule({grid[i]}), obj.scenario()));
+  }
+  const std::vector<Evaluation> ev = obj.evaluate_all(list, e, &done, stopped);  // a failed run: not evaluated
+  for (int i = 0; i < n; ++i) f[i] = done[i] ? ev[i].objective : NAN, surv[i] = done[i] && ev[i].survives;
   // runs of consecutive surviving grid points, with the edge to each neighbour that falls
-  struct Edge {
-    double in, out;  // survives at `in`, falls at `out`
-  };
   std::vector<std::pair<int, int>> runs;
   for (int i = 0; i < n; ++i) {
     if (!done[i] || !surv[i]) continue;
@@ -167,19 +229,7 @@ Json constant_scan(const WalkerObjective& obj, const SearchParams& s, const std:
     if (a > 0 && done[a - 1]) edge_of[2 * r] = static_cast<int>(edges.size()), edges.push_back({grid[a], grid[a - 1]});
     if (b + 1 < n && done[b + 1]) edge_of[2 * r + 1] = static_cast<int>(edges.size()), edges.push_back({grid[b], grid[b + 1]});
   }
-  std::vector<double> edge_at(edges.size());
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int k = 0; k < static_cast<int>(edges.size()); ++k) {
-    double in = edges[k].in, out = edges[k].out;
-    try {
-      while (std::fabs(out - in) > s.scan_tolerance && !stopped()) {
-        const double mid = 0.5 * (in + out);
-        (obj.evaluate({mid}).survives ? in : out) = mid;
-      }
-    } catch (...) {
-    }
-    edge_at[k] = in;  // the last value seen to survive
-  }
+  const std::vector<double> edge_at = bisect_edges(obj, edges, s.scan_tolerance, e, stopped);
   Json ranges = Json::array();
   double widest = -1;
   Json widest_j = nullptr;
@@ -233,40 +283,42 @@ opt::DriverResult search(const OptimizeConfig& c, const WalkerObjective& obj, co
   return opt::minimize(f, lo, hi, ds);
 }
 
-// the independent check of a schedule (ver: a new model and snapshot): simulated again as
-// searched, and for longer
-Scenario verify(const OptimizeConfig& c, const WalkerObjective& ver, const std::vector<double>& sched,
-                const opt::DriverResult& res, OptimizeOutput& out, Json& j) {
-  const Evaluation v = ver.evaluate_schedule(sched);
+// the independent check of a schedule (ver: a new model and snapshot), its runs as one list:
+// simulated again as searched, for longer (verify.duration, no horizon, no stop at recovery),
+// and that longer run with only the first k pushes, with the schedule and with phi_c_normal
+// (returned: the "pushes_stop" entries)
+Json verify(const OptimizeConfig& c, const WalkerObjective& ver, const std::vector<double>& sched,
+            const opt::DriverResult& res, OptimizeOutput& out, Json& j, RunEngine e) {
+  Scenario longer = ver.scenario();
+  longer.stop.horizon = -1;
+  longer.stop.stop_on_recovery = false;
+  longer.stop.duration = c.verify.duration;
+  std::vector<Scenario> list = {ver.scheduled(sched, ver.scenario()), ver.scheduled(sched, longer)};
+  const size_t stops = c.verify.pushes_stop ? c.scenario.pushes.size() - 1 : 0;
+  for (size_t k = 1; k <= stops; ++k) {
+    Scenario sk = longer;
+    sk.pushes.resize(k);
+    list.push_back(ver.scheduled({sched.begin(), sched.begin() + static_cast<long>(std::min(k, sched.size()))}, sk));
+    list.push_back(ver.scheduled({}, sk));
+  }
+  const std::vector<Evaluation> ev = ver.evaluate_all(list, e);
+  const Evaluation& v = ev[0];
   out.survives = v.survives;
   out.recovered = v.recovered;
   j["survives"] = v.survives;
   j["recovered"] = v.recovered;
   j["verified"] = evaluation_json(v, true);
   j["verified"]["matches_search"] = res.best_start >= 0 && v.objective == res.f;
-  Scenario longer = ver.scenario();
-  longer.stop.horizon = -1;
-  longer.stop.stop_on_recovery = false;
-  longer.stop.duration = c.verify.duration;
-  j["long_run"] = evaluation_json(ver.evaluate_schedule(sched, longer), false);
+  j["long_run"] = evaluation_json(ev[1], false);
   j["long_run"].erase("objective");  // scored against the search's horizon, not meaningful here
-  return longer;
-}
-
-// the longer run with only the first k pushes, with the schedule and with phi_c_normal
-Json pushes_stop(const OptimizeConfig& c, const WalkerObjective& ver, const std::vector<double>& sched,
-                 const Scenario& longer) {
   Json ps = Json::array();
-  for (size_t k = 1; k < c.scenario.pushes.size(); ++k) {
-    Scenario sk = longer;
-    sk.pushes.resize(k);
-    const std::vector<double> vals(sched.begin(), sched.begin() + static_cast<long>(std::min(k, sched.size())));
-    Json e = {{"pushes", k}, {"schedule", vals}};
-    e["with_schedule"] = evaluation_json(ver.evaluate_schedule(vals, sk), false);
-    e["with_schedule"].erase("objective");
-    e["phi_c_normal"] = evaluation_json(ver.evaluate_schedule({}, sk), false);
-    e["phi_c_normal"].erase("objective");
-    ps.push_back(std::move(e));
+  for (size_t k = 1; k <= stops; ++k) {
+    Json p = {{"pushes", k}, {"schedule", list[2 * k].phi_c_schedule.values}};
+    p["with_schedule"] = evaluation_json(ev[2 * k], false);
+    p["with_schedule"].erase("objective");
+    p["phi_c_normal"] = evaluation_json(ev[2 * k + 1], false);
+    p["phi_c_normal"].erase("objective");
+    ps.push_back(std::move(p));
   }
   return ps;
 }
@@ -302,7 +354,7 @@ size_t evaluation_budget(const OptimizeConfig& c) {
 }
 
 OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* interrupt, bool progress,
-                            const EvaluationProgress& on_evaluation) {
+                            const EvaluationProgress& on_evaluation, RunEngine e) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const WalkerObjective obj(c);
@@ -327,12 +379,13 @@ OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* in
   out.found.phi_c_schedule.values = sched;
   j["objective"] = num_or_null(res.f);
   const WalkerObjective ver(c);
-  const Scenario longer = verify(c, ver, sched, res, out, j);
+  Json stops = verify(c, ver, sched, res, out, j, e);
   j["baseline"] = evaluation_json(baseline, false);
   j["baseline"]["schedule"] = Json::array();
-  if (c.verify.pushes_stop) j["pushes_stop"] = pushes_stop(c, ver, sched, longer);
-  if (c.optimize.mode == OptMode::constant) j["constant_scan"] = constant_scan(ver, c.optimize, interrupt);
+  if (c.verify.pushes_stop) j["pushes_stop"] = std::move(stops);
+  if (c.optimize.mode == OptMode::constant) j["constant_scan"] = constant_scan(ver, c.optimize, interrupt, e);
   search_json(res, j);
+  j["engine"] = engine_name(e.engine);  // of the runs besides the search
   j["hip_reference"] = obj.hip_reference();
   j["search_wall_time_s"] = res.wall_time;
   j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0).count();

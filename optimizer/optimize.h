@@ -14,6 +14,7 @@
 #include "core/scenario.h"
 #include "core/simulate.h"
 #include "optimizer/nlopt_driver.h"
+#include "sweep/batch.h"
 
 namespace reinit {
 
@@ -142,6 +143,14 @@ class WalkerObjective {
   Evaluation evaluate_schedule(const std::vector<double>& values) const;
   Evaluation evaluate_schedule(const std::vector<double>& values, const Scenario& sc) const;
   Evaluation evaluate(const std::vector<double>& x) const { return evaluate_schedule(schedule(x)); }
+  // `sc` with the schedule `values`, as evaluate_schedule runs it
+  Scenario scheduled(const std::vector<double>& values, const Scenario& sc) const;
+  // independent runs (scenarios of this objective's model and snapshot) as one list through the
+  // engine's lanes on all OpenMP threads, scored; the same as evaluate_schedule one by one.
+  // ok (may be null) marks the runs that ran: without it the first error is rethrown; a run
+  // not begun before stop() (may be empty) returns true is not ok
+  std::vector<Evaluation> evaluate_all(const std::vector<Scenario>& list, RunEngine e, std::vector<char>* ok = nullptr,
+                                       const std::function<bool()>& stop = {}) const;
 
   const Scenario& scenario() const { return sc_; }
   const Snapshot* snapshot() const { return has_snap_ ? &snap_ : nullptr; }
@@ -175,8 +184,11 @@ size_t evaluation_budget(const OptimizeConfig& c);
 using EvaluationProgress = std::function<void(size_t done, size_t budget)>;
 
 // run the search and the independent verification; `interrupt` (may be null) stops it early
-// with the best so far. std::runtime_error when the scenario's steady gait is not reached
+// with the best so far. std::runtime_error when the scenario's steady gait is not reached. The
+// runs besides the search (the verification, the long run, the pushes-stop runs, the constant
+// scan's grid and each round of its edge bisections) run as lists through the engine `e`; the
+// search evaluates one point at a time per start
 OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* interrupt = nullptr,
-                            bool progress = false, const EvaluationProgress& on_evaluation = {});
+                            bool progress = false, const EvaluationProgress& on_evaluation = {}, RunEngine e = {});
 
 }  // namespace reinit

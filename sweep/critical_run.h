@@ -1,6 +1,8 @@
-// Running a critical search: OpenMP over points (each point's scan and bisection in order on
-// its thread), every value tried a lattice cell run by run_cell (snapshots and shared run
-// prefixes as in sweeps), journalled as it finishes so a killed run resumes (docs/critical.md).
+// Running a critical search: the points' searches advance together in rounds (the scan values of
+// every point, then one bisection level of every point per round), each round's values run at
+// once with the engine (walkers in SIMD lanes on every thread, or one at a time per thread). Every
+// value tried is a lattice cell (snapshots and shared run prefixes as in sweeps), journalled as
+// it finishes so a killed run resumes (docs/critical.md).
 #pragma once
 
 #include <vector>

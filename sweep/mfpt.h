@@ -46,6 +46,7 @@ struct MfptRun {
   bool sharded = false;
   bool interrupted = false;
   int threads = 1;
+  std::string engine = "batch";  // the engine that ran the realisations (core/batch.h)
   size_t resumed = 0, run = 0;
   double wall_time_s = 0;
   long rk4_steps = 0;

@@ -5,6 +5,7 @@
 
 #include "core/outcome.h"
 #include "core/report.h"
+#include "core/lanes.h"
 #include "sweep/mfpt.h"
 #include "sweep/runner.h"
 #include "sweep/shard_merge.h"
@@ -74,7 +75,9 @@ Json mfpt_to_json(const MfptConfig& cfg, const MfptRun& r) {
                     {"wall_time_s", r.wall_time_s},
                     {"realisations_per_s", r.wall_time_s > 0 ? static_cast<double>(r.run) / r.wall_time_s : 0.0},
                     {"peak_rss_mb", peak_rss_mb()},
-                    {"rk4_steps", r.rk4_steps}};
+                    {"rk4_steps", r.rk4_steps},
+                    {"engine", r.engine},
+                    {"simd", simd_target()}};
   doc["records"] = recs;
   return doc;
 }

@@ -1,6 +1,6 @@
 // reinit mfpt's run: the journal of finished realisations (header, one checksummed record per
-// line; a torn last line dropped) and the loop over this shard's realisations in chunks
-// through run_scenarios.
+// line; a torn last line dropped) and this shard's realisations streamed through the engine's
+// lanes (stream_scenarios, sweep/batch.h).
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -105,30 +105,38 @@ void MfptJournal::load(const Json& want, const Shard& shard, std::vector<MfptRec
   ::lseek(fd_, 0, SEEK_END);
 }
 
-// the realisations still to run, in chunks of a few per thread: each chunk's runs are
-// journalled as soon as it is back, and a stop signal is seen between chunks
-void run_chunks(const MfptConfig& cfg, const Model& m, const Snapshot& snap, const std::vector<int>& todo,
-                const SweepOptions& opt, MfptJournal* journal, MfptRun& out, size_t mine) {
-  const size_t chunk = static_cast<size_t>(4 * out.threads);
+// the realisations still to run, streamed through the engine's lanes: each is journalled as
+// soon as it ends, and a stop signal keeps further ones from starting; the first failing
+// realisation's error (by index) is thrown after the others have ended
+void run_realisations(const MfptConfig& cfg, const Model& m, const Snapshot& snap, const std::vector<int>& todo,
+                      const SweepOptions& opt, MfptJournal* journal, MfptRun& out, size_t mine) {
   size_t done = out.resumed;
   if (opt.progress) opt.progress(done, mine);
-  for (size_t at = 0; at < todo.size(); at += chunk) {
-    if (opt.stop && opt.stop->load()) {
-      out.interrupted = true;
+  std::exception_ptr first, io_error;
+  size_t first_at = todo.size();
+  const auto make = [&](size_t k) { return realisation_scenario(cfg, todo[k]); };
+  const auto finished = [&](size_t k, const RunResult* res, std::exception_ptr err) {
+    if (!res) {
+      if (k < first_at) first = err, first_at = k;
       return;
     }
-    std::vector<Scenario> list;
-    for (size_t k = at; k < std::min(todo.size(), at + chunk); ++k) list.push_back(realisation_scenario(cfg, todo[k]));
-    const std::vector<RunResult> res = run_scenarios(m, list, &snap, out.threads);
-    for (size_t k = 0; k < res.size(); ++k) {
-      const MfptRecord r = mfpt_record(list[k].push_process.realisation, res[k]);
-      out.records[static_cast<size_t>(r.index)] = r;
-      out.rk4_steps += res[k].rk4_steps;
+    const MfptRecord r = mfpt_record(todo[k], *res);
+    out.records[static_cast<size_t>(r.index)] = r;
+    out.rk4_steps += res->rk4_steps;
+    try {
       if (journal) journal->append(r);
-      ++out.run;
-      if (opt.progress) opt.progress(++done, mine);
+    } catch (...) {  // the journal cannot be written: no further realisation starts
+      if (!io_error) io_error = std::current_exception();
+      return;
     }
-  }
+    ++out.run;
+    if (opt.progress) opt.progress(++done, mine);
+  };
+  const auto stop = [&] { return io_error || (opt.stop && opt.stop->load()); };
+  stream_scenarios(m, todo.size(), make, &snap, out.threads, RunEngine{opt.engine, opt.width}, finished, stop);
+  if (io_error) std::rethrow_exception(io_error);
+  if (first) std::rethrow_exception(first);
+  out.interrupted = out.run < todo.size();
 }
 
 }  // namespace
@@ -137,6 +145,7 @@ MfptRun run_mfpt(const MfptConfig& cfg, const SweepOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   MfptRun out;
   out.threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  out.engine = engine_name(opt.engine);
   out.shard = opt.shard;
   out.sharded = opt.sharded;
   out.records.resize(static_cast<size_t>(cfg.realisations));
@@ -159,7 +168,7 @@ MfptRun run_mfpt(const MfptConfig& cfg, const SweepOptions& opt) {
     ++mine;
     if (!out.records[static_cast<size_t>(i)].done) todo.push_back(i);
   }
-  run_chunks(run_cfg, m, snap, todo, opt, journal.get(), out, mine);
+  run_realisations(run_cfg, m, snap, todo, opt, journal.get(), out, mine);
   if (journal) journal->sync();
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
