@@ -67,6 +67,9 @@ int run(const MfptArgs& a) {
   const Engine engine = engine_from_options(a.engine, a.simd);
   if (a.dry_run) return dry_run(cfg, mine, threads, RunEngine{engine, 0});
   if (a.out.empty()) throw ConfigError("--output", "a report path is required (or use --dry-run)");
+  check_file_output(a.out, "--output");
+  check_distinct(scenario_inputs(a.config, cfg.sc),
+                 {{"--output", a.out}, {"--output (its journal)", a.out + ".journal"}, {"--csv", a.csv}});
   check_writable(a.out, "--output");
   check_writable(a.csv, "--csv");
   const StopSignals signals;
