@@ -40,7 +40,15 @@ namespace {
 Json peaks_json(const Peaks& p) { return Json{{"hip", p.hip}, {"knee", p.knee}, {"ankle", p.ankle}}; }
 Json num_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
-// walking on from the snapshot: the gait's means and peak torques per body weight
+BranchPoint lost(BranchPoint p, const std::string& why, bool ended) {
+  p.lost = true;
+  p.ended = ended;
+  p.row["lost"] = why;
+  return p;
+}
+
+}  // namespace
+
 Json walking_summary(const Model& m, Scenario sc, const Snapshot& snap, double duration) {
   sc.stop.duration = duration;
   sc.stop.horizon = -1;
@@ -52,48 +60,54 @@ Json walking_summary(const Model& m, Scenario sc, const Snapshot& snap, double d
               {"peak_torque_stance_per_weight", peaks_json(r.peak_torque_stance)}};
 }
 
+CriticalPushSpec critical_push_spec(const BranchSpec& s) {
+  CriticalPushSpec c;
+  c.phase = s.critical_phase;
+  c.max = s.critical_max;
+  c.tolerance = s.critical_tolerance;
+  c.duration = s.critical_duration;
+  return c;
+}
+
 // the largest push walked at the onset phase, by the scan and bisection of `reinit critical`:
-// a push `critical_duration` long, phase steps after the third left BSP, 20 BSPs of horizon
-Json critical_push(const Model& m, const Scenario& sc0, const Snapshot& snap, const BranchSpec& s) {
+// a push `duration` long, phase steps after the third left BSP, 20 BSPs of horizon
+Json critical_push(const Model& m, const Scenario& sc0, const Snapshot& snap, const CriticalPushSpec& s) {
   CriticalSpec cs;
   cs.start = 0;
-  cs.stop = s.critical_max;
-  cs.tolerance = s.critical_tolerance;
-  cs.intervals = static_cast<size_t>(std::ceil(s.critical_max / s.critical_tolerance - 1e-9));
+  cs.stop = s.max;
+  cs.tolerance = s.tolerance;
+  cs.intervals = static_cast<size_t>(std::ceil(s.max / s.tolerance - 1e-9));
   cs.probes = 8;
-  const double step = s.critical_max / static_cast<double>(cs.intervals);
+  const double step = s.max / static_cast<double>(cs.intervals);
   const int horizon = 20;
   const auto at = [&](long k) {
     Scenario sc = sc0;
     Push p;
     p.force = step * static_cast<double>(k);
-    p.duration = s.critical_duration;
+    p.duration = s.duration;
     p.onset.after = OnsetRef::left_bsp;
     p.onset.index = 2;
-    p.onset.phase = s.critical_phase;
+    p.onset.phase = s.phase;
     sc.pushes = {p};
+    if (s.modulated) {
+      sc.phi_c_schedule.reference = ScheduleRef::push;
+      sc.phi_c_schedule.push = 0;
+      sc.phi_c_schedule.values = {s.phi_c};
+    }
     sc.stop.duration = 20.0;
     sc.stop.horizon = horizon;
     sc.stop.stop_on_recovery = true;
     return cell_result_from(simulate(m, sc, &snap), horizon).outcome;
   };
   const CriticalPoint cp = search_point(cs, at);
-  Json j{{"phase", s.critical_phase}, {"duration", s.critical_duration}, {"tolerance", step},
+  Json j{{"phase", s.phase}, {"duration", s.duration}, {"tolerance", step},
          {"status", point_status_name(cp.status)}, {"runs", cp.runs}};
   j["survived_N"] = cp.survived >= 0 ? Json(step * static_cast<double>(cp.survived)) : Json(nullptr);
   j["fell_N"] = cp.fell >= 0 ? Json(step * static_cast<double>(cp.fell)) : Json(nullptr);
   if (cp.fell >= 0) j["outcome_at_fell"] = outcome_class_name(cp.outcome);
+  if (s.modulated) j["phi_c"] = s.phi_c;
   return j;
 }
-
-BranchPoint lost(BranchPoint p, const std::string& why, bool ended) {
-  p.lost = true;
-  p.ended = ended;
-  p.row["lost"] = why;
-  return p;
-}
-
-}  // namespace
 
 BranchPoint branch_point(const Scenario& base, const BranchSpec& s, int i, const Snapshot* prev) {
   BranchPoint p;
@@ -117,7 +131,7 @@ BranchPoint branch_point(const Scenario& base, const BranchSpec& s, int i, const
   if (p.row["walking"]["outcome"] != "walking") return lost(p, "the gait falls within the summary run", true);
   const GaitStability g = gait_stability(m, p.snap, sc.dt);
   p.row["stability"] = gait_stability_to_json(g);
-  if (s.critical) p.row["critical"] = critical_push(m, sc, p.snap, s);
+  if (s.critical) p.row["critical"] = critical_push(m, sc, p.snap, critical_push_spec(s));
   if (!g.ok) return lost(p, "the located stride map: " + g.failure, false);
   if (g.floquet.dominant_modulus() >= 1.0)
     return lost(p, "a Floquet multiplier leaves the unit circle (|mu| = " + format_number(g.floquet.dominant_modulus()) + ")",

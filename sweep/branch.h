@@ -45,4 +45,23 @@ BranchPoint branch_point(const Scenario& base, const BranchSpec& s, int i, const
 // the scenario of value i (the base with the parameter set)
 Scenario branch_scenario(const Scenario& base, const BranchSpec& s, int i);
 
+// walking on from the snapshot for `duration` s (no pushes in sc): outcome, speed, step period
+// and length, knee at BSP, peak active torques per body weight over the stride and in stance
+Json walking_summary(const Model& m, Scenario sc, const Snapshot& snap, double duration);
+
+// the critical push at phi_c_normal (or at phi_c of the first BSP after the push): one point of
+// `reinit critical`'s scan and bisection (search_point) over the push force
+struct CriticalPushSpec {
+  double phase = 0.5;        // onset: this fraction of a step after the third left BSP [1]
+  double max = 400.0;        // searched on [0, max] [N]
+  double tolerance = 1.0;    // [N]
+  double duration = 0.1;     // push duration [s]
+  bool modulated = false;    // phi_c of the first BSP after the push's onset is phi_c (else phi_c_normal)
+  double phi_c = 0.0;        // [rad]
+};
+CriticalPushSpec critical_push_spec(const BranchSpec& s);
+// survived_N (null: even 0 N falls), fell_N, status, runs, ...; each run to 20 BSPs after the push
+// or the return to the gait
+Json critical_push(const Model& m, const Scenario& sc0, const Snapshot& snap, const CriticalPushSpec& s);
+
 }  // namespace reinit
