@@ -53,8 +53,10 @@ struct SpeedTarget {
   double min = 0.5, max = 1.5;  // walking speed within [m/s]
 };
 
-// the gain from per-step phi_c: the largest push walked with phi_c of the first BSP after the
-// push (the best of a grid of values) over the largest walked with phi_c_normal, at one phase
+// the gain from per-step phi_c, at one onset phase: the largest push walked with phi_c of the
+// first BSP after the push (over a grid of phi_c values, each the top of its highest walking band
+// of forces: a flexed knee can fall at small pushes and walk at large ones) over the critical
+// push at phi_c_normal
 struct GainTarget {
   double weight = 1.0;
   double target = 1.8;  // at least [1]
@@ -64,6 +66,7 @@ struct GainTarget {
   double max = 800.0;   // each critical push searched on [0, max] [N]
   double tolerance = 4.0;  // [N]
   double duration = 0.1;   // [s]
+  int probes = 8;          // force scan values between 0 and max, per phi_c [1]
 };
 
 // three successive pushes rescued by a phi_c schedule of `reinit optimize`: final stage only
@@ -158,6 +161,7 @@ template <class V> void visit_fields(GainTarget& t, V& v) {
   v.num("max", t.max, "N", Range{0.0, 1e5, true, false});
   v.num("tolerance", t.tolerance, "N", kPositive);
   v.num("duration", t.duration, "s", Range{0.0, 100.0, true, false});
+  v.integer("probes", t.probes, 0, 1000);
 }
 
 template <class V> void visit_fields(SuccessiveTarget& t, V& v) {

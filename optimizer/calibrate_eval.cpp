@@ -54,11 +54,14 @@ Json gain_term(const GainTarget& t, const Model& m, const Scenario& sc, const Sn
   double best = survived(normal), best_phi = sc.model.posture.phi_c_normal;
   Json grid = Json::array();
   s.modulated = true;
+  s.probes = t.probes;
+  s.bands = true;  // a flexed knee can fall at small pushes and walk at large ones
   for (int i = 0; i < t.count; ++i) {
     s.phi_c = t.count == 1 ? t.lower : t.lower + (t.upper - t.lower) * i / (t.count - 1);
     const Json c = critical_push(m, sc, snap, s);
-    if (survived(c) > best) best = survived(c), best_phi = s.phi_c;
-    grid.push_back({{"phi_c", s.phi_c}, {"survived_N", c["survived_N"]}, {"runs", c["runs"]}});
+    const double top = c["largest_N"].is_number() ? c["largest_N"].get<double>() : 0.0;
+    if (top > best) best = top, best_phi = s.phi_c;
+    grid.push_back({{"phi_c", s.phi_c}, {"bands", c["bands"]}, {"largest_N", c["largest_N"]}, {"runs", c["runs"]}});
   }
   // a gait that walks no push at phi_c_normal: the gain counts from one tolerance step
   const double base = std::max(survived(normal), normal["tolerance"].get<double>());

@@ -98,6 +98,14 @@ class Journal {
     if (!o) throw std::runtime_error("cannot append to the journal '" + path_ + "'");
   }
   size_t replayed() const { return replayed_; }
+  // every evaluation of a stage, in the order of its points' bits (the same on any thread count)
+  std::vector<Json> all(const std::string& stage) {
+    const std::lock_guard<std::mutex> lock(mu_);
+    std::vector<Json> v;
+    for (const auto& [k, e] : done_)
+      if (k.rfind(stage, 0) == 0) v.push_back(e);
+    return v;
+  }
 
  private:
   std::string path_;
@@ -127,6 +135,7 @@ Json evaluate(const CalibrateConfig& c, Journal& jr, const std::string& stage, c
     e.lost = std::string("the evaluation failed: ") + ex.what();
     j = eval_json(e);
   }
+  j["x"] = x;
   jr.add(stage, u, x, j);
   return j;
 }
@@ -178,6 +187,18 @@ Json search_json(const opt::DriverResult& r, const CalibrateConfig& c) {
                       {"evaluations", s.evaluations}});
   return Json{{"result", r.result}, {"evaluations", r.evaluations}, {"best_start", r.best_start},
               {"objective", num_or_null(r.f)}, {"starts", starts}, {"history", r.history}};
+}
+
+// each search evaluation in brief: the point, the objective and each term's value and penalty
+Json evaluations_json(Journal& jr) {
+  Json a = Json::array();
+  for (const Json& e : jr.all("search")) {
+    Json terms = Json::object();
+    for (const auto& kv : e["terms"].items())
+      terms[kv.key()] = {{"value", kv.value()["value"]}, {"penalty", kv.value()["penalty"]}};
+    a.push_back({{"x", e["x"]}, {"objective", e["objective"]}, {"lost", e["lost"]}, {"terms", std::move(terms)}});
+  }
+  return a;
 }
 
 Json parameters_json(const CalibrateConfig& c, const std::vector<double>& x) {
@@ -242,6 +263,7 @@ CalibrateOutput run_calibrate(const CalibrateConfig& c, const CalibrateOptions& 
   j["start_point"] = {{"x", to_x(c, u0)}, {"eval", start}};
   j["final_stage"] = finals;
   j["search"] = search_json(res, c);
+  j["evaluations"] = evaluations_json(jr);
   out.preset = candidate_scenario(c, xb);
   j["scenario"] = to_json(out.preset);
   out.replayed = jr.replayed();

@@ -1,5 +1,6 @@
 #include "sweep/branch.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -77,7 +78,8 @@ Json critical_push(const Model& m, const Scenario& sc0, const Snapshot& snap, co
   cs.stop = s.max;
   cs.tolerance = s.tolerance;
   cs.intervals = static_cast<size_t>(std::ceil(s.max / s.tolerance - 1e-9));
-  cs.probes = 8;
+  cs.probes = s.probes;
+  cs.bands = s.bands;
   const double step = s.max / static_cast<double>(cs.intervals);
   const int horizon = 20;
   const auto at = [&](long k) {
@@ -106,6 +108,16 @@ Json critical_push(const Model& m, const Scenario& sc0, const Snapshot& snap, co
   j["fell_N"] = cp.fell >= 0 ? Json(step * static_cast<double>(cp.fell)) : Json(nullptr);
   if (cp.fell >= 0) j["outcome_at_fell"] = outcome_class_name(cp.outcome);
   if (s.modulated) j["phi_c"] = s.phi_c;
+  if (s.bands) {
+    Json bands = Json::array();
+    long top = -1;
+    for (const Band& b : cp.bands) {
+      bands.push_back({{"from_N", step * static_cast<double>(b.from)}, {"to_N", step * static_cast<double>(b.to)}});
+      top = std::max(top, b.to);
+    }
+    j["bands"] = std::move(bands);
+    j["largest_N"] = top >= 0 ? Json(step * static_cast<double>(top)) : Json(nullptr);
+  }
   return j;
 }
 

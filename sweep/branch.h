@@ -58,10 +58,12 @@ struct CriticalPushSpec {
   double duration = 0.1;     // push duration [s]
   bool modulated = false;    // phi_c of the first BSP after the push's onset is phi_c (else phi_c_normal)
   double phi_c = 0.0;        // [rad]
+  int probes = 8;            // scan values between 0 and max [1]
+  bool bands = false;        // every walking interval that holds a scan value (largest_N: the top of the highest)
 };
 CriticalPushSpec critical_push_spec(const BranchSpec& s);
-// survived_N (null: even 0 N falls), fell_N, status, runs, ...; each run to 20 BSPs after the push
-// or the return to the gait
+// survived_N (null: even 0 N falls), fell_N, status, runs, ... (with bands: bands and largest_N);
+// each run to 20 BSPs after the push or the return to the gait
 Json critical_push(const Model& m, const Scenario& sc0, const Snapshot& snap, const CriticalPushSpec& s);
 
 }  // namespace reinit

@@ -836,5 +836,60 @@ class Branch(PlotTestBase):
         self.assertIn("walking.speed", r.stderr)
 
 
+def synthetic_calibration():
+    """A calibration following the reinit-calibration contract (what reinit calibrate writes)."""
+    def ev(crit, gain, hip=0.06, lost=None):
+        if lost:
+            return {"x": [400.0], "objective": 100.0, "lost": lost, "terms": {}}
+        return {"x": [crit * 5.0], "objective": 0.1, "lost": None,
+                "terms": {"critical_push": {"value": crit, "penalty": 0.0},
+                          "phi_c_gain": {"value": gain, "penalty": 0.0},
+                          "torques": {"value": {"hip": hip, "knee": 0.07, "ankle": 0.05}, "penalty": 0.0}}}
+    evals = [ev(78.0, 1.6), ev(156.0, 1.33), ev(262.0, 1.05), ev(262.0, 1.39), ev(200.0, 1.2),
+             ev(0, 0, lost="no gait: the walker fell before the sections repeated")]
+    full = {"objective": 0.1, "feasible": True, "lost": None,
+            "terms": {"critical_push": {"value": 262.0, "target": {"at_least": 280.0, "unit": "N"}},
+                      "phi_c_gain": {"value": 1.39, "target": {"at_least": 1.8, "unit": "1"}},
+                      "torques": {"value": {"hip": 0.06, "knee": 0.07, "ankle": 0.05},
+                                  "target": {"at_most": {"hip": 0.15, "knee": 0.1, "ankle": 0.2}}}}}
+    start = json.loads(json.dumps(full))
+    start["terms"]["critical_push"]["value"] = 78.0
+    start["terms"]["phi_c_gain"]["value"] = 1.6
+    return {"format": "reinit-calibration", "evaluations": evals, "result": full, "start_point": {"eval": start}}
+
+
+class Calibration(PlotTestBase):
+    def test_tradeoff_figure(self):
+        src = self.path("calibration.json")
+        with open(src, "w") as f:
+            json.dump(synthetic_calibration(), f)
+        out = self.path("calibration.png")
+        self.script("plot_calibration.py", src, "-o", out)
+        self.assert_png(out)
+        self.script("plot_calibration.py", src, "--y", "torques.hip", "-o", self.path("calibration_hip.svg"))
+        self.assertTrue(os.path.isfile(self.path("calibration_hip.svg")))
+
+    def test_front(self):
+        mod = importlib.import_module("plot_calibration")
+        pts = [(78.0, 1.6), (156.0, 1.33), (262.0, 1.05), (262.0, 1.39), (200.0, 1.2)]
+        self.assertEqual(mod.front(pts), [(78.0, 1.6), (262.0, 1.39)])
+
+    def test_not_a_calibration_is_exit_2(self):
+        src = self.path("not_calibration.json")
+        with open(src, "w") as f:
+            json.dump(synthetic_branch(), f)
+        r = self.script("plot_calibration.py", src, "-o", self.path("nc.png"), expect=2)
+        self.assertIn("not a calibration file", r.stderr)
+
+    def test_bad_term_value_is_exit_2(self):
+        doc = synthetic_calibration()
+        doc["evaluations"][1]["terms"]["phi_c_gain"]["value"] = "high"
+        src = self.path("bad_calibration.json")
+        with open(src, "w") as f:
+            json.dump(doc, f)
+        r = self.script("plot_calibration.py", src, "-o", self.path("bc.png"), expect=2)
+        self.assertIn("evaluations[1].terms.phi_c_gain.value", r.stderr)
+
+
 if __name__ == "__main__":
     unittest.main()
