@@ -64,7 +64,7 @@ target_compile_options(reinit_sweep PRIVATE ${REINIT_WARNINGS})
 # ---- optimizer: phi_c schedules with NLopt
 file(GLOB REINIT_OPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/optimizer/*.cpp)
 add_library(reinit_optimizer STATIC ${REINIT_OPT_SOURCES})
-target_link_libraries(reinit_optimizer PUBLIC reinit_core NLopt::nlopt OpenMP::OpenMP_CXX)
+target_link_libraries(reinit_optimizer PUBLIC reinit_core reinit_sweep NLopt::nlopt OpenMP::OpenMP_CXX)
 target_compile_options(reinit_optimizer PRIVATE ${REINIT_WARNINGS})
 
 # ---- the one executable

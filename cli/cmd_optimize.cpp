@@ -13,6 +13,7 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "optimizer/optimize.h"
+#include "optimizer/policy_tune.h"
 #include "sweep/estimate.h"
 
 namespace reinit::cli {
@@ -24,6 +25,7 @@ struct OptimizeArgs {
   std::string out = "-";
   std::string scenario;  // --scenario: the found schedule as a runnable scenario
   bool quiet = false, dry_run = false;
+  int threads = 0;
 };
 
 // the one-line result on stderr
@@ -85,8 +87,75 @@ int dry_run(const OptimizeConfig& c) {
   return 0;
 }
 
+// a policy tuning's --dry-run: its budget, bounded by one timed evaluation (the starting policy)
+int tune_dry_run(const PolicyTuneConfig& c, int threads) {
+  const size_t budget = tune_evaluation_budget(c);
+  std::string names;
+  for (const TuneParameter& p : c.params) names += (names.empty() ? "" : ", ") + p.name;
+  std::printf("search: %zu policy parameter(s) (%s) for %s over %d realisations (seed %d): at most %zu evaluations\n",
+              c.params.size(), names.c_str(), c.objective == TuneObjective::mfpt ? "mfpt" : "survival",
+              c.mfpt.realisations, c.mfpt.seed, budget);
+  const auto t0 = std::chrono::steady_clock::now();
+  const PolicyObjective obj(c);
+  const auto t1 = std::chrono::steady_clock::now();
+  obj.evaluate(obj.start(), threads);
+  const double setup = std::chrono::duration<double>(t1 - t0).count();
+  const double one = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  std::printf("calibration: one evaluation (the starting policy's realisations) %.2f s on %d thread(s); snapshot %.2f s\n",
+              one, threads, setup);
+  std::printf("estimated wall time: at most %s\n", fmt_duration(setup + one * static_cast<double>(budget + 2)).c_str());
+  return 0;
+}
+
+void print_tune_summary(const Json& j, int realisations) {
+  const Json &b = j["baseline"], &t = j["tuned"];
+  std::fprintf(stderr, "reinit: tuned policy: MFPT %.4g steps [%.4g, %.4g], %d of %d walking (start: %.4g steps, %d walking); "
+               "paired: tuned longer in %d, start longer in %d\n",
+               t["mfpt_steps"]["estimate"].get<double>(), t["mfpt_steps"]["ci95"][0].get<double>(),
+               t["mfpt_steps"]["ci95"][1].get<double>(), t["walking"].get<int>(), realisations,
+               b["mfpt_steps"]["estimate"].get<double>(), b["walking"].get<int>(), j["paired"]["tuned_longer"].get<int>(),
+               j["paired"]["baseline_longer"].get<int>());
+}
+
+int tune_command(const OptimizeArgs& a, const Json& doc) {
+  const PolicyTuneConfig c = policy_tune_from_json(doc);
+  const int threads = thread_count(a.threads);
+  if (a.dry_run) return tune_dry_run(c, threads);
+  check_distinct(scenario_inputs(a.config, c.mfpt.sc), {{"--output", a.out}, {"--scenario", a.scenario}});
+  check_writable(a.out, "--output");
+  check_writable(a.scenario, "--scenario");
+  PolicyTuneOutput o;
+  {
+    const StopSignals signals;
+    Progress bar("evaluations", "optimize");
+    EvaluationProgress show;
+    if (!a.quiet) show = [&bar](size_t d, size_t t) { bar(d, t); };
+    o = run_policy_tune(c, threads, signals.flag(), !a.quiet, show);
+    bar.end();
+  }
+  Json j = metadata();
+  j["config_file"] = a.config;
+  j["threads"] = threads;
+  for (auto it = o.json.begin(); it != o.json.end(); ++it) j[it.key()] = std::move(it.value());
+  if (!a.scenario.empty()) write_output(a.scenario, o.found.dump(2) + "\n");
+  write_output(a.out, j.dump(2) + "\n");
+  if (!a.quiet) print_tune_summary(j, c.mfpt.realisations);
+  if (!o.error.empty()) {
+    std::fprintf(stderr, "reinit: failed: the objective threw: %s (best so far written)\n", o.error.c_str());
+    return 1;
+  }
+  if (o.interrupted) {
+    std::fprintf(stderr, "reinit: interrupted: best so far written\n");
+    return 130;
+  }
+  return 0;
+}
+
 int optimize_command(const OptimizeArgs& a) {
-  const OptimizeConfig c = optimize_config_from_json(read_json_file(a.config));
+  const Json doc = read_json_file(a.config);
+  if (is_policy_tune(doc)) return tune_command(a, doc);
+  if (a.threads > 0) omp_set_num_threads(a.threads);
+  const OptimizeConfig c = optimize_config_from_json(doc);
   if (a.dry_run) return dry_run(c);
   check_distinct(scenario_inputs(a.config, c.scenario), {{"--output", a.out}, {"--scenario", a.scenario}});
   check_writable(a.out, "--output");
@@ -122,15 +191,17 @@ int optimize_command(const OptimizeArgs& a) {
 Subcommand add_optimize(CLI::App& app) {
   auto a = std::make_shared<OptimizeArgs>();
   auto* sub = app.add_subcommand(
-      "optimize", "Search a phi_c schedule (one knee target per BSP) that survives a series of pushes");
-  sub->add_option("config", a->config, "optimize JSON: scenario, optimize, objective, verify "
-                                       "(see configs/optimize_*.json and docs/optimizer.md)")
+      "optimize", "Search a phi_c schedule (one knee target per BSP) that survives a series of pushes, or tune a phi_c policy");
+  sub->add_option("config", a->config, "optimize JSON: scenario, optimize, objective, verify; or with \"tune\": a "
+                                       "phi_c policy tuned over seeded realisations (configs/optimize_*.json, "
+                                       "docs/optimizer.md)")
       ->required();
   sub->add_option("-o,--output", a->out, "result JSON path ('-' = stdout)");
   sub->add_option("--scenario", a->scenario, "also write the found schedule as a scenario here "
                                              "('reinit simulate' of it gives the result's \"verified\" run)");
   sub->add_flag("--dry-run", a->dry_run, "print what the search would run and an estimated wall time, run nothing");
   sub->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
+  sub->add_option("-j,--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
   return {sub, [a] { return optimize_command(*a); }};
 }
 

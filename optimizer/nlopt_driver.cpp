@@ -277,7 +277,7 @@ DriverResult minimize(const Objective& f, const std::vector<double>& lower,
   out.starts.resize(static_cast<size_t>(s.starts));
   const std::vector<std::vector<double>> x0 = start_points(lower, upper, s);
   for (size_t k = 0; k < x0.size(); ++k) out.starts[k].x0 = x0[k];
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (s.parallel_starts)
   for (int k = 0; k < s.starts; ++k) {
     Tracker t;
     t.f = &f;

@@ -39,6 +39,7 @@ struct DriverSettings : SearchSettings {
   double bad_value = 1e10;    // what a non-finite objective value counts as [f]
   std::vector<double> x0;     // start 0 begins here (empty = centre of the bounds); others random
   const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT) to stop every start
+  bool parallel_starts = true;  // false: the starts one after the other on the calling thread
 };
 
 struct StartResult {

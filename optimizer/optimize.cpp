@@ -271,6 +271,8 @@ Json pushes_stop(const OptimizeConfig& c, const WalkerObjective& ver, const std:
   return ps;
 }
 
+}  // namespace
+
 // how the search went: its result, each start and the best-so-far history
 void search_json(const opt::DriverResult& res, Json& j) {
   j["result"] = res.result;
@@ -291,8 +293,6 @@ void search_json(const opt::DriverResult& res, Json& j) {
                       {"wall_time_s", r.wall_time}});
   j["starts"] = std::move(starts);
 }
-
-}  // namespace
 
 size_t evaluation_budget(const OptimizeConfig& c) {
   const opt::SearchSettings& s = c.optimize.search;

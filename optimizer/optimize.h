@@ -168,6 +168,9 @@ struct OptimizeOutput {
   std::string error;  // an exception in the objective ("" = none)
 };
 
+// how a search went, into j: result, evaluations, interrupted, timed_out, error, best_start, starts
+void search_json(const opt::DriverResult& res, Json& j);
+
 // the search's objective evaluations at most: every start's global and local budgets [1]
 size_t evaluation_budget(const OptimizeConfig& c);
 

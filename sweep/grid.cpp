@@ -6,6 +6,8 @@
 #include <numeric>
 #include <set>
 
+#include "core/phi_policy.h"
+#include "core/push_process.h"
 #include "sweep/axis_values.h"
 #include "sweep/sobol.h"
 
@@ -438,7 +440,15 @@ namespace {
 
 SweepSpec read_spec(const Json& j) {
   SweepSpec d;
-  const Json doc = take_extras(j, d.extra);  // the axes' group and distribution parts, set aside
+  Json doc = take_extras(j, d.extra);  // the axes' group and distribution parts, set aside
+  if (doc.is_object() && doc.contains("base")) {  // the scenario's short forms, as reinit simulate reads them
+    try {
+      normalise_push_process(doc["base"]);
+      normalise_phi_policy(doc["base"]);
+    } catch (const ConfigError& e) {
+      throw ConfigError("base." + e.path(), e.message());
+    }
+  }
   JsonReader in(doc, "");
   visit_fields(d, in);
   in.finish();

@@ -72,6 +72,8 @@ MfptRecord mfpt_record(int index, const RunResult& r) {
   m.steps = r.outcome == Outcome::walking ? r.n_bsps : r.fall_step + 1;
   m.seconds = r.outcome == Outcome::walking ? r.t_end : r.fall_time;
   m.pushes = r.process_pushes;
+  const size_t walked = static_cast<size_t>(std::max(0, r.outcome == Outcome::walking ? r.n_bsps : r.fall_step));
+  for (size_t k = 0; k < std::min(walked, r.bsps.size()); ++k) m.phi_c.push_back(r.bsps[k].phi_c);
   return m;
 }
 
@@ -81,7 +83,7 @@ Json record_to_json(const MfptRecord& r) {
     pushes.push_back(Json{{"bsp", p.bsp}, {"onset", p.onset}, {"force", std::fabs(p.force)}, {"duration", p.duration},
                           {"direction", p.force < 0 ? "forward" : "backward"}});
   return Json{{"index", r.index}, {"steps", r.steps}, {"seconds", r.seconds}, {"outcome", outcome_name(r.outcome)},
-              {"censored", r.censored()}, {"pushes", pushes}};
+              {"censored", r.censored()}, {"pushes", pushes}, {"phi_c", r.phi_c}};
 }
 
 MfptRecord record_from_json(const Json& j) {
@@ -100,6 +102,7 @@ MfptRecord record_from_json(const Json& j) {
     const bool forward = p.at("direction").get<std::string>() == "forward";
     r.pushes.push_back({p.at("bsp").get<int>(), p.at("onset").get<double>(), forward ? -f : f, p.at("duration").get<double>()});
   }
+  for (const Json& v : j.at("phi_c")) r.phi_c.push_back(v.get<double>());
   if (record_to_json(r) != j) throw std::runtime_error("values of the wrong type: " + j.dump().substr(0, 80));
   return r;
 }

@@ -11,6 +11,7 @@
 #include "core/simulate.h"
 #include "sweep/runner.h"
 
+
 namespace reinit {
 
 struct MfptConfig {
@@ -33,6 +34,8 @@ struct MfptRecord {
   double seconds = 0;  // fall time, or the end of the run when censored [s]
   Outcome outcome = Outcome::walking;
   std::vector<ProcessPush> pushes;
+  std::vector<double> phi_c;  // the knee target in force at each BSP walked (entry k - 1: the
+                              // process BSP k, the run's k-th), as a policy or schedule set it [rad]
   bool censored() const { return outcome == Outcome::walking; }
 };
 
@@ -55,6 +58,9 @@ struct MfptRun {
 // the realisations of this shard, journalled to opt.journal_path ("" for none); progress and
 // stop as in sweeps
 MfptRun run_mfpt(const MfptConfig& cfg, const SweepOptions& opt);
+// the same from a model and steady gait made once (cfg.sc's), e.g. for many policies on the
+// same realisations (reinit optimize's policy tuning); the snapshot's walk is not counted
+MfptRun run_mfpt(const MfptConfig& cfg, const SweepOptions& opt, const Model& m, const Snapshot& snap);
 
 // the scenario of realisation i
 Scenario realisation_scenario(const MfptConfig& cfg, int i);

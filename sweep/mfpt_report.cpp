@@ -80,7 +80,7 @@ Json mfpt_to_json(const MfptConfig& cfg, const MfptRun& r) {
 }
 
 std::string mfpt_csv(const Json& doc) {
-  std::string t = "index,steps,seconds,outcome,censored,pushes,push_bsps,push_onsets,push_forces,push_durations,push_directions\n";
+  std::string t = "index,steps,seconds,outcome,censored,pushes,push_bsps,push_onsets,push_forces,push_durations,push_directions,phi_c\n";
   for (const Json& r : doc["records"]) {
     std::string cols[5];
     for (const Json& p : r["pushes"]) {
@@ -91,7 +91,9 @@ std::string mfpt_csv(const Json& doc) {
     t += r["index"].dump() + "," + r["steps"].dump() + "," + r["seconds"].dump() + "," + r["outcome"].get<std::string>() + "," +
          r["censored"].dump() + "," + std::to_string(r["pushes"].size());
     for (const std::string& c : cols) t += "," + c;
-    t += "\n";
+    std::string phis;
+    for (const Json& v : r["phi_c"]) phis += (phis.empty() ? "" : " ") + v.dump();
+    t += "," + phis + "\n";
   }
   return t;
 }

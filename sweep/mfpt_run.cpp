@@ -135,16 +135,23 @@ void run_chunks(const MfptConfig& cfg, const Model& m, const Snapshot& snap, con
 
 MfptRun run_mfpt(const MfptConfig& cfg, const SweepOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
+  const Model m = make_model(cfg.sc.model);
+  const Snapshot snap = make_snapshot(m, cfg.sc);
+  if (!snap.converged) throw std::runtime_error("no steady gait: the walk to the snapshot did not converge");
+  MfptRun out = run_mfpt(cfg, opt, m, snap);
+  out.rk4_steps += std::lround(snap.time / cfg.sc.dt);
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+MfptRun run_mfpt(const MfptConfig& cfg, const SweepOptions& opt, const Model& m, const Snapshot& snap) {
+  const auto t0 = std::chrono::steady_clock::now();
   MfptRun out;
   out.threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   out.shard = opt.shard;
   out.sharded = opt.sharded;
   out.records.resize(static_cast<size_t>(cfg.realisations));
-  const Model m = make_model(cfg.sc.model);
-  const Snapshot snap = make_snapshot(m, cfg.sc);
-  if (!snap.converged) throw std::runtime_error("no steady gait: the walk to the snapshot did not converge");
   out.snapshot = snapshot_summary(snap);
-  out.rk4_steps = std::lround(snap.time / cfg.sc.dt);
   Scenario prepared = cfg.sc;
   prepare_policy(prepared.phi_c_policy, m, snap, prepared.dt);  // y* once for every realisation
   MfptConfig run_cfg = cfg;

@@ -122,6 +122,33 @@ TEST_CASE("mfpt: with and without a policy, the same seed meets the same pushes 
   CHECK(compared > 5);
 }
 
+TEST_CASE("mfpt records: the phi_c each BSP walked with, a table policy's choice at the pushed ones", "[mfpt][policy]") {
+  Json a = Json::parse(kConfig), b = a;
+  b["phi_c_policy"] = Json{{"type", "table"}, {"impulse", {0, 14}}, {"phi_c", {-0.1, -0.25}}};
+  const Json ra = report("phis_a.json", test::write_temp("phis_a_cfg.json", a.dump()));
+  const Json rb = report("phis_b.json", test::write_temp("phis_b_cfg.json", b.dump()));
+  int pushed = 0;
+  for (size_t i = 0; i < 10; ++i) {
+    const Json &na = ra["records"][i], &nb = rb["records"][i];
+    // one per BSP walked: all of them when censored, those before the falling step otherwise
+    CHECK(na["phi_c"].size() == static_cast<size_t>(na["steps"].get<int>() - (na["censored"].get<bool>() ? 0 : 1)));
+    for (const Json& v : na["phi_c"]) CHECK(v.get<double>() == -0.1);
+    // a push after process BSP k (its delay < 0.25 s is within the step) sets the value for the
+    // run's BSP k + 1: -0.1 - 0.15 F 0.1 / 14 from the table; the other BSPs phi_c_normal
+    for (size_t k = 0; k < nb["phi_c"].size(); ++k) {
+      double want = -0.1;
+      for (const Json& p : nb["pushes"])
+        if (p["bsp"].get<size_t>() == k) want = -0.1 - 0.15 * p["force"].get<double>() * 0.1 / 14.0, ++pushed;
+      CHECK(nb["phi_c"][k].get<double>() == Approx(want).margin(1e-9));
+    }
+  }
+  CHECK(pushed > 3);
+  const std::string csv = test::temp_dir() + "/phis_b.csv";
+  REQUIRE(test::run_reinit("mfpt " + test::write_temp("phis_b_cfg.json", b.dump()) + " --csv " + csv + " -o " +
+                           test::temp_dir() + "/phis_b2.json").code == 0);
+  CHECK(test::read_text(csv).find(",phi_c\n") != std::string::npos);
+}
+
 TEST_CASE("mfpt --dry-run estimates and writes nothing", "[mfpt]") {
   const std::string cfg = test::write_temp("mfpt_dry.json", kConfig);
   const test::Ran r = test::run_reinit("mfpt " + cfg + " --dry-run -j 1");

@@ -8,6 +8,7 @@
 #include "core/phi_policy.h"
 #include "core/report.h"
 #include "core/simulate.h"
+#include "sweep/grid.h"
 #include "sweep/policy_fit.h"
 #include "tests/test_util.h"
 
@@ -185,4 +186,17 @@ TEST_CASE("phi_c policy config: the checks name the field", "[policy][config]") 
   const Scenario rows = scenario_from_json(Json::parse(
       R"({"phi_c_policy": {"type": "table", "impulse": [0, 1], "phase": [0, 1], "phi_c": [[0, 0.1], [0.2, 0.3]]}})"));
   CHECK(rows.phi_c_policy.phi_c == std::vector<double>{0, 0.1, 0.2, 0.3});
+  // a sweep's base reads the same short forms (a fitted policy pasted into a sweep config)
+  const SweepConfig sw = sweep_from_json(Json::parse(R"({
+      "base": {"start": "snapshot", "pushes": [{"force": 40, "duration": 0.1}],
+               "phi_c_policy": {"type": "table", "impulse": [0, 1], "phase": [0, 1], "phi_c": [[0, 0.1], [0.2, 0.3]]}},
+      "axes": [{"path": "pushes[0].force", "values": [20, 40]}]})"));
+  CHECK(sw.base.phi_c_policy.phi_c == std::vector<double>{0, 0.1, 0.2, 0.3});
+  try {
+    sweep_from_json(Json::parse(R"({"base": {"phi_c_policy": {"type": "table", "impulse": [0, 1], "phi_c": [[0], 1]}},
+                                    "axes": [{"path": "dt", "values": [0.0005]}]})"));
+    FAIL("accepted");
+  } catch (const ConfigError& e) {
+    CHECK(e.path() == "base.phi_c_policy.phi_c[1]");
+  }
 }
