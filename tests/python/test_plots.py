@@ -836,5 +836,88 @@ class Branch(PlotTestBase):
         self.assertIn("walking.speed", r.stderr)
 
 
+# two small mfpt runs on the same seeds: phi_c_normal and a table policy
+MFPT_SMALL = {
+    "start": "snapshot",
+    "push_process": {"probability": 0.7, "force": {"uniform": [40, 140]}, "delay": {"uniform": [0.05, 0.25]},
+                     "duration": 0.1, "max_steps": 5},
+    "stop": {"duration": 8},
+    "realisations": 6, "seed": 3,
+}
+
+
+class PolicyStudy(PlotTestBase):
+    """plot_km.py and plot_basin_bars.py on reports of `reinit mfpt` and sampled maps of `reinit sweep`,
+    and study_tools.py's summary of them."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        table = dict(MFPT_SMALL, phi_c_policy={"type": "table", "impulse": [0, 14], "phi_c": [-0.1, 0.1]})
+        for name, cfg in (("normal", MFPT_SMALL), ("table", table)):
+            with open(cls.path("mfpt_%s_cfg.json" % name), "w") as f:
+                json.dump(cfg, f)
+            cls.reinit("mfpt", cls.path("mfpt_%s_cfg.json" % name), "-o", cls.path("mfpt_%s.json" % name), "-j", "1")
+        bars = dict(SWEEP_SAMPLED, sample={"n": 8, "seed": 4, "method": "sobol"})
+        with open(cls.path("basin_cfg.json"), "w") as f:
+            json.dump(bars, f)
+        cls.reinit("sweep", cls.path("basin_cfg.json"), "-o", cls.path("basin.json"), "-j", "1")
+
+    def test_km_curves_of_two_reports(self):
+        png = self.path("km.png")
+        self.script("plot_km.py", self.path("mfpt_normal.json"), self.path("mfpt_table.json"), "--labels", "normal",
+                    "table", "-o", png)
+        self.assert_png(png)
+        # the first report's curve is drawn in its colour
+        import plot_km
+        self.assertGreater(color_fraction(png, plot_km.COLORS[1]), 0.0)
+
+    def test_km_bad_input_is_exit_2(self):
+        r = self.script("plot_km.py", self.path("basin.json"), "-o", self.path("km_bad.png"), expect=2)
+        self.assertIn("not a reinit mfpt report", r.stderr)
+        doc = rp.load_json(self.path("mfpt_normal.json"))
+        doc["survival"]["s"][1] = "high"
+        with open(self.path("mfpt_badfield.json"), "w") as f:
+            json.dump(doc, f)
+        r = self.script("plot_km.py", self.path("mfpt_badfield.json"), "-o", self.path("km_bad.png"), expect=2)
+        self.assertIn("survival.s[1]", r.stderr)
+        r = self.script("plot_km.py", self.path("mfpt_normal.json"), "--labels", "a", "b", "-o",
+                        self.path("km_bad.png"), expect=2)
+        self.assertIn("--labels", r.stderr)
+        self.assertFalse(os.path.exists(self.path("km_bad.png")))
+
+    def test_basin_bars_with_wilson_intervals(self):
+        png = self.path("bars.png")
+        r = self.script("plot_basin_bars.py", self.path("basin.json"), self.path("basin.json"), "--labels", "a", "b",
+                        "-o", png)
+        self.assertIn("bars.png", r.stdout)
+        self.assert_png(png)
+        self.assertGreater(color_fraction(png, rp.OUTCOME_COLORS["walking"]), 0.001)
+
+    def test_basin_bars_need_a_sampled_map(self):
+        grid = self.path("grid_cfg.json")
+        with open(grid, "w") as f:
+            json.dump(SWEEP_WALKING, f)
+        self.reinit("sweep", grid, "-o", self.path("grid_map.json"), "-j", "1")
+        r = self.script("plot_basin_bars.py", self.path("grid_map.json"), "-o", self.path("bars_bad.png"), expect=2)
+        self.assertIn("basin_stability", r.stderr)
+
+    def test_study_summary_pairs_the_same_realisations(self):
+        import study_tools
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            study_tools.main(["summary", "--reference", "normal", "--mfpt", "normal=" + self.path("mfpt_normal.json"),
+                              "table=" + self.path("mfpt_table.json"), "--basin", "a=" + self.path("basin.json")])
+        text = out.getvalue()
+        a, b = rp.load_json(self.path("mfpt_table.json")), rp.load_json(self.path("mfpt_normal.json"))
+        longer = sum(x["steps"] > y["steps"] for x, y in zip(a["records"], b["records"]))
+        shorter = sum(x["steps"] < y["steps"] for x, y in zip(a["records"], b["records"]))
+        self.assertIn("| %d / %d / %d |" % (longer, shorter, 6 - longer - shorter), text)
+        self.assertIn("%.2f" % b["mfpt_steps"]["estimate"], text)
+        self.assertEqual(study_tools.sign_test(0, 0), 1.0)
+        self.assertAlmostEqual(study_tools.sign_test(0, 5), 2 / 32)
+        self.assertAlmostEqual(study_tools.sign_test(3, 3), 1.0)
+
+
 if __name__ == "__main__":
     unittest.main()

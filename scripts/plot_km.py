@@ -1,0 +1,86 @@
+#!/usr/bin/python3
+"""Kaplan-Meier survival curves of several `reinit mfpt` reports in one plot.
+
+  reinit mfpt configs/mfpt_mild.json -o normal.json
+  scripts/plot_km.py normal.json table.json --labels "phi_c_normal" "table" -o km.png
+
+Each report's survival curve P(still walking after k steps) as a step function with its 95 %
+band (log-log Greenwood, as reinit mfpt writes it) shaded, one colour per report; the legend
+gives the MFPT in steps with its 95 % interval (a restricted mean when some runs were
+censored, marked "RMST"). Reports on the same seeds see the same pushes.
+"""
+
+import os
+
+import reinit_plotlib as rp
+
+KIND = "reinit-mfpt"
+COLORS = [rp.OKABE_ITO[k] for k in ("black", "orange", "sky_blue", "bluish_green", "blue", "vermillion",
+                                     "reddish_purple", "yellow")]
+
+
+def parse_args(argv=None):
+    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
+    p.add_argument("reports", nargs="+", help="JSON written by 'reinit mfpt CONFIG -o REPORT.json'")
+    p.add_argument("--labels", nargs="+", default=None, help="one legend label per report (default: file names)")
+    rp.add_output_args(p, "km.png")
+    rp.add_size_args(p, 6.0, 4.0)
+    return p.parse_args(argv)
+
+
+def load_report(path):
+    doc = rp.load_json(path)
+    if not isinstance(doc, dict) or doc.get("kind") != KIND:
+        raise rp.InputError(path, "not a reinit mfpt report (field 'kind' is not '%s')" % KIND)
+    surv = rp.need(doc, "survival", path, dict)
+    cols = {}
+    for k in ("steps", "s", "lo", "hi"):
+        v = rp.need(surv, k, path + " survival", list)
+        for i, x in enumerate(v):
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise rp.InputError(path, "field 'survival.%s[%d]' is not a number (got %r)" % (k, i, x))
+        cols[k] = [float(x) for x in v]
+    n = len(cols["steps"])
+    if n == 0 or any(len(cols[k]) != n for k in cols):
+        raise rp.InputError(path, "field 'survival': steps, s, lo and hi must have the same, non-zero length")
+    ms = rp.need(doc, "mfpt_steps", path, dict)
+    rp.need(ms, "estimate", path + " mfpt_steps", "number")
+    ci = rp.need(ms, "ci95", path + " mfpt_steps", list)
+    if len(ci) != 2:
+        raise rp.InputError(path, "field 'mfpt_steps.ci95' is not [lo, hi]")
+    return doc, cols
+
+
+def draw(ax, docs, labels):
+    for i, ((doc, c), label) in enumerate(zip(docs, labels)):
+        color = COLORS[i % len(COLORS)]
+        ms = doc["mfpt_steps"]
+        tag = "RMST" if ms.get("restricted") else "MFPT"
+        text = "%s: %s %.2f [%.2f, %.2f] steps, n = %d" % (label, tag, ms["estimate"], ms["ci95"][0], ms["ci95"][1],
+                                                          doc.get("realisations_done", len(doc.get("records", []))))
+        ax.fill_between(c["steps"], c["lo"], c["hi"], step="post", color=color, alpha=0.15, lw=0)
+        ax.step(c["steps"], c["s"], where="post", color=color, lw=1.5, label=text)
+    ax.set_xlabel("steps k (BSPs walked)")
+    ax.set_ylabel("P(still walking after k steps)")
+    ax.set_ylim(-0.02, 1.02)
+    ax.legend(loc="lower left", frameon=False)
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    rp.output_paths(args)
+    if args.labels is not None and len(args.labels) != len(args.reports):
+        raise rp.InputError("--labels", "%d labels for %d reports" % (len(args.labels), len(args.reports)))
+    labels = args.labels or [os.path.splitext(os.path.basename(p))[0] for p in args.reports]
+    docs = [load_report(p) for p in args.reports]
+    plt = rp.use_headless_backend()
+    fig, ax = plt.subplots(figsize=(args.width, args.height))
+    draw(ax, docs, labels)
+    ax.set_title(args.title or "Kaplan-Meier survival under the push process (95 % bands)")
+    rp.provenance_footer(fig, docs[0][0])
+    rp.save_figure(fig, args)
+    return 0
+
+
+if __name__ == "__main__":
+    rp.main_guard(main)
