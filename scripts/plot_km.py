@@ -60,7 +60,7 @@ def draw(ax, docs, labels):
                                                           doc.get("realisations_done", len(doc.get("records", []))))
         ax.fill_between(c["steps"], c["lo"], c["hi"], step="post", color=color, alpha=0.15, lw=0)
         ax.step(c["steps"], c["s"], where="post", color=color, lw=1.5, label=text)
-    ax.set_xlabel("steps k (BSPs walked)")
+    ax.set_xlabel("steps walked k")
     ax.set_ylabel("P(still walking after k steps)")
     ax.set_ylim(-0.02, 1.02)
     ax.legend(loc="lower left", frameon=False)

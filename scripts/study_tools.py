@@ -49,18 +49,27 @@ def cmd_set(args):
         if isinstance(value, str) and value.startswith("@"):
             value = rp.load_json(value[1:])
         set_path(doc, path, value)
-    with open(args[1], "w") as f:
-        json.dump(doc, f, indent=2)
-        f.write("\n")
+    write_if_changed(args[1], doc)
+
+
+def write_if_changed(path, doc):
+    """Write doc as JSON unless the file already holds exactly that (its time then says how old
+    the content is, for the study script's skip of a step whose output is newer)."""
+    text = json.dumps(doc, indent=2) + "\n"
+    try:
+        with open(path) as f:
+            if f.read() == text:
+                return
+    except OSError:
+        pass
+    with open(path, "w") as f:
+        f.write(text)
 
 
 def cmd_take(args):
     if len(args) != 3:
         raise rp.InputError("take", "usage: take IN.json PATH OUT.json")
-    value = rp.need(rp.load_json(args[0]), args[1], args[0])
-    with open(args[2], "w") as f:
-        json.dump(value, f, indent=2)
-        f.write("\n")
+    write_if_changed(args[2], rp.need(rp.load_json(args[0]), args[1], args[0]))
 
 
 def load_mfpt(path):
