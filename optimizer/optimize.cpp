@@ -323,6 +323,8 @@ Json verify(const OptimizeConfig& c, const WalkerObjective& ver, const std::vect
   return ps;
 }
 
+}  // namespace
+
 // how the search went: its result, each start and the best-so-far history
 void search_json(const opt::DriverResult& res, Json& j) {
   j["result"] = res.result;
@@ -343,8 +345,6 @@ void search_json(const opt::DriverResult& res, Json& j) {
                       {"wall_time_s", r.wall_time}});
   j["starts"] = std::move(starts);
 }
-
-}  // namespace
 
 size_t evaluation_budget(const OptimizeConfig& c) {
   const opt::SearchSettings& s = c.optimize.search;
