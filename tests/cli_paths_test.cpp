@@ -126,7 +126,8 @@ TEST_CASE("two outputs on the standard output are refused before anything runs",
   const std::vector<std::string> commands = {
       "sweep " + sw, "critical " + write_temp("two_stdout/critical.json", kCritical),
       "mfpt " + test::source_path("configs/mfpt_example.json"),
-      "branch " + test::source_path("configs/steady_walking.json") + " --param model.joints.k_r --from 2000 --to 1900 --steps 1"};
+      "branch " + test::source_path("configs/steady_walking.json") + " --param model.joints.k_r --from 2000 --to 1900 --steps 1",
+      "calibrate " + test::source_path("configs/calibrate_paper.json")};
   for (const std::string& cmd : commands) {
     INFO(cmd);
     const Ran r = test::run_reinit(cmd + " -o -", "cd " + d + " &&");
