@@ -66,7 +66,7 @@ class Run {
     if (res_.outcome != Outcome::walking) return true;  // on the ground: only the clock runs on
     if (drv_.process_finished()) return stop_early();   // the push process's max_steps walked
     const bool pushes_over = drv_.pushes_over();
-    const int before_left = pushes_over ? count_after_push(ev) : -1;
+    const int before_left = pushes_over && ev.n_bsp > 0 ? count_after_push(ev) : -1;  // (none: nothing to count)
     if (ev.left_bsp && before_left >= 0 && start_ && !drv_.schedule_pending() && recovered(before_left))
       return stop_early();
     if (sc_->stop.horizon >= 0 && pushes_over && bsp_after_ >= sc_->stop.horizon) return stop_early();
