@@ -63,6 +63,11 @@ struct BatchArgs {
 // ("cells"), `dry` what --dry-run prints
 void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& doc, const std::string& unit,
                        const std::string& dry);
+// --engine and --simd alone (add_batch_options declares them too)
+void add_engine_options(CLI::App* sub, std::string& engine, std::string& simd);
+// --engine and --simd checked (ConfigError naming the option) and applied: the engine, with the
+// lanes' instruction set forced as --simd asks
+Engine engine_from_options(const std::string& engine, const std::string& simd);
 // --threads checked (ConfigError naming it, 0..1024) and resolved: 0 = all cores
 int batch_threads(const BatchArgs& a);
 // --shard parsed (the whole run when not given)
@@ -82,6 +87,9 @@ void write_output(const std::string& path, const std::string& text);  // "-" = s
 // before a long run: a file can be created beside `path` (ConfigError naming the option if
 // not), so that a bad output path fails at once instead of after the work; "" and "-" pass
 void check_writable(const std::string& path, const std::string& option);
+// the output of a run resumed from a journal beside it (sweep, critical, mfpt, branch, calibrate) is a
+// file: "-" (standard output) is refused, ConfigError naming the option
+void check_file_output(const std::string& path, const std::string& option);
 Json metadata();
 // what a run of this scenario reads: the config file and the snapshot file it names, if any
 std::vector<NamedPath> scenario_inputs(const std::string& config, const Scenario& sc);
