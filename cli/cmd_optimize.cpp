@@ -24,6 +24,7 @@ struct OptimizeArgs {
   std::string config;
   std::string out = "-";
   std::string scenario;  // --scenario: the found schedule as a runnable scenario
+  std::string engine = "batch", simd;
   bool quiet = false, dry_run = false;
   int threads = 0;
 };
@@ -118,7 +119,8 @@ void print_tune_summary(const Json& j, int realisations) {
 }
 
 int tune_command(const OptimizeArgs& a, const Json& doc) {
-  const PolicyTuneConfig c = policy_tune_from_json(doc);
+  PolicyTuneConfig c = policy_tune_from_json(doc);
+  c.engine = engine_from_options(a.engine, a.simd);
   const int threads = thread_count(a.threads);
   if (a.dry_run) return tune_dry_run(c, threads);
   check_distinct(scenario_inputs(a.config, c.mfpt.sc), {{"--output", a.out}, {"--scenario", a.scenario}});
@@ -156,6 +158,7 @@ int optimize_command(const OptimizeArgs& a) {
   if (is_policy_tune(doc)) return tune_command(a, doc);
   if (a.threads > 0) omp_set_num_threads(a.threads);
   const OptimizeConfig c = optimize_config_from_json(doc);
+  const Engine engine = engine_from_options(a.engine, a.simd);
   if (a.dry_run) return dry_run(c);
   check_distinct(scenario_inputs(a.config, c.scenario), {{"--output", a.out}, {"--scenario", a.scenario}});
   check_writable(a.out, "--output");
@@ -166,7 +169,7 @@ int optimize_command(const OptimizeArgs& a) {
     Progress bar("evaluations", "optimize");
     EvaluationProgress show;
     if (!a.quiet) show = [&bar](size_t d, size_t t) { bar(d, t); };
-    o = run_optimize(c, signals.flag(), !a.quiet, show);
+    o = run_optimize(c, signals.flag(), !a.quiet, show, RunEngine{engine, 0});
     bar.end();
   }
   Json j = metadata();
@@ -201,6 +204,7 @@ Subcommand add_optimize(CLI::App& app) {
                                              "('reinit simulate' of it gives the result's \"verified\" run)");
   sub->add_flag("--dry-run", a->dry_run, "print what the search would run and an estimated wall time, run nothing");
   sub->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
+  add_engine_options(sub, a->engine, a->simd);
   sub->add_option("-j,--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
   return {sub, [a] { return optimize_command(*a); }};
 }

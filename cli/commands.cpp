@@ -71,10 +71,21 @@ void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& doc, cons
   sub->add_flag("--no-prefix", a.no_prefix,
                 "walk every run from its start instead of resuming the run prefix runs share up to the first "
                 "push (same results; for benchmarks)");
-  sub->add_option("--engine", a.engine, "batch (default: walkers in SIMD lanes) or scalar (one walker at a "
-                                        "time); the same results bit for bit");
-  sub->add_option("--simd", a.simd, "instruction set of the lanes (AVX3, AVX2, SSE4, SCALAR; default the best "
-                                    "this machine has), for comparisons");
+  add_engine_options(sub, a.engine, a.simd);
+}
+
+void add_engine_options(CLI::App* sub, std::string& engine, std::string& simd) {
+  sub->add_option("--engine", engine, "batch (default: walkers in SIMD lanes) or scalar (one walker at a "
+                                      "time); the same results bit for bit");
+  sub->add_option("--simd", simd, "instruction set of the lanes (AVX3, AVX2, SSE4, SCALAR; default the best "
+                                  "this machine has), for comparisons");
+}
+
+Engine engine_from_options(const std::string& engine, const std::string& simd) {
+  if (engine != "batch" && engine != "scalar")
+    throw ConfigError("--engine", "expected batch or scalar, got '" + engine + "'");
+  if (!force_simd_target(simd)) throw ConfigError("--simd", "not an instruction set of this machine: '" + simd + "'");
+  return engine == "scalar" ? Engine::scalar : Engine::batch;
 }
 
 int batch_threads(const BatchArgs& a) {
@@ -87,6 +98,7 @@ Shard batch_shard(const BatchArgs& a) { return a.shard.empty() ? Shard{} : parse
 
 void check_batch_outputs(const BatchArgs& a, const std::string& doc, const std::string& alternatives) {
   if (a.out.empty()) throw ConfigError("--output", "a " + doc + " path is required (or use " + alternatives + ")");
+  check_file_output(a.out, "--output");
   check_writable(a.out, "--output");
   check_writable(a.csv, "--csv");
 }
@@ -99,10 +111,7 @@ SweepOptions batch_run_options(const BatchArgs& a, int threads, const StopSignal
   opt.threads = threads;
   opt.share_prefixes = !a.no_prefix;
   opt.stop = signals.flag();
-  if (a.engine != "batch" && a.engine != "scalar")
-    throw ConfigError("--engine", "expected batch or scalar, got '" + a.engine + "'");
-  opt.engine = a.engine == "scalar" ? Engine::scalar : Engine::batch;
-  if (!force_simd_target(a.simd)) throw ConfigError("--simd", "not an instruction set of this machine: '" + a.simd + "'");
+  opt.engine = engine_from_options(a.engine, a.simd);
   return opt;
 }
 
@@ -125,6 +134,12 @@ void write_output(const std::string& path, const std::string& text) {
   }
 }
 
+void check_file_output(const std::string& path, const std::string& option) {
+  if (path == "-")
+    throw ConfigError(option, "'-' (standard output) cannot hold a result that is resumed from its journal (written beside "
+                              "it): give a file path");
+}
+
 void check_writable(const std::string& path, const std::string& option) {
   if (path.empty() || path == "-") return;
   struct stat st {};
@@ -144,7 +159,7 @@ void check_writable(const std::string& path, const std::string& option) {
 void write_finished(const Json& doc, const std::string& out, const std::string& csv_path, const std::string& csv,
                     const std::string& journal) {
   write_file_atomic(out, doc.dump() + "\n");
-  if (!csv_path.empty()) write_file_atomic(csv_path, csv);
+  if (!csv_path.empty()) write_output(csv_path, csv);  // "-": standard output
   ::unlink(journal.c_str());
 }
 
