@@ -24,7 +24,7 @@ def parse_args(argv=None):
     p.add_argument("reports", nargs="+", help="JSON written by 'reinit mfpt CONFIG -o REPORT.json'")
     p.add_argument("--labels", nargs="+", default=None, help="one legend label per report (default: file names)")
     rp.add_output_args(p, "km.png")
-    rp.add_size_args(p, 6.0, 4.0)
+    rp.add_size_args(p, 6.0, 5.0)
     return p.parse_args(argv)
 
 
@@ -63,7 +63,7 @@ def draw(ax, docs, labels):
     ax.set_xlabel("steps walked k")
     ax.set_ylabel("P(still walking after k steps)")
     ax.set_ylim(-0.02, 1.02)
-    ax.legend(loc="lower left", frameon=False)
+    ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.14), frameon=False, fontsize=7)
 
 
 def main(argv=None):
