@@ -97,6 +97,7 @@ int calibrate_command(const CalibrateArgs& a) {
   omp_set_num_threads(thread_count(a.threads));
   if (a.dry_run) return dry_run(c);
   if (a.out.empty()) throw ConfigError("--output", "a calibration path is required");
+  check_file_output(a.out, "--output");
   const std::string journal = a.out + ".journal";
   check_distinct(scenario_inputs(a.config, c.scenario),
                  {{"--output", a.out}, {"--output (its journal)", journal}, {"--scenario", a.scenario}});
