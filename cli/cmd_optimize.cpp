@@ -119,7 +119,8 @@ void print_tune_summary(const Json& j, int realisations) {
 }
 
 int tune_command(const OptimizeArgs& a, const Json& doc) {
-  const PolicyTuneConfig c = policy_tune_from_json(doc);
+  PolicyTuneConfig c = policy_tune_from_json(doc);
+  c.engine = engine_from_options(a.engine, a.simd);
   const int threads = thread_count(a.threads);
   if (a.dry_run) return tune_dry_run(c, threads);
   check_distinct(scenario_inputs(a.config, c.mfpt.sc), {{"--output", a.out}, {"--scenario", a.scenario}});

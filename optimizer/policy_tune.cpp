@@ -187,6 +187,7 @@ TuneEvaluation PolicyObjective::evaluate(const std::vector<double>& x, int threa
   c.sc.phi_c_policy = policy(x);
   SweepOptions opt;
   opt.threads = threads;
+  opt.engine = cfg_.engine;
   const MfptRun r = run_mfpt(c, opt, model_, snap_);
   TuneEvaluation e;
   e.records = r.records;

@@ -31,6 +31,7 @@ struct PolicyTuneConfig {
   std::vector<TuneParameter> params;  // the gains named in tune.gains, or every table value
   opt::SearchSettings search;         // the "optimize" object
   Json echo;                          // the config as parsed, defaults filled in
+  Engine engine = Engine::batch;      // not a config field: the command line's --engine, --simd
 };
 
 // the search's defaults for policies: a short global stage, then a local polish
