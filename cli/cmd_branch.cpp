@@ -9,6 +9,7 @@
 #include "cli/progress.h"
 #include "core/snapshot_io.h"
 #include "sweep/branch.h"
+#include "sweep/journal.h"
 
 namespace reinit::cli {
 
@@ -53,10 +54,9 @@ struct Journalled {
 // the finished values of an interrupted run of the same branch; a torn last line is dropped
 Journalled read_journal(const std::string& path, const Json& key) {
   Journalled j;
-  std::ifstream in(path);
-  if (!in) return j;
+  std::istringstream in(journal_io::read_or_create(path, Json{{"branch_journal", key}}.dump() + "\n"));
   std::string line;
-  if (!std::getline(in, line)) return j;
+  std::getline(in, line);  // a file without a line (empty) is another's: refused below
   Json head;
   try {
     head = Json::parse(line);
@@ -129,11 +129,6 @@ int run(const BranchArgs& a) {
   const Json key = run_key(base, s);
   Journalled j = read_journal(journal, key);
   const size_t resumed = j.rows.size();
-  if (resumed == 0) {
-    std::ofstream o(journal, std::ios::trunc);
-    o << Json{{"branch_journal", key}}.dump() << "\n";
-    if (!o) throw std::runtime_error("cannot write the journal '" + journal + "'");
-  }
   const StopSignals signals;
   Progress bar("values", "branch");
   bar(resumed, static_cast<size_t>(s.steps) + 1);

@@ -9,12 +9,14 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <map>
 #include <mutex>
 
 #include "core/error.h"
 #include "core/report.h"
 #include "optimizer/calibrate.h"
+#include "sweep/journal.h"
 
 namespace reinit {
 
@@ -52,33 +54,28 @@ std::string bits_key(const std::vector<double>& u) {
 }
 
 // the evaluations of this config: read back from the journal, appended as they finish
-class Journal {
+class EvaluationJournal {
  public:
-  Journal(const std::string& path, const Json& key) : path_(path) {
+  EvaluationJournal(const std::string& path, const Json& key) : path_(path) {
     if (path_.empty()) return;
-    std::ifstream in(path_);
+    std::istringstream in(journal_io::read_or_create(path_, Json{{"calibrate_journal", key}}.dump() + "\n"));
     std::string line;
-    if (in && std::getline(in, line)) {
-      Json head;
-      try {
-        head = Json::parse(line);
-      } catch (const Json::exception&) {
-      }
-      if (!head.is_object() || head.value("calibrate_journal", Json()) != key)
-        throw ConfigError("--output", "'" + path_ + "' is the journal of another calibration: give the same config or remove it");
-      while (std::getline(in, line)) {
-        try {
-          const Json e = Json::parse(line);
-          done_[e.at("stage").get<std::string>() + e.at("u_bits").get<std::string>()] = e.at("eval");
-        } catch (const Json::exception&) {
-          break;  // a torn last line: evaluated again
-        }
-      }
-      return;
+    std::getline(in, line);  // a file without a line (empty) is another's: refused below
+    Json head;
+    try {
+      head = Json::parse(line);
+    } catch (const Json::exception&) {
     }
-    std::ofstream o(path_, std::ios::trunc);
-    o << Json{{"calibrate_journal", key}}.dump() << "\n";
-    if (!o) throw std::runtime_error("cannot write the journal '" + path_ + "'");
+    if (!head.is_object() || head.value("calibrate_journal", Json()) != key)
+      throw ConfigError("--output", "'" + path_ + "' is the journal of another calibration: give the same config or remove it");
+    while (std::getline(in, line)) {
+      try {
+        const Json e = Json::parse(line);
+        done_[e.at("stage").get<std::string>() + e.at("u_bits").get<std::string>()] = e.at("eval");
+      } catch (const Json::exception&) {
+        break;  // a torn last line: evaluated again
+      }
+    }
   }
   // the journalled evaluation of u at this stage, or null
   Json find(const std::string& stage, const std::vector<double>& u) {
@@ -121,7 +118,7 @@ Json eval_json(const CandidateEval& e) {
 
 // a candidate's evaluation at a stage ("search" or "final"), from the journal or run and added;
 // an exception of the walker (none is expected) makes the candidate lost, not the run
-Json evaluate(const CalibrateConfig& c, Journal& jr, const std::string& stage, const std::vector<double>& u) {
+Json evaluate(const CalibrateConfig& c, EvaluationJournal& jr, const std::string& stage, const std::vector<double>& u) {
   Json j = jr.find(stage, u);
   if (!j.is_null()) return j;
   const std::vector<double> x = to_x(c, u);
@@ -140,7 +137,7 @@ Json evaluate(const CalibrateConfig& c, Journal& jr, const std::string& stage, c
   return j;
 }
 
-opt::DriverResult search(const CalibrateConfig& c, Journal& jr, const CalibrateOptions& o) {
+opt::DriverResult search(const CalibrateConfig& c, EvaluationJournal& jr, const CalibrateOptions& o) {
   const size_t n = c.parameters.size();
   opt::DriverSettings ds;
   static_cast<opt::SearchSettings&>(ds) = c.search;
@@ -190,7 +187,7 @@ Json search_json(const opt::DriverResult& r, const CalibrateConfig& c) {
 }
 
 // each search evaluation in brief: the point, the objective and each term's value and penalty
-Json evaluations_json(Journal& jr) {
+Json evaluations_json(EvaluationJournal& jr) {
   Json a = Json::array();
   for (const Json& e : jr.all("search")) {
     Json terms = Json::object();
@@ -222,7 +219,7 @@ size_t calibrate_budget(const CalibrateConfig& c) {
 
 CalibrateOutput run_calibrate(const CalibrateConfig& c, const CalibrateOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  Journal jr(o.journal, calibrate_config_to_json(c));
+  EvaluationJournal jr(o.journal, calibrate_config_to_json(c));
   CalibrateOutput out;
   const auto log = [&](const std::string& s) {
     if (o.log) o.log(s);

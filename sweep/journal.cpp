@@ -67,6 +67,19 @@ int open_or_create(const std::string& path, const std::string& head) {
   throw IoError(path, "cannot open journal: it keeps appearing and vanishing");
 }
 
+std::string read_or_create(const std::string& path, const std::string& head) {
+  const int fd = open_or_create(path, head);
+  std::string text;
+  try {
+    text = read_all(fd, path);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::close(fd);
+  return text;
+}
+
 }  // namespace journal_io
 
 using journal_io::open_or_create;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <sys/stat.h>
@@ -157,4 +158,31 @@ TEST_CASE("mfpt and policy fit refuse an output that is their input", "[cli][pat
   check_refused("mfpt " + cfg + " -o " + temp_dir() + "/same_mfpt/r.json --csv " + cfg, cfg, text, cfg, "--csv");
   const std::string map = write_temp("same_mfpt/map.json", "{}");
   check_refused("policy fit " + map + " -o " + map, map, "{}", map, "--output");
+}
+
+TEST_CASE("branch and calibrate keep a file at OUT.journal that is not their journal", "[cli][paths][journal]") {
+  const std::string d = fresh_dir("foreign_journal");
+  const std::vector<std::string> commands = {
+      "branch " + test::source_path("configs/steady_walking.json") + " --param model.joints.k_r --from 2000 --to 1900 --steps 1",
+      "calibrate " + test::source_path("configs/calibrate_paper.json")};
+  for (const std::string& cmd : commands)
+    for (const std::string& text : {std::string(), std::string("notes, no newline")}) {
+      INFO(cmd << " over a journal holding '" << text << "'");
+      const std::string out = d + "/r.json", journal = out + ".journal";
+      { std::ofstream(journal) << text; }
+      const Ran r = run(cmd + " -o " + out);
+      CHECK(r.code == 2);
+      CHECK_THAT(r.err, Contains(journal));
+      CHECK(read_text(journal) == text);
+      CHECK_FALSE(std::filesystem::exists(out));
+    }
+  // a FIFO there is refused, not opened for writing (which would block) nor replaced
+  const std::string out = d + "/f.json", fifo = out + ".journal";
+  ::unlink(fifo.c_str());
+  REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
+  const Ran r = run(commands[0] + " -o " + out);
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("not a regular file"));
+  struct stat st {};
+  CHECK((::stat(fifo.c_str(), &st) == 0 && S_ISFIFO(st.st_mode)));
 }
