@@ -54,17 +54,7 @@ struct Journalled {
 // the finished values of an interrupted run of the same branch; a torn last line is dropped
 Journalled read_journal(const std::string& path, const Json& key) {
   Journalled j;
-  std::istringstream in(journal_io::read_or_create(path, Json{{"branch_journal", key}}.dump() + "\n"));
-  std::string line;
-  std::getline(in, line);  // a file without a line (empty) is another's: refused below
-  Json head;
-  try {
-    head = Json::parse(line);
-  } catch (const Json::exception&) {
-  }
-  if (!head.is_object() || head.value("branch_journal", Json()) != key)
-    throw ConfigError("--output", "'" + path + "' is the journal of another branch run: give the same arguments or remove it");
-  while (std::getline(in, line)) {
+  for (const std::string& line : journal_io::keyed_lines(path, "branch_journal", key, "not this branch run's journal")) {
     try {
       Json e = Json::parse(line);
       if (e.at("index").get<size_t>() != j.rows.size()) break;

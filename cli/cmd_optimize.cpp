@@ -88,6 +88,19 @@ int dry_run(const OptimizeConfig& c) {
   return 0;
 }
 
+// a search's exit once its best so far is written: 1 when the objective threw, 130 when stopped
+int search_exit(const std::string& error, bool interrupted) {
+  if (!error.empty()) {
+    std::fprintf(stderr, "reinit: failed: the objective threw: %s (best so far written)\n", error.c_str());
+    return 1;
+  }
+  if (interrupted) {
+    std::fprintf(stderr, "reinit: interrupted: best so far written\n");
+    return 130;
+  }
+  return 0;
+}
+
 // a policy tuning's --dry-run: its budget, bounded by one timed evaluation (the starting policy)
 int tune_dry_run(const PolicyTuneConfig& c, int threads) {
   const size_t budget = tune_evaluation_budget(c);
@@ -142,15 +155,7 @@ int tune_command(const OptimizeArgs& a, const Json& doc) {
   if (!a.scenario.empty()) write_output(a.scenario, o.found.dump(2) + "\n");
   write_output(a.out, j.dump(2) + "\n");
   if (!a.quiet) print_tune_summary(j, c.mfpt.realisations);
-  if (!o.error.empty()) {
-    std::fprintf(stderr, "reinit: failed: the objective threw: %s (best so far written)\n", o.error.c_str());
-    return 1;
-  }
-  if (o.interrupted) {
-    std::fprintf(stderr, "reinit: interrupted: best so far written\n");
-    return 130;
-  }
-  return 0;
+  return search_exit(o.error, o.interrupted);
 }
 
 int optimize_command(const OptimizeArgs& a) {
@@ -178,15 +183,7 @@ int optimize_command(const OptimizeArgs& a) {
   if (!a.scenario.empty()) write_output(a.scenario, to_json(o.found).dump(2) + "\n");
   write_output(a.out, j.dump(2) + "\n");
   if (!a.quiet) print_summary(c, o, j);
-  if (!o.error.empty()) {
-    std::fprintf(stderr, "reinit: failed: the objective threw: %s (best so far written)\n", o.error.c_str());
-    return 1;
-  }
-  if (o.interrupted) {
-    std::fprintf(stderr, "reinit: interrupted: best so far written\n");
-    return 130;
-  }
-  return 0;
+  return search_exit(o.error, o.interrupted);
 }
 
 }  // namespace

@@ -58,17 +58,7 @@ class EvaluationJournal {
  public:
   EvaluationJournal(const std::string& path, const Json& key) : path_(path) {
     if (path_.empty()) return;
-    std::istringstream in(journal_io::read_or_create(path_, Json{{"calibrate_journal", key}}.dump() + "\n"));
-    std::string line;
-    std::getline(in, line);  // a file without a line (empty) is another's: refused below
-    Json head;
-    try {
-      head = Json::parse(line);
-    } catch (const Json::exception&) {
-    }
-    if (!head.is_object() || head.value("calibrate_journal", Json()) != key)
-      throw ConfigError("--output", "'" + path_ + "' is the journal of another calibration: give the same config or remove it");
-    while (std::getline(in, line)) {
+    for (const std::string& line : journal_io::keyed_lines(path_, "calibrate_journal", key, "not this calibration's journal")) {
       try {
         const Json e = Json::parse(line);
         done_[e.at("stage").get<std::string>() + e.at("u_bits").get<std::string>()] = e.at("eval");

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <sstream>
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -67,8 +68,9 @@ int open_or_create(const std::string& path, const std::string& head) {
   throw IoError(path, "cannot open journal: it keeps appearing and vanishing");
 }
 
-std::string read_or_create(const std::string& path, const std::string& head) {
-  const int fd = open_or_create(path, head);
+std::vector<std::string> keyed_lines(const std::string& path, const std::string& tag, const Json& key,
+                                     const std::string& other) {
+  const int fd = open_or_create(path, Json{{tag, key}}.dump() + "\n");
   std::string text;
   try {
     text = read_all(fd, path);
@@ -77,7 +79,19 @@ std::string read_or_create(const std::string& path, const std::string& head) {
     throw;
   }
   ::close(fd);
-  return text;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  Json head;
+  try {
+    head = Json::parse(line);
+  } catch (const Json::exception&) {
+  }
+  if (!head.is_object() || head.value(tag, Json()) != key)
+    throw ConfigError("--output", "'" + path + "' is " + other + ": give the same arguments or remove it");
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
 }
 
 }  // namespace journal_io

@@ -45,10 +45,12 @@ std::string read_all(int fd, const std::string& path);
 // the journal opened read-write for appending; a new one is created with its header in place
 // (written beside it, then linked), so that a journal is never seen without its header
 int open_or_create(const std::string& path, const std::string& head);
-// the whole journal at path, created with its header head when there is none (as
-// open_or_create: a file that is not regular is refused, and none is truncated); the caller
-// checks that the first line is its header and refuses the file otherwise
-std::string read_or_create(const std::string& path, const std::string& head);
+// the lines after the header of the journal at path whose first line is {tag: key}, the file
+// created with that header when there is none (as open_or_create: a file that is not regular
+// is refused, none is truncated); a first line that is anything else (another run's journal, an
+// empty file, a note) is refused with ConfigError naming --output and `other`, the file kept
+std::vector<std::string> keyed_lines(const std::string& path, const std::string& tag, const Json& key,
+                                     const std::string& other);
 }  // namespace journal_io
 
 // path begins with a sweep journal's header (an output must not replace one, live or not)
