@@ -39,6 +39,22 @@ void describe_fixed_point(const Model& m, const SectionCoords& c, const Snapshot
 
 }  // namespace
 
+OrbitNewton newton_from_orbit(const SectionMap& f, const Eigen::VectorXd& y0, const StabilitySettings& set) {
+  OrbitNewton o;
+  std::vector<Eigen::VectorXd> visited;
+  Eigen::VectorXd y = y0, next, out, mean = Eigen::VectorXd::Zero(y0.size());
+  for (int n = 0; n < set.mean_strides && f(y, next, out); ++n) y = next, mean += next, visited.push_back(next);
+  if (visited.empty()) return o;
+  o.tried = true;
+  o.fixed = newton_fixed_point(f, mean / static_cast<double>(visited.size()), set.newton_h, set.newton_tol, 20);
+  o.start = "mean of the located sections";
+  for (size_t k = 0; k < visited.size() && !o.fixed.converged; ++k) {
+    FixedPoint fp = newton_fixed_point(f, visited[k], set.newton_h, set.newton_tol, 20);
+    if (fp.converged) o.fixed = std::move(fp), o.start = "located section " + std::to_string(k + 1);
+  }
+  return o;
+}
+
 GaitStability gait_stability(const Model& m, const Snapshot& s, double dt, const StabilitySettings& set) {
   GaitStability g;
   g.dt = dt;
@@ -50,13 +66,8 @@ GaitStability gait_stability(const Model& m, const Snapshot& s, double dt, const
   if (f(y0, next, out)) g.start_residual = (next - y0).cwiseAbs().maxCoeff();
   g.fixed = newton_fixed_point(f, y0, set.newton_h, set.newton_tol);
   if (!g.fixed.converged) {
-    // from the centre of the sections the located gait visits (an unstable fixed point is
-    // surrounded by them)
-    Eigen::VectorXd y = y0, mean = Eigen::VectorXd::Zero(y0.size());
-    int n = 0;
-    for (; n < set.mean_strides && f(y, next, out); ++n) y = next, mean += next;
-    if (n > 0) g.fixed = newton_fixed_point(f, mean / n, set.newton_h, set.newton_tol, 20);
-    g.newton_from_mean = true;
+    OrbitNewton o = newton_from_orbit(f, y0, set);
+    if (o.tried) g.fixed = std::move(o.fixed), g.newton_start = std::move(o.start);
   }
   if (!g.fixed.converged) {
     g.failure = "no fixed point of the located stride map: " + g.fixed.failure;
@@ -87,7 +98,7 @@ Json gait_stability_to_json(const GaitStability& g) {
   j["start_residual"] = num_or_null(g.start_residual);
   j["fixed_point"] = {{"converged", g.fixed.converged}, {"residual", num_or_null(g.fixed.residual)},
                       {"newton_iterations", g.fixed.iterations},
-                      {"newton_start", g.newton_from_mean ? "mean of the located sections" : "the snapshot's section"}};
+                      {"newton_start", g.newton_start}};
   if (!g.fixed.converged) return j;
   j["period"] = g.period;
   j["speed"] = g.speed;
