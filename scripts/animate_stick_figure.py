@@ -21,7 +21,7 @@ COLUMNS = ("t", "x1", "x2", "x3", "x4", "x5", "x6", "push")
 
 
 def parse_args(argv=None):
-    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
+    p = rp.doc_parser(__doc__)
     rp.add_trajectory_args(p)
     p.add_argument("-o", "--output", default="stick_figure.gif",
                    help="output .gif (Pillow) or .mp4 (needs ffmpeg) (default: %(default)s)")

@@ -9,15 +9,13 @@ the map's `basin_stability` (what reinit sweep writes for a sampled sweep), with
 interval as an error bar and the count over the cells above it.
 """
 
-import os
-
 import reinit_plotlib as rp
 
 
 def parse_args(argv=None):
-    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
+    p = rp.doc_parser(__doc__)
     p.add_argument("maps", nargs="+", help="sampled maps written by 'reinit sweep CONFIG -o MAP.json'")
-    p.add_argument("--labels", nargs="+", default=None, help="one bar label per map (default: file names)")
+    rp.add_labels_arg(p, "bar label per map")
     p.add_argument("--outcome", default="walking", choices=sorted(rp.OUTCOME_COLORS),
                    help="the outcome class whose fraction is drawn (default: %(default)s)")
     rp.add_output_args(p, "basin.png")
@@ -57,12 +55,9 @@ def draw(ax, rows, labels, outcome):
 def main(argv=None):
     args = parse_args(argv)
     rp.output_paths(args)
-    if args.labels is not None and len(args.labels) != len(args.maps):
-        raise rp.InputError("--labels", "%d labels for %d maps" % (len(args.labels), len(args.maps)))
-    labels = args.labels or [os.path.splitext(os.path.basename(p))[0] for p in args.maps]
+    labels = rp.input_labels(args.labels, args.maps, "maps")
     rows = [load_basin(p, args.outcome) for p in args.maps]
-    plt = rp.use_headless_backend()
-    fig, ax = plt.subplots(figsize=(args.width, args.height))
+    fig, ax = rp.subplots(args)
     draw(ax, rows, labels, args.outcome)
     ax.set_title(args.title or "Basin stability over the sampled pushes")
     rp.provenance_footer(fig, rows[0][0])

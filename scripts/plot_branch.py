@@ -20,7 +20,7 @@ FORMAT = "reinit-branch"
 
 
 def parse_args(argv=None):
-    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
+    p = rp.doc_parser(__doc__)
     p.add_argument("branch", help="JSON written by 'reinit branch ... -o BRANCH.json'")
     rp.add_output_args(p, "branch.png")
     rp.add_size_args(p, 8.0, 6.0)
@@ -101,8 +101,7 @@ def main(argv=None):
     args = parse_args(argv)
     rp.output_paths(args)
     doc, rows = load_branch(args.branch)
-    plt = rp.use_headless_backend()
-    fig, axs = plt.subplots(2, 2, figsize=(args.width, args.height))
+    fig, axs = rp.subplots(args, 2, 2)
     draw([axs[0][0], axs[0][1], axs[1][0], axs[1][1]], doc, rows, args.branch)
     fig.suptitle(args.title or "Gait branch along %s" % doc.get("param", "?"))
     rp.save_figure(fig, args)

@@ -22,7 +22,7 @@ TORQUES = ("hip", "knee", "ankle")
 
 
 def parse_args(argv=None):
-    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
+    p = rp.doc_parser(__doc__)
     p.add_argument("calibration", help="JSON written by 'reinit calibrate ... -o CALIBRATED.json'")
     p.add_argument("--x", default="critical_push", help="term on the x axis (a torque as torques.hip)")
     p.add_argument("--y", default="phi_c_gain", help="term on the y axis")
@@ -118,8 +118,7 @@ def main(argv=None):
     args = parse_args(argv)
     rp.output_paths(args)
     doc, pts, lost = load_calibration(args.calibration, args.x, args.y)
-    plt = rp.use_headless_backend()
-    fig, ax = plt.subplots(figsize=(args.width, args.height))
+    fig, ax = rp.subplots(args)
     draw(ax, doc, pts, args.x, args.y, args.calibration)
     fig.suptitle(args.title or "Calibration: %d candidates with values, %d lost" % (len(pts), lost), fontsize=10)
     rp.save_figure(fig, args)

@@ -19,11 +19,11 @@ import reinit_plotlib as rp
 
 
 def parse_args(argv=None):
-    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
+    p = rp.doc_parser(__doc__)
     p.add_argument("curve", help="curve JSON written by 'reinit critical CONFIG -o curve.json'")
     rp.add_output_args(p, "critical.png")
-    p.add_argument("--x", dest="xaxis", default=None, metavar="AXIS",
-                   help="the axis drawn across: index, path or name (default: the first with more than one value)")
+    rp.add_axis_arg(p, "--x", "xaxis",
+                    "the axis drawn across: index, path or name (default: the first with more than one value)")
     p.add_argument("--across", action="store_true",
                    help="draw the critical axis across and the other axis up (as a heatmap with force across)")
     rp.add_size_args(p, 6.5, 4.0)
@@ -50,8 +50,7 @@ def main(argv=None):
     curve = rp.CriticalCurve(args.curve)
     rp.output_paths(args)  # fail on a bad extension before the work
     xk = curve.find_axis(args.xaxis)
-    plt = rp.use_headless_backend()
-    fig, ax = plt.subplots(figsize=(args.width, args.height))
+    fig, ax = rp.subplots(args)
     handles = rp.draw_critical(ax, curve, xk, critical_on_y=not args.across)
     ca, xa = curve.critical, curve.axes[xk]
     crit_label = rp.axis_label(ca) + " (tolerance %g)" % ca["tolerance"]

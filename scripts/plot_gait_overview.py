@@ -22,9 +22,7 @@ COLUMNS = ("t", "x2", "xd1", "x3", "x5", "knee_l", "knee_r", "F_g1", "F_g2", "F_
 
 
 def parse_args(argv=None):
-    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
-    rp.add_trajectory_args(p)
-    rp.add_output_args(p, "gait_overview.png")
+    p = rp.trajectory_parser(__doc__, "gait_overview.png")
     p.add_argument("--strides", type=int, default=3, help="strides in the default window (default: %(default)s)")
     p.add_argument("--newtons", action="store_true", help="ground forces in N instead of body weights")
 
@@ -60,9 +58,8 @@ def main(argv=None):
     t = traj["t"]
     fscale, funit = (1.0, "N") if args.newtons else (weight, "body weight")
 
-    plt = rp.use_headless_backend()
-    fig, axes = plt.subplots(5, 1, sharex=True, figsize=(args.width, args.height),
-                             gridspec_kw={"height_ratios": [1, 1, 1.4, 1.4, 0.45]})
+    fig, axes = rp.subplots(args, 5, 1, sharex=True,
+                            gridspec_kw={"height_ratios": [1, 1, 1.4, 1.4, 0.45]})
     ah, av, aa, ag, ac = axes
     for ax in axes[:-1]:
         rp.shade_pushes(ax, pushes, label=(ax is ah))

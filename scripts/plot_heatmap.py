@@ -32,13 +32,11 @@ OVERLAYS = {
 
 
 def parse_args(argv=None):
-    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
+    p = rp.doc_parser(__doc__)
     p.add_argument("map", help="survival map JSON written by 'reinit sweep SWEEP.json -o map.json'")
     rp.add_output_args(p, "heatmap.png")
-    p.add_argument("--x", dest="xaxis", default=None, metavar="AXIS",
-                   help="axis drawn across (default: the push-force axis, else the last axis)")
-    p.add_argument("--y", dest="yaxis", default=None, metavar="AXIS",
-                   help="axis drawn up (default: the phi_c axis, else the first other axis)")
+    rp.add_axis_arg(p, "--x", "xaxis", "axis drawn across (default: the push-force axis, else the last axis)")
+    rp.add_axis_arg(p, "--y", "yaxis", "axis drawn up (default: the phi_c axis, else the first other axis)")
     p.add_argument("--slice", action="append", default=[], metavar="AXIS=VALUE",
                    help="fix an axis that is not drawn at the grid value nearest VALUE "
                         "(repeatable; unfixed axes take their first value)")
@@ -255,11 +253,10 @@ def draw_scatter(m, args, paths):
     if args.overlay != "none":
         raise rp.InputError(m.path, "--overlay applies to grids; a sampled map has no cells to write in")
     xk, yk = scatter_axes(m, args)
-    plt = rp.use_headless_backend()
     outcome = m.result("outcome")
     colors = rp.class_colors(m.classes, m.path)
     present = [c for c in m.classes if (outcome == c).any()]
-    fig, ax = plt.subplots(figsize=(args.width, args.height))
+    fig, ax = rp.subplots(args)
     x = m.cell_values[xk]
     y = m.cell_values[yk] if yk is not None else np.zeros(len(x))
     size = float(np.clip(3000.0 / max(len(x), 1), 4.0, 40.0))
@@ -304,7 +301,6 @@ def main(argv=None):
     need_normal = m.phi_c_axis() is not None and (m.phi_c_axis() in drawn or not args.no_threshold)
     normal = m.marker("phi_c_normal") if need_normal else None
 
-    plt = rp.use_headless_backend()
     from matplotlib.colors import BoundaryNorm, ListedColormap
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
@@ -322,7 +318,7 @@ def main(argv=None):
     ye = rp.cell_edges(m.axes[yk]["values"]) if yk is not None else np.array([0.0, 1.0])
     ny, nx = codes.shape
 
-    fig, ax = plt.subplots(figsize=(args.width, args.height))
+    fig, ax = rp.subplots(args)
     ax.grid(False)
     small = nx <= 40 and ny <= 40
     ax.pcolormesh(xe, ye, codes, cmap=cmap, norm=norm, shading="flat", antialiased=False,

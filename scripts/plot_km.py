@@ -10,8 +10,6 @@ gives the MFPT in steps with its 95 % interval (a restricted mean when some runs
 censored, marked "RMST"). Reports on the same seeds see the same pushes.
 """
 
-import os
-
 import reinit_plotlib as rp
 
 KIND = "reinit-mfpt"
@@ -20,9 +18,9 @@ COLORS = [rp.OKABE_ITO[k] for k in ("black", "orange", "sky_blue", "bluish_green
 
 
 def parse_args(argv=None):
-    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
+    p = rp.doc_parser(__doc__)
     p.add_argument("reports", nargs="+", help="JSON written by 'reinit mfpt CONFIG -o REPORT.json'")
-    p.add_argument("--labels", nargs="+", default=None, help="one legend label per report (default: file names)")
+    rp.add_labels_arg(p, "legend label per report")
     rp.add_output_args(p, "km.png")
     rp.add_size_args(p, 6.0, 5.0)
     return p.parse_args(argv)
@@ -69,12 +67,9 @@ def draw(ax, docs, labels):
 def main(argv=None):
     args = parse_args(argv)
     rp.output_paths(args)
-    if args.labels is not None and len(args.labels) != len(args.reports):
-        raise rp.InputError("--labels", "%d labels for %d reports" % (len(args.labels), len(args.reports)))
-    labels = args.labels or [os.path.splitext(os.path.basename(p))[0] for p in args.reports]
+    labels = rp.input_labels(args.labels, args.reports, "reports")
     docs = [load_report(p) for p in args.reports]
-    plt = rp.use_headless_backend()
-    fig, ax = plt.subplots(figsize=(args.width, args.height))
+    fig, ax = rp.subplots(args)
     draw(ax, docs, labels)
     ax.set_title(args.title or "Kaplan-Meier survival under the push process (95 % bands)")
     rp.provenance_footer(fig, docs[0][0])

@@ -20,9 +20,7 @@ COLUMNS = ("t", "knee_l", "knee_r", "f_up1", "f_up2", "phi_c", "push")
 
 
 def parse_args(argv=None):
-    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
-    rp.add_trajectory_args(p)
-    rp.add_output_args(p, "knee_posture.png")
+    p = rp.trajectory_parser(__doc__, "knee_posture.png")
     p.add_argument("--raw", action="store_true",
                    help="plot the posture-neuron states u_p1, u_p2 instead of their outputs f(u) = max(0, u)")
 
@@ -49,9 +47,8 @@ def main(argv=None):
     normal = summary.phi_c_normal()
     bsps = bsp_marks(summary, t[0], t[-1])
 
-    plt = rp.use_headless_backend()
-    fig, axes = plt.subplots(4, 1, sharex=True, figsize=(args.width, args.height),
-                             gridspec_kw={"height_ratios": [1.5, 1.0, 1.0, 0.8]})
+    fig, axes = rp.subplots(args, 4, 1, sharex=True,
+                            gridspec_kw={"height_ratios": [1.5, 1.0, 1.0, 0.8]})
     ak, ap, ac, af = axes
     for ax in axes:
         rp.shade_pushes(ax, pushes, label=(ax is af))

@@ -21,9 +21,7 @@ COLUMNS = ("t", "T_r2", "push")
 
 
 def parse_args(argv=None):
-    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
-    rp.add_trajectory_args(p)
-    rp.add_output_args(p, "knee_torque.png")
+    p = rp.trajectory_parser(__doc__, "knee_torque.png")
     p.add_argument("--column", default="T_r2",
                    help="torque column to plot (default: %(default)s, the left knee; T_r5 is the right)")
 
@@ -41,9 +39,8 @@ def main(argv=None):
     leg = {"T_r1": "left hip", "T_r2": "left knee", "T_r3": "left ankle",
            "T_r4": "right hip", "T_r5": "right knee", "T_r6": "right ankle"}.get(args.column, args.column)
 
-    plt = rp.use_headless_backend()
+    fig, ax = rp.subplots(args)
     from matplotlib.patches import Patch
-    fig, ax = plt.subplots(figsize=(args.width, args.height))
     rp.shade_pushes(ax, pushes)
     ax.axhline(0.0, color="#555555", lw=0.6)
     ax.plot(t, tau, color=rp.LEG_COLORS["right" if "right" in leg else "left"], lw=1.2,

@@ -22,9 +22,7 @@ COLUMNS = ("t", "x1", "x2", "x3", "x4", "x5", "x6", "push")
 
 
 def parse_args(argv=None):
-    p = rp.make_parser(__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1])
-    rp.add_trajectory_args(p)
-    rp.add_output_args(p, "stick_figure.png")
+    p = rp.trajectory_parser(__doc__, "stick_figure.png")
     p.add_argument("--interval", type=rp.positive_float, default=0.1,
                    help="time between drawn figures [s] (default: %(default)s)")
     p.add_argument("--row-length", type=rp.positive_float, default=4.0,

@@ -539,6 +539,43 @@ def make_parser(description, epilog=None):
                                    formatter_class=argparse.RawDescriptionHelpFormatter)
 
 
+def doc_parser(doc):
+    """The parser of a script whose docstring is its help: the first paragraph the description,
+    the rest (its commands and notes) the epilog."""
+    head, _, rest = doc.partition("\n\n")
+    return make_parser(head, epilog=rest)
+
+
+def trajectory_parser(doc, default_name):
+    """doc_parser with the inputs of a figure of one `reinit simulate` run (summary, trajectory,
+    --t0/--t1) and the output options (-o default_name, --also, --dpi, --title)."""
+    p = doc_parser(doc)
+    add_trajectory_args(p)
+    add_output_args(p, default_name)
+    return p
+
+
+def add_axis_arg(p, flag, dest, help):
+    """An option naming an axis of the input (an index, its path or its name; the inputs'
+    find_axis reads it); None when not given."""
+    p.add_argument(flag, dest=dest, default=None, metavar="AXIS", help=help)
+
+
+def add_labels_arg(p, what):
+    """--labels: one label per input file (`what`: "bar label per map"); see input_labels."""
+    p.add_argument("--labels", nargs="+", default=None, help="one %s (default: file names)" % what)
+
+
+def input_labels(labels, paths, what):
+    """The --labels given (one per path, else InputError naming --labels), or the paths' file
+    names without extension; `what` names the inputs ("maps")."""
+    if labels is None:
+        return [os.path.splitext(os.path.basename(p))[0] for p in paths]
+    if len(labels) != len(paths):
+        raise InputError("--labels", "%d labels for %d %s" % (len(labels), len(paths), what))
+    return labels
+
+
 def finite_float(text):
     """argparse type: a finite number ('nan' and 'inf' are refused with exit 2)."""
     try:
@@ -656,6 +693,12 @@ def use_headless_backend():
         "pdf.fonttype": 42,
     })
     return plt
+
+
+def subplots(args, *grid, **kw):
+    """(fig, axes) of plt.subplots(*grid, **kw) at the size --width x --height, headless and
+    in the scripts' style (use_headless_backend)."""
+    return use_headless_backend().subplots(*grid, figsize=(args.width, args.height), **kw)
 
 
 def flag_spans(t, flag):

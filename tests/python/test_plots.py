@@ -164,6 +164,14 @@ class PlotTestBase(unittest.TestCase):
         return os.path.join(cls.tmp, name)
 
     @classmethod
+    def write_json(cls, name, doc):
+        """doc written as JSON to the file `name` in the test's directory; its path."""
+        path = cls.path(name)
+        with open(path, "w") as f:
+            json.dump(doc, f)
+        return path
+
+    @classmethod
     def reinit(cls, *args):
         r = subprocess.run([cls.binary] + list(args), capture_output=True, text=True, timeout=120)
         if r.returncode != 0:
@@ -191,6 +199,27 @@ class PlotTestBase(unittest.TestCase):
         self.assertEqual(r.returncode, expect, "%s %s: exit %d\nstdout: %s\nstderr: %s"
                          % (name, " ".join(args), r.returncode, r.stdout, r.stderr))
         return r
+
+    def drawn_figure(self, module, argv):
+        """module.main(argv) in this process, exit 0, with rp.save_figure watched: the figure it
+        saved, to read back what was drawn (closed when the test ends)."""
+        figs = []
+        save = rp.save_figure
+
+        def keep(fig, args):
+            figs.append(fig)
+            return save(fig, args)
+
+        rp.save_figure = keep
+        try:
+            with contextlib.redirect_stdout(io.StringIO()):
+                self.assertEqual(module.main(list(argv)), 0)
+        finally:
+            rp.save_figure = save
+        import matplotlib.pyplot as plt
+        self.assertEqual(len(figs), 1)
+        self.addCleanup(plt.close, figs[0])
+        return figs[0]
 
     def script_process(self, name, *args, expect=0):
         """The script run end to end by the interpreter, as a user runs it."""
@@ -220,8 +249,7 @@ class TrajectoryFigures(PlotTestBase):
     @classmethod
     def setUpClass(cls):
         super().setUpClass()
-        with open(cls.path("pushes.json"), "w") as f:
-            json.dump(SCENARIO, f)
+        cls.write_json("pushes.json", SCENARIO)
         cls.reinit("simulate", cls.path("pushes.json"), "-o", cls.path("summary.json"), "-t", cls.path("traj.csv"))
         cls.reinit("simulate", cls.path("pushes.json"), "-o", cls.path("summary2.json"), "-t", cls.path("traj.json"))
 
@@ -314,9 +342,7 @@ class TrajectoryFigures(PlotTestBase):
         with open(self.path("summary.json")) as f:
             s = json.load(f)
         del s["config"]["model"]["body"]["m3"]
-        bad = self.path("summary_no_m3.json")
-        with open(bad, "w") as f:
-            json.dump(s, f)
+        bad = self.write_json("summary_no_m3.json", s)
         for script in ("plot_knee_torque.py", "plot_stick_figure.py"):
             r = self.script(script, bad, self.path("traj.csv"), "-o", self.path("y.png"), expect=2)
             self.assertIn("summary_no_m3.json", r.stderr)
@@ -328,9 +354,7 @@ class TrajectoryFigures(PlotTestBase):
         for name, value in (("null", None), ("text", "soon")):
             t = copy.deepcopy(s)
             t["result"]["bsps"][1]["t2"] = value
-            bad = self.path("summary_t2_%s.json" % name)
-            with open(bad, "w") as f:
-                json.dump(t, f)
+            bad = self.write_json("summary_t2_%s.json" % name, t)
             r = self.script("plot_knee_posture.py", bad, self.path("traj.csv"), "-o", self.path("z.png"), expect=2)
             self.assertIn("result.bsps[1].t2", r.stderr, name)
             self.assertNotIn("Traceback", r.stderr, name)
@@ -351,8 +375,7 @@ class Heatmap(PlotTestBase):
         super().setUpClass()
         for name, cfg in (("mixed", SWEEP_MIXED), ("walking", SWEEP_WALKING), ("sampled", SWEEP_SAMPLED),
                           ("grouped", SWEEP_GROUPED)):
-            with open(cls.path("sweep_%s.json" % name), "w") as f:
-                json.dump(cfg, f)
+            cls.write_json("sweep_%s.json" % name, cfg)
             cls.reinit("sweep", cls.path("sweep_%s.json" % name), "-o", cls.path("map_%s.json" % name), "-j", "1")
 
     def test_sweep_map_follows_the_contract(self):
@@ -459,9 +482,7 @@ class Heatmap(PlotTestBase):
                 {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": [0.0, 50.0, 100.0, 150.0]}]
         out = np.full((2, 3, 4), "walking", dtype=object)
         out[1, :, 2:] = "fell_backward"
-        path = self.path("map3d.json")
-        with open(path, "w") as f:
-            json.dump(synthetic_map(out, axes), f)
+        path = self.write_json("map3d.json", synthetic_map(out, axes))
         import plot_heatmap
         m = rp.SurvivalMap(path)
         self.assertEqual(plot_heatmap.unmodulated_threshold(m, [1, None, None])[0], 50.0)
@@ -489,9 +510,7 @@ class Heatmap(PlotTestBase):
                         ["walking", "walking", "undecided", "fell_backward"],
                         ["walking", "walking", "walking", "fell_forward"]], dtype=object)
         classes = ["walking", "fell_forward", "fell_backward", "diverged", "no_gait", "undecided"]
-        path = self.path("map_undecided.json")
-        with open(path, "w") as f:
-            json.dump(synthetic_map(out, axes, {"outcome_classes": classes}), f)
+        path = self.write_json("map_undecided.json", synthetic_map(out, axes, {"outcome_classes": classes}))
         self.assertNotIn(rp.OUTCOME_COLORS["undecided"],
                          [rp.OUTCOME_COLORS[c] for c in classes if c != "undecided"])
         self.assertEqual(rp.OUTCOME_COLORS["undecided"], rp.GREY)
@@ -503,23 +522,9 @@ class Heatmap(PlotTestBase):
 
         # in process, to read the legend back from the figure as drawn
         png = self.path("heat_undecided.png")
-        figs = []
-        save = rp.save_figure
-
-        def keep(fig, args):
-            figs.append(fig)
-            return save(fig, args)
-
-        rp.save_figure = keep
-        try:
-            with contextlib.redirect_stdout(io.StringIO()):
-                self.assertEqual(plot_heatmap.main([path, "-o", png, "--overlay", "bsps"]), 0)
-        finally:
-            rp.save_figure = save
+        fig = self.drawn_figure(plot_heatmap, [path, "-o", png, "--overlay", "bsps"])
         self.assert_png(png)
-        labels = [t.get_text() for t in figs[0].axes[0].get_legend().get_texts()]
-        import matplotlib.pyplot as plt
-        plt.close(figs[0])
+        labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
         self.assertIn("undecided (run ended first) (2)", labels)
         self.assertIn("walking (survived) (6)", labels)  # the undecided cells are not counted
         th = [t for t in labels if t.startswith("unmodulated survival threshold")]
@@ -540,10 +545,9 @@ class Heatmap(PlotTestBase):
         classes = ["walking", "fell_forward", "fell_backward", "diverged", "no_gait", "undecided"]
         for name, cells in (("used", [["walking", "slipped"], ["walking", "walking"]]),
                             ("listed", [["walking", "walking"], ["walking", "walking"]])):
-            path = self.path("map_class_%s.json" % name)
-            with open(path, "w") as f:
-                json.dump(synthetic_map(np.array(cells, dtype=object), axes,
-                                        {"outcome_classes": classes + ["slipped"]}), f)
+            path = self.write_json("map_class_%s.json" % name,
+                                   synthetic_map(np.array(cells, dtype=object), axes,
+                                                 {"outcome_classes": classes + ["slipped"]}))
             r = self.script("plot_heatmap.py", path, "-o", self.path("bad_class.png"), expect=2)
             self.assertIn("map_class_%s.json" % name, r.stderr, name)
             self.assertIn("'slipped'", r.stderr, name)
@@ -572,9 +576,7 @@ class Heatmap(PlotTestBase):
         for name, (field, spoil) in cases.items():
             m = copy.deepcopy(good)
             spoil(m)
-            bad = self.path("bad_%s.json" % name)
-            with open(bad, "w") as f:
-                json.dump(m, f)
+            bad = self.write_json("bad_%s.json" % name, m)
             r = self.script("plot_heatmap.py", bad, "-o", self.path("bad.png"), expect=2)
             self.assertIn("bad_%s.json" % name, r.stderr, name)
             self.assertIn(field, r.stderr, name)
@@ -603,9 +605,8 @@ class Heatmap(PlotTestBase):
         for name, (values, field, what) in cases.items():
             axes = [{"name": "phi_c", "path": "phi_c_schedule.values[0]", "unit": "rad", "values": values},
                     {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": [0.0, 50.0]}]
-            path = self.path("map_axis_%s.json" % name)
-            with open(path, "w") as f:
-                json.dump(synthetic_map(outcomes, axes), f)  # Python writes NaN as a bare NaN
+            # Python writes NaN as a bare NaN
+            path = self.write_json("map_axis_%s.json" % name, synthetic_map(outcomes, axes))
             r = self.script("plot_heatmap.py", path, "-o", self.path("axis_%s.png" % name), expect=2)
             self.assertIn(field, r.stderr, name)
             self.assertIn(what, r.stderr, name)
@@ -622,9 +623,7 @@ class Heatmap(PlotTestBase):
         axes = [{"name": "push delay", "path": "pushes[0].onset.delay", "unit": "s", "values": [0.1, 0.3]},
                 {"name": "phi_c", "path": "phi_c_schedule.values[0]", "unit": "rad", "values": [-0.1, 0.0]},
                 {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": [0.0, 50.0]}]
-        path = self.path("map3d_nan.json")
-        with open(path, "w") as f:
-            json.dump(synthetic_map(np.full((2, 2, 2), "walking", dtype=object), axes), f)
+        path = self.write_json("map3d_nan.json", synthetic_map(np.full((2, 2, 2), "walking", dtype=object), axes))
         r = self.script("plot_heatmap.py", path, "-o", self.path("bad_args.png"), "--slice", "push delay=nan", expect=2)
         self.assertIn("--slice", r.stderr)
         self.assertIn("not a finite number", r.stderr)
@@ -643,26 +642,10 @@ class Heatmap(PlotTestBase):
         self.assertEqual(plot_heatmap.push_settings(m), ["push 0: 0.1 s, 0.25 s after left BSP 2"])
         swept = copy.deepcopy(m.doc)
         swept["axes"][0] = {"name": "delay", "path": "pushes[0].onset.delay", "unit": "s", "values": [0.1, 0.2, 0.3]}
-        path = self.path("map_delay_axis.json")
-        with open(path, "w") as f:
-            json.dump(swept, f)
+        path = self.write_json("map_delay_axis.json", swept)
         self.assertEqual(plot_heatmap.push_settings(rp.SurvivalMap(path)), ["push 0: 0.1 s, onset swept"])
-        figs = []
-        save = rp.save_figure
-
-        def keep(fig, args):
-            figs.append(fig)
-            return save(fig, args)
-
-        rp.save_figure = keep
-        try:
-            with contextlib.redirect_stdout(io.StringIO()):
-                self.assertEqual(plot_heatmap.main([self.path("map_mixed.json"), "-o", self.path("heat_title.png")]), 0)
-        finally:
-            rp.save_figure = save
-        title = figs[0].axes[0].get_title(loc="left")
-        import matplotlib.pyplot as plt
-        plt.close(figs[0])
+        fig = self.drawn_figure(plot_heatmap, [self.path("map_mixed.json"), "-o", self.path("heat_title.png")])
+        title = fig.axes[0].get_title(loc="left")
         self.assertIn("push 0: 0.1 s, 0.25 s after left BSP 2", title)
 
 
@@ -695,8 +678,7 @@ class Critical(PlotTestBase):
         super().setUpClass()
         for name, cfg, cmd in (("curve", CRITICAL, "critical"), ("bands", BANDS, "critical"),
                                ("lattice", CRITICAL_MAP, "sweep"), ("adaptive", ADAPTIVE, "sweep")):
-            with open(cls.path("cfg_%s.json" % name), "w") as f:
-                json.dump(cfg, f)
+            cls.write_json("cfg_%s.json" % name, cfg)
             cls.reinit(cmd, cls.path("cfg_%s.json" % name), "-o", cls.path("%s.json" % name), "-j", "2")
 
     def test_curve_reads_what_reinit_writes(self):
@@ -763,9 +745,7 @@ class Critical(PlotTestBase):
         for name, (field, spoil) in cases.items():
             c = copy.deepcopy(good)
             spoil(c)
-            bad = self.path("bad_curve_%s.json" % name)
-            with open(bad, "w") as f:
-                json.dump(c, f)
+            bad = self.write_json("bad_curve_%s.json" % name, c)
             for script, args in (("plot_critical.py", [bad]),
                                  ("plot_heatmap.py", [self.path("lattice.json"), "--critical", bad])):
                 r = self.script(script, *args, "-o", self.path("bad_curve.png"), expect=2)
@@ -774,8 +754,7 @@ class Critical(PlotTestBase):
         bands = rp.load_json(self.path("bands.json"))
         point = next(p for p in bands["results"] if p["bands"])
         point["bands"][0]["to"] = point["bands"][0]["from"] - 1
-        with open(self.path("bad_band.json"), "w") as f:
-            json.dump(bands, f)
+        self.write_json("bad_band.json", bands)
         r = self.script("plot_critical.py", self.path("bad_band.json"), "-o", self.path("bad_curve.png"), expect=2)
         self.assertIn("bands[0].to", r.stderr)
         self.assertFalse(os.path.exists(self.path("bad_curve.png")))
@@ -801,9 +780,7 @@ def synthetic_branch(lost=True):
 
 class Branch(PlotTestBase):
     def test_branch_figure(self):
-        src = self.path("branch.json")
-        with open(src, "w") as f:
-            json.dump(synthetic_branch(), f)
+        src = self.write_json("branch.json", synthetic_branch())
         out = self.path("branch.png")
         self.script("plot_branch.py", src, "-o", out)
         self.assert_png(out)
@@ -812,26 +789,21 @@ class Branch(PlotTestBase):
         doc = synthetic_branch(lost=False)
         for r in doc["values"]:
             del r["critical"]
-        src = self.path("branch_plain.json")
-        with open(src, "w") as f:
-            json.dump(doc, f)
+        src = self.write_json("branch_plain.json", doc)
         out = self.path("branch_plain.svg")
         self.script("plot_branch.py", src, "-o", out)
         self.assertTrue(os.path.isfile(out))
 
     def test_not_a_branch_is_exit_2(self):
-        src = self.path("not_branch.json")
-        with open(src, "w") as f:
-            json.dump(synthetic_map(["walking"], [{"name": "f", "path": "pushes[0].force", "values": [0.0]}]), f)
+        src = self.write_json("not_branch.json",
+                              synthetic_map(["walking"], [{"name": "f", "path": "pushes[0].force", "values": [0.0]}]))
         r = self.script("plot_branch.py", src, "-o", self.path("nb.png"), expect=2)
         self.assertIn("not a branch file", r.stderr)
 
     def test_bad_value_field_is_exit_2(self):
         doc = synthetic_branch()
         doc["values"][1]["walking"]["speed"] = "fast"
-        src = self.path("bad_branch.json")
-        with open(src, "w") as f:
-            json.dump(doc, f)
+        src = self.write_json("bad_branch.json", doc)
         r = self.script("plot_branch.py", src, "-o", self.path("bb.png"), expect=2)
         self.assertIn("walking.speed", r.stderr)
 
@@ -860,9 +832,7 @@ def synthetic_calibration():
 
 class Calibration(PlotTestBase):
     def test_tradeoff_figure(self):
-        src = self.path("calibration.json")
-        with open(src, "w") as f:
-            json.dump(synthetic_calibration(), f)
+        src = self.write_json("calibration.json", synthetic_calibration())
         out = self.path("calibration.png")
         self.script("plot_calibration.py", src, "-o", out)
         self.assert_png(out)
@@ -875,18 +845,14 @@ class Calibration(PlotTestBase):
         self.assertEqual(mod.front(pts), [(78.0, 1.6), (262.0, 1.39)])
 
     def test_not_a_calibration_is_exit_2(self):
-        src = self.path("not_calibration.json")
-        with open(src, "w") as f:
-            json.dump(synthetic_branch(), f)
+        src = self.write_json("not_calibration.json", synthetic_branch())
         r = self.script("plot_calibration.py", src, "-o", self.path("nc.png"), expect=2)
         self.assertIn("not a calibration file", r.stderr)
 
     def test_bad_term_value_is_exit_2(self):
         doc = synthetic_calibration()
         doc["evaluations"][1]["terms"]["phi_c_gain"]["value"] = "high"
-        src = self.path("bad_calibration.json")
-        with open(src, "w") as f:
-            json.dump(doc, f)
+        src = self.write_json("bad_calibration.json", doc)
         r = self.script("plot_calibration.py", src, "-o", self.path("bc.png"), expect=2)
         self.assertIn("evaluations[1].terms.phi_c_gain.value", r.stderr)
 
@@ -910,12 +876,10 @@ class PolicyStudy(PlotTestBase):
         super().setUpClass()
         table = dict(MFPT_SMALL, phi_c_policy={"type": "table", "impulse": [0, 14], "phi_c": [-0.1, 0.1]})
         for name, cfg in (("normal", MFPT_SMALL), ("table", table)):
-            with open(cls.path("mfpt_%s_cfg.json" % name), "w") as f:
-                json.dump(cfg, f)
+            cls.write_json("mfpt_%s_cfg.json" % name, cfg)
             cls.reinit("mfpt", cls.path("mfpt_%s_cfg.json" % name), "-o", cls.path("mfpt_%s.json" % name), "-j", "1")
         bars = dict(SWEEP_SAMPLED, sample={"n": 8, "seed": 4, "method": "sobol"})
-        with open(cls.path("basin_cfg.json"), "w") as f:
-            json.dump(bars, f)
+        cls.write_json("basin_cfg.json", bars)
         cls.reinit("sweep", cls.path("basin_cfg.json"), "-o", cls.path("basin.json"), "-j", "1")
 
     def test_km_curves_of_two_reports(self):
@@ -932,8 +896,7 @@ class PolicyStudy(PlotTestBase):
         self.assertIn("not a reinit mfpt report", r.stderr)
         doc = rp.load_json(self.path("mfpt_normal.json"))
         doc["survival"]["s"][1] = "high"
-        with open(self.path("mfpt_badfield.json"), "w") as f:
-            json.dump(doc, f)
+        self.write_json("mfpt_badfield.json", doc)
         r = self.script("plot_km.py", self.path("mfpt_badfield.json"), "-o", self.path("km_bad.png"), expect=2)
         self.assertIn("survival.s[1]", r.stderr)
         r = self.script("plot_km.py", self.path("mfpt_normal.json"), "--labels", "a", "b", "-o",
@@ -950,9 +913,7 @@ class PolicyStudy(PlotTestBase):
         self.assertGreater(color_fraction(png, rp.OUTCOME_COLORS["walking"]), 0.001)
 
     def test_basin_bars_need_a_sampled_map(self):
-        grid = self.path("grid_cfg.json")
-        with open(grid, "w") as f:
-            json.dump(SWEEP_WALKING, f)
+        grid = self.write_json("grid_cfg.json", SWEEP_WALKING)
         self.reinit("sweep", grid, "-o", self.path("grid_map.json"), "-j", "1")
         r = self.script("plot_basin_bars.py", self.path("grid_map.json"), "-o", self.path("bars_bad.png"), expect=2)
         self.assertIn("basin_stability", r.stderr)
