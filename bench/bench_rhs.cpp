@@ -21,6 +21,7 @@
 #include "core/lanes.h"
 #include "core/rk4.h"
 #include "core/simulate.h"
+#include "tests/batch_jobs.h"
 
 using namespace reinit;
 using Clock = std::chrono::steady_clock;
@@ -44,20 +45,9 @@ double ns_per_call(F f, double budget_s) {
 // the engine's cost per walker-step over whole runs: `runs` runs of `seconds` from the snapshot
 // with a push each (events, drive and stop rules included)
 double engine_step_ns(const Model& m, const Scenario& sc, const Snapshot& snap, Engine e, int width, double budget_s) {
-  std::vector<BatchJob> jobs;
-  for (int k = 0; k < 32; ++k) {
-    BatchJob j;
-    j.sc = sc;
-    j.sc.stop.duration = 2.0;
-    Push p;
-    p.force = 2.0 * k;
-    p.onset.after = OnsetRef::time;
-    p.onset.time = 0.4;
-    j.sc.pushes.push_back(p);
-    j.m = m;
-    j.start = &snap;
-    jobs.push_back(j);
-  }
+  Scenario run = sc;
+  run.stop.duration = 2.0;
+  const std::vector<BatchJob> jobs = test::timed_push_jobs(m, run, snap, 32, 2.0, 0.4);
   long steps = 0;
   const auto t0 = Clock::now();
   do {

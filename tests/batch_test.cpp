@@ -16,6 +16,8 @@
 #include "sweep/critical_run.h"
 #include "sweep/mfpt.h"
 #include "sweep/runner.h"
+#include "tests/batch_jobs.h"
+#include "tests/sweep_util.h"
 #include "tests/test_util.h"
 
 using namespace reinit;
@@ -30,18 +32,17 @@ SweepConfig thin_demo() {
   return sweep_from_json(j);
 }
 
-SweepOutcome sweep_with(const SweepConfig& cfg, Engine e, int width, int threads) {
+// the options of a run on engine e with this many threads and lanes (0: the instruction set's)
+SweepOptions engine_options(Engine e, int threads, int width = 0) {
   SweepOptions opt;
   opt.engine = e;
   opt.width = width;
   opt.threads = threads;
-  return run_sweep(cfg, opt);
+  return opt;
 }
 
-int differing_cells(const SurvivalMap& a, const SurvivalMap& b) {
-  int n = 0;
-  for (size_t i = 0; i < a.cells.size(); ++i) n += !same_bits(a.cells[i], b.cells[i]);
-  return n;
+SweepOutcome sweep_with(const SweepConfig& cfg, Engine e, int width, int threads) {
+  return run_sweep(cfg, engine_options(e, threads, width));
 }
 
 }  // namespace
@@ -55,7 +56,7 @@ TEST_CASE("the batch engine gives the scalar engine's map bit for bit at every w
     for (int threads : {1, 2}) {
       INFO("width " << width << ", " << threads << " thread(s)");
       const SweepOutcome b = sweep_with(cfg, Engine::batch, width, threads);
-      CHECK(differing_cells(ref.map, b.map) == 0);
+      CHECK(test::differing_cells(ref.map, b.map) == 0);
       CHECK(b.map.run.rk4_steps == ref.map.run.rk4_steps);
       CHECK(b.map.run.engine == "batch");
     }
@@ -74,7 +75,7 @@ TEST_CASE("lanes of the batch engine wait for their model: a grid over a model p
   for (int width : {2, 8}) {
     INFO("width " << width);
     const SweepOutcome b = sweep_with(cfg, Engine::batch, width, 2);
-    CHECK(differing_cells(ref.map, b.map) == 0);
+    CHECK(test::differing_cells(ref.map, b.map) == 0);
   }
 }
 
@@ -84,19 +85,7 @@ TEST_CASE("run_jobs returns every run's result in the jobs' order, equal to simu
   base.stop.duration = 3.0;
   const Model m = make_model(base.model);
   const Snapshot snap = make_snapshot(m, base);
-  std::vector<BatchJob> jobs;
-  for (int k = 0; k < 11; ++k) {
-    BatchJob j;
-    j.sc = base;
-    Push p;
-    p.force = 15.0 * k;
-    p.onset.after = OnsetRef::time;
-    p.onset.time = 0.3;
-    j.sc.pushes.push_back(p);
-    j.m = m;
-    j.start = &snap;
-    jobs.push_back(j);
-  }
+  const std::vector<BatchJob> jobs = test::timed_push_jobs(m, base, snap, 11, 15.0, 0.3);
   const std::vector<RunResult> got = run_jobs(jobs, Engine::batch, 4);
   REQUIRE(got.size() == jobs.size());
   for (size_t k = 0; k < jobs.size(); ++k) {
@@ -116,10 +105,7 @@ namespace {
 Json result_json(const RunResult& r) { return result_to_json(r, true); }
 
 CriticalRun critical_with(const CriticalConfig& cfg, Engine e, int threads) {
-  SweepOptions opt;
-  opt.engine = e;
-  opt.threads = threads;
-  return run_critical(cfg, opt);
+  return run_critical(cfg, engine_options(e, threads));
 }
 
 }  // namespace
@@ -157,10 +143,7 @@ TEST_CASE("mfpt: the batch engine gives the scalar engine's realisations bit for
                      "duration": 0.1, "max_steps": 6},
     "stop": {"duration": 10}, "realisations": 12, "seed": 7})"));
   const auto run = [&](Engine e, int threads) {
-    SweepOptions opt;
-    opt.engine = e;
-    opt.threads = threads;
-    const MfptRun r = run_mfpt(cfg, opt);
+    const MfptRun r = run_mfpt(cfg, engine_options(e, threads));
     Json doc = mfpt_to_json(cfg, r);
     CHECK(doc["run"]["engine"] == engine_name(e));
     CHECK(doc["run"]["rk4_steps"] == r.rk4_steps);
