@@ -60,20 +60,7 @@ HWY_AFTER_NAMESPACE();
 
 #include <immintrin.h>
 
-#include "core/sleef_decl.h"
-
-#pragma GCC push_options
-#pragma GCC target("avx512f")
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
-extern "C" {
-reinit::sleef::D1x2 Sleef_cinz_sincosd1_u35purec(double);
-reinit::sleef::D2x2 Sleef_cinz_sincosd2_u35sse2(__m128d);
-reinit::sleef::D4x2 Sleef_cinz_sincosd4_u35avx(__m256d);
-reinit::sleef::D8x2 Sleef_cinz_sincosd8_u35avx512fnofma(__m512d);
-}
-#pragma GCC diagnostic pop
-#pragma GCC pop_options
+#include "core/sleef_decl.h"  // both families, u10 and u35
 
 namespace trig {
 
