@@ -261,11 +261,7 @@ TEST_CASE("adaptive maps: 1 vs 2 threads, kill -9 + resume, and shards + merge g
   CHECK(ref["adaptive"]["verify"]["cells"].get<size_t>() > 0);
 
   const std::string out = d + "/ad_killed.json";
-  REQUIRE(test::kill_when_journalled({"sweep", cfg, "-o", out, "-j", "1"}, out + ".journal", 100));
-  REQUIRE(fs::exists(out + ".journal"));
-  REQUIRE(!fs::exists(out));
-  { std::ofstream(out + ".journal", std::ios::app) << "{\"i\": 5, \"o\""; }  // a torn last line
-  REQUIRE(test::run_reinit("sweep " + cfg + " -o " + out + " -j 2").code == 0);
+  test::kill_and_resume("sweep", cfg, out, 100, "{\"i\": 5, \"o\"");
   const Json resumed = read_json_file(out);
   CHECK(resumed["results"] == ref["results"]);
   CHECK(resumed["adaptive"] == ref["adaptive"]);
@@ -273,11 +269,7 @@ TEST_CASE("adaptive maps: 1 vs 2 threads, kill -9 + resume, and shards + merge g
   CHECK(!fs::exists(out + ".journal"));
 
   std::string parts;
-  for (int i = 0; i < 3; ++i) {
-    const std::string s = d + "/ad_s" + std::to_string(i) + ".json";
-    REQUIRE(test::run_reinit("sweep " + cfg + " -o " + s + " --shard " + std::to_string(i) + "/3 -j 1").code == 0);
-    parts += " " + s;
-  }
+  for (const std::string& s : test::run_shards("sweep", cfg, d + "/ad_s", 3)) parts += " " + s;
   REQUIRE(test::run_reinit("merge -o " + d + "/ad_merged.json" + parts).code == 0);
   const Json merged = read_json_file(d + "/ad_merged.json");
   CHECK(merged["results"] == ref["results"]);

@@ -191,13 +191,10 @@ TEST_CASE("calibrate: the command writes the calibration and a scenario that loa
 }
 
 TEST_CASE("the example calibrate configs load", "[calibrate][configs]") {
-  int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(test::source_path("configs"))) {
-    const std::string name = e.path().filename().string();
-    if (e.path().extension() != ".json" || name.rfind("calibrate_", 0) != 0) continue;
-    INFO(name);
-    CHECK_NOTHROW(calibrate_config_from_json(read_json_file(e.path().string())));
-    ++n;
+  const std::vector<std::string> configs = test::example_configs("calibrate_");
+  for (const std::string& path : configs) {
+    INFO(path);
+    CHECK_NOTHROW(calibrate_config_from_json(read_json_file(path)));
   }
-  CHECK(n >= 1);
+  CHECK(configs.size() >= 1);
 }

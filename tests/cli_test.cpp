@@ -126,15 +126,12 @@ TEST_CASE("every example scenario in configs/ loads and runs", "[cli][configs]")
 }
 
 TEST_CASE("every example critical config in configs/ is dry-run by reinit critical", "[cli][configs][critical]") {
-  int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(test::source_path("configs"))) {
-    const std::string name = e.path().filename().string();
-    if (e.path().extension() != ".json" || name.rfind("critical_", 0) != 0) continue;
-    INFO(name);
-    const Ran r = run("critical " + e.path().string() + " --dry-run -j 1");
+  const std::vector<std::string> configs = test::example_configs("critical_");
+  for (const std::string& path : configs) {
+    INFO(path);
+    const Ran r = run("critical " + path + " --dry-run -j 1");
     CHECK(r.code == 0);
     CHECK_THAT(r.out, Catch::Matchers::Contains("runs per point"));
-    ++n;
   }
-  CHECK(n >= 2);
+  CHECK(configs.size() >= 2);
 }

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "sweep/critical_curve.h"
+#include "tests/sweep_util.h"
 #include "tests/test_util.h"
 
 using namespace reinit;
@@ -139,12 +140,10 @@ TEST_CASE("critical points equal the boundary of the full lattice grid, whatever
   const CriticalConfig cfg = critical_from_json(small_critical());
   REQUIRE(cfg.spec.intervals == 32);
   REQUIRE(cfg.points() == 2);
-  SweepOptions one, two, plain;
-  one.threads = 1;
+  const auto r3 = test::run_three_ways(cfg, run_critical);
+  const CriticalRun &a = r3.one, &b = r3.two, &c = r3.plain;
+  SweepOptions two;
   two.threads = 2;
-  plain.threads = 2;
-  plain.share_prefixes = false;
-  const CriticalRun a = run_critical(cfg, one), b = run_critical(cfg, two), c = run_critical(cfg, plain);
   const SweepOutcome full = run_sweep(cfg.lattice, two);
   for (size_t p = 0; p < cfg.points(); ++p) {
     INFO("point " << p);
@@ -243,22 +242,14 @@ TEST_CASE("a critical search killed with SIGKILL resumes to the same curve, and 
   const std::string cfg = put("kill_critical.json", j);
   REQUIRE(test::run_reinit("critical " + cfg + " -o " + d + "/ref_curve.json -j 2").code == 0);
   const std::string out = d + "/killed_curve.json";
-  REQUIRE(test::kill_when_journalled({"critical", cfg, "-o", out, "-j", "1"}, out + ".journal", 20));
-  REQUIRE(fs::exists(out + ".journal"));
-  REQUIRE(!fs::exists(out));
-  { std::ofstream(out + ".journal", std::ios::app) << "{\"i\": 3, \"o\""; }  // a torn last line
-  REQUIRE(test::run_reinit("critical " + cfg + " -o " + out + " -j 2").code == 0);
+  test::kill_and_resume("critical", cfg, out, 20, "{\"i\": 3, \"o\"");
   const Json ref = read_json_file(d + "/ref_curve.json"), b = read_json_file(out);
   CHECK(ref["results"] == b["results"]);
   CHECK(b["run"]["cells_resumed"].get<size_t>() >= 18);
   CHECK(!fs::exists(out + ".journal"));
 
   std::string parts;
-  for (int i = 0; i < 3; ++i) {
-    const std::string s = d + "/crit_s" + std::to_string(i) + ".json";
-    REQUIRE(test::run_reinit("critical " + cfg + " -o " + s + " --shard " + std::to_string(i) + "/3 -j 1").code == 0);
-    parts += " " + s;
-  }
+  for (const std::string& s : test::run_shards("critical", cfg, d + "/crit_s", 3)) parts += " " + s;
   REQUIRE(test::run_reinit("merge -o " + d + "/crit_merged.json --csv " + d + "/crit_merged.csv" + parts).code == 0);
   const Json merged = read_json_file(d + "/crit_merged.json");
   CHECK(merged["results"] == ref["results"]);

@@ -27,6 +27,21 @@ Json report(const std::string& name, const std::string& args, const std::string&
   return Json::parse(test::read_text(out));
 }
 
+// kConfig with a table policy: phi_c -0.1 at no impulse to -0.25 at 14 N s
+Json with_table_policy() {
+  Json b = Json::parse(kConfig);
+  b["phi_c_policy"] = Json{{"type", "table"}, {"impulse", {0, 14}}, {"phi_c", {-0.1, -0.25}}};
+  return b;
+}
+
+// the reports of kConfig without and with the table policy, run once for the tests that compare them
+const std::pair<Json, Json>& policy_reports() {
+  static const std::pair<Json, Json> r{
+      report("policy_a.json", test::write_temp("policy_a_cfg.json", kConfig)),
+      report("policy_b.json", test::write_temp("policy_b_cfg.json", with_table_policy().dump()))};
+  return r;
+}
+
 // what must agree bit for bit between two runs of one config
 Json results(const Json& doc) {
   Json j;
@@ -52,15 +67,7 @@ TEST_CASE("mfpt config: realisations and seed at the top, the process's own seed
       {"unknown key", R"({"realisations": 3, "push_process": {"probability": 0.5, "force": 10, "forse": 2}})",
        "push_process.forse"},
   };
-  for (const auto& b : bad) {
-    INFO(b.name);
-    try {
-      mfpt_from_json(Json::parse(b.text));
-      FAIL("accepted");
-    } catch (const ConfigError& e) {
-      CHECK(e.path() == b.field);
-    }
-  }
+  test::check_refused(bad, mfpt_from_json);
   // on the command line: exit 2 naming the field
   const std::string path = test::write_temp("mfpt_bad.json", R"({"realisations": 3, "push_process": {"probability": 2, "force": 1}})");
   const test::Ran r = test::run_reinit("mfpt " + path + " -o " + test::temp_dir() + "/bad_out.json");
@@ -105,10 +112,7 @@ TEST_CASE("mfpt: the same bits on 1 and 2 threads, merged shards and after a kil
 }
 
 TEST_CASE("mfpt: with and without a policy, the same seed meets the same pushes (common random numbers)", "[mfpt][crn]") {
-  Json a = Json::parse(kConfig), b = a;
-  b["phi_c_policy"] = Json{{"type", "table"}, {"impulse", {0, 14}}, {"phi_c", {-0.1, -0.25}}};
-  const Json ra = report("crn_a.json", test::write_temp("crn_a_cfg.json", a.dump()));
-  const Json rb = report("crn_b.json", test::write_temp("crn_b_cfg.json", b.dump()));
+  const Json &ra = policy_reports().first, &rb = policy_reports().second;
   int compared = 0;
   for (size_t i = 0; i < 10; ++i) {
     const Json &pa = ra["records"][i]["pushes"], &pb = rb["records"][i]["pushes"];
@@ -123,10 +127,7 @@ TEST_CASE("mfpt: with and without a policy, the same seed meets the same pushes 
 }
 
 TEST_CASE("mfpt records: the phi_c each BSP walked with, a table policy's choice at the pushed ones", "[mfpt][policy]") {
-  Json a = Json::parse(kConfig), b = a;
-  b["phi_c_policy"] = Json{{"type", "table"}, {"impulse", {0, 14}}, {"phi_c", {-0.1, -0.25}}};
-  const Json ra = report("phis_a.json", test::write_temp("phis_a_cfg.json", a.dump()));
-  const Json rb = report("phis_b.json", test::write_temp("phis_b_cfg.json", b.dump()));
+  const Json &ra = policy_reports().first, &rb = policy_reports().second;
   int pushed = 0;
   for (size_t i = 0; i < 10; ++i) {
     const Json &na = ra["records"][i], &nb = rb["records"][i];
@@ -144,8 +145,8 @@ TEST_CASE("mfpt records: the phi_c each BSP walked with, a table policy's choice
   }
   CHECK(pushed > 3);
   const std::string csv = test::temp_dir() + "/phis_b.csv";
-  REQUIRE(test::run_reinit("mfpt " + test::write_temp("phis_b_cfg.json", b.dump()) + " --csv " + csv + " -o " +
-                           test::temp_dir() + "/phis_b2.json").code == 0);
+  const std::string cfg = test::write_temp("phis_b_cfg.json", with_table_policy().dump());
+  REQUIRE(test::run_reinit("mfpt " + cfg + " --csv " + csv + " -o " + test::temp_dir() + "/phis_b2.json").code == 0);
   CHECK(test::read_text(csv).find(",phi_c\n") != std::string::npos);
 }
 

@@ -362,15 +362,12 @@ TEST_CASE("bad optimize configs exit 2 naming the field", "[optimizer][cli][conf
 }
 
 TEST_CASE("the example optimize configs load", "[optimizer][configs]") {
-  int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(test::source_path("configs"))) {
-    const std::string name = e.path().filename().string();
-    if (e.path().extension() != ".json" || name.rfind("optimize_", 0) != 0) continue;
-    INFO(name);
-    CHECK_NOTHROW(optimize_config_from_json(read_json_file(e.path().string())));
-    ++n;
+  const std::vector<std::string> configs = test::example_configs("optimize_");
+  for (const std::string& path : configs) {
+    INFO(path);
+    CHECK_NOTHROW(optimize_config_from_json(read_json_file(path)));
   }
-  CHECK(n >= 2);
+  CHECK(configs.size() >= 2);
 }
 
 TEST_CASE("Ctrl-C (SIGINT) and SIGTERM end reinit optimize with the best so far written",

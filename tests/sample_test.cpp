@@ -15,6 +15,7 @@
 #include "sweep/runner.h"
 #include "sweep/sample.h"
 #include "sweep/sobol.h"
+#include "tests/sweep_util.h"
 #include "tests/test_util.h"
 
 using namespace reinit;
@@ -342,25 +343,14 @@ Json small_sample(int n) {
                            {"path": "pushes[0].onset.delay", "choice": [0.1, 0.25, 0.4]}])");
 }
 
-bool same_map(const SurvivalMap& a, const SurvivalMap& b) {
-  if (a.cells.size() != b.cells.size()) return false;
-  for (size_t i = 0; i < a.cells.size(); ++i)
-    if (!same_bits(a.cells[i], b.cells[i])) return false;
-  return true;
-}
-
 }  // namespace
 
 TEST_CASE("a sampled map is the same bit for bit on 1 or 2 threads, with or without shared prefixes", "[sample][determinism]") {
   const SweepConfig cfg = sweep_from_json(small_sample(24));
-  SweepOptions one, two, plain;
-  one.threads = 1;
-  two.threads = 2;
-  plain.threads = 2;
-  plain.share_prefixes = false;
-  const SweepOutcome a = run_sweep(cfg, one), b = run_sweep(cfg, two), c = run_sweep(cfg, plain);
-  CHECK(same_map(a.map, b.map));
-  CHECK(same_map(a.map, c.map));
+  const auto r = test::run_three_ways(cfg, run_sweep);
+  const SweepOutcome &a = r.one, &b = r.two, &c = r.plain;
+  CHECK(test::differing_cells(a.map, b.map) == 0);
+  CHECK(test::differing_cells(a.map, c.map) == 0);
   CHECK(a.map.run.rk4_steps < c.map.run.rk4_steps);  // three delays: three prefixes shared
   const Json m = map_to_json(cfg, a.map);
   CHECK(m["results"] == map_to_json(cfg, b.map)["results"]);
@@ -385,9 +375,8 @@ TEST_CASE("sampled shards merge into the unsplit map, a killed sampled sweep res
   const std::string cfg = test::write_temp("sampled.json", small_sample(60).dump());
   const auto sh = [](const std::string& args) { return test::run_reinit(args).code; };
   REQUIRE(sh("sweep " + cfg + " -o " + d + "/full.json --csv " + d + "/full.csv -j 2") == 0);
-  for (int i = 0; i < 3; ++i)
-    REQUIRE(sh("sweep " + cfg + " -o " + d + "/s" + std::to_string(i) + ".json --shard " + std::to_string(i) + "/3 -j 1") == 0);
-  REQUIRE(sh("merge -o " + d + "/merged.json " + d + "/s1.json " + d + "/s0.json " + d + "/s2.json --csv " + d + "/merged.csv") == 0);
+  const std::vector<std::string> s = test::run_shards("sweep", cfg, d + "/s", 3);
+  REQUIRE(sh("merge -o " + d + "/merged.json " + s[1] + " " + s[0] + " " + s[2] + " --csv " + d + "/merged.csv") == 0);
   const Json full = read_json_file(d + "/full.json"), merged = read_json_file(d + "/merged.json");
   CHECK(full["results"] == merged["results"]);
   CHECK(full["axes"] == merged["axes"]);
@@ -403,11 +392,8 @@ TEST_CASE("sampled shards merge into the unsplit map, a killed sampled sweep res
   CHECK(bad.code == 2);
   CHECK_THAT(bad.err, Catch::Matchers::Contains("axes") && Catch::Matchers::Contains("draw"));
   // SIGKILL after a few cells, then the same command again
-  const std::string out = d + "/killed.json", journal = out + ".journal";
-  REQUIRE(test::kill_when_journalled({"sweep", cfg, "-o", out, "-j", "1"}, journal, 8));
-  REQUIRE(fs::exists(journal));
-  REQUIRE(!fs::exists(out));
-  REQUIRE(sh("sweep " + cfg + " -o " + out + " -j 2") == 0);
+  const std::string out = d + "/killed.json";
+  test::kill_and_resume("sweep", cfg, out, 8);
   const Json resumed = read_json_file(out);
   CHECK(resumed["results"] == full["results"]);
   CHECK(resumed["basin_stability"] == full["basin_stability"]);

@@ -17,6 +17,7 @@
 #include "sweep/adaptive.h"
 #include "sweep/journal.h"
 #include "sweep/runner.h"
+#include "tests/sweep_util.h"
 #include "tests/test_util.h"
 
 using namespace reinit;
@@ -44,26 +45,6 @@ int sh(const std::string& args, std::string* err = nullptr) {
   const test::Ran r = test::run_reinit(args);
   if (err) *err = r.err;
   return r.code;
-}
-
-bool same_cells(const SurvivalMap& a, const SurvivalMap& b) {
-  if (a.cells.size() != b.cells.size()) return false;
-  for (size_t i = 0; i < a.cells.size(); ++i)
-    if (!same_bits(a.cells[i], b.cells[i])) return false;
-  return true;
-}
-
-// one sweep three ways: 1 thread, 2 threads, and 2 threads without shared prefixes
-struct ThreeWays {
-  SweepOutcome one, two, plain;
-};
-ThreeWays run_three_ways(const SweepConfig& cfg) {
-  SweepOptions one, two, plain;
-  one.threads = 1;
-  two.threads = 2;
-  plain.threads = 2;
-  plain.share_prefixes = false;
-  return {run_sweep(cfg, one), run_sweep(cfg, two), run_sweep(cfg, plain)};
 }
 
 }  // namespace
@@ -228,17 +209,17 @@ TEST_CASE("1 thread and 2 threads give the same map, bit for bit", "[sweep][dete
   one.threads = 1;
   two.threads = 2;
   const SweepOutcome a = run_sweep(cfg, one), b = run_sweep(cfg, two);
-  CHECK(same_cells(a.map, b.map));
+  CHECK(test::differing_cells(a.map, b.map) == 0);
   CHECK(map_to_json(cfg, a.map)["results"] == map_to_json(cfg, b.map)["results"]);
 }
 
 TEST_CASE("the map's rk4_steps is the sweep's work: threads do not change it, shared prefixes cut it",
           "[sweep][work]") {
   const SweepConfig cfg = sweep_from_json(small_sweep(3, 3));
-  const ThreeWays r = run_three_ways(cfg);
+  const auto r = test::run_three_ways(cfg, run_sweep);
   const SweepOutcome &a = r.one, &b = r.two, &c = r.plain;
   CHECK(a.map.run.rk4_steps == b.map.run.rk4_steps);
-  CHECK(same_cells(a.map, c.map));
+  CHECK(test::differing_cells(a.map, c.map) == 0);
   // without shared prefixes the work is the snapshot's walk plus each cell's whole run
   const Scenario& base = cfg.base;
   const Model m = make_model(base.model);
@@ -262,10 +243,10 @@ TEST_CASE("which cells share a prefix is planned, not raced: many groups, exact 
     "axes": [{"path": "pushes[0].onset.delay", "linspace": {"start": 0.0, "stop": 0.69, "count": 70}},
              {"path": "pushes[0].force", "values": [20, 40]}],
     "horizon": 4})"));
-  const ThreeWays r = run_three_ways(cfg);
+  const auto r = test::run_three_ways(cfg, run_sweep);
   const SweepOutcome &a = r.one, &b = r.two, &c = r.plain;
-  CHECK(same_cells(a.map, b.map));
-  CHECK(same_cells(a.map, c.map));
+  CHECK(test::differing_cells(a.map, b.map) == 0);
+  CHECK(test::differing_cells(a.map, c.map) == 0);
   CHECK(a.map.run.rk4_steps == b.map.run.rk4_steps);
   // shared: each group's prefix once instead of once per cell
   const Scenario& base = cfg.base;
@@ -286,15 +267,14 @@ TEST_CASE("shards merged equal the unsplit map, missing and mismatched shards ar
   const std::string cfg = put("shard.json", small_sweep(4, 3));
   const std::string d = tmpdir();
   REQUIRE(sh("sweep " + cfg + " -o " + d + "/full.json") == 0);
-  for (int i = 0; i < 3; ++i)
-    REQUIRE(sh("sweep " + cfg + " -o " + d + "/s" + std::to_string(i) + ".json --shard " + std::to_string(i) + "/3 -j 1") == 0);
-  REQUIRE(sh("merge -o " + d + "/merged.json " + d + "/s2.json " + d + "/s0.json " + d + "/s1.json --csv " + d + "/merged.csv") == 0);
+  const std::vector<std::string> s = test::run_shards("sweep", cfg, d + "/s", 3);
+  REQUIRE(sh("merge -o " + d + "/merged.json " + s[2] + " " + s[0] + " " + s[1] + " --csv " + d + "/merged.csv") == 0);
   const Json full = read_json_file(d + "/full.json"), merged = read_json_file(d + "/merged.json");
   CHECK(full["results"] == merged["results"]);
   CHECK(full["axes"] == merged["axes"]);
   CHECK(full["config_hash"] == merged["config_hash"]);
   long shard_steps = 0;  // the merged map's work is its shards' (each walks its own snapshot)
-  for (int i = 0; i < 3; ++i) shard_steps += read_json_file(d + "/s" + std::to_string(i) + ".json")["run"]["rk4_steps"].get<long>();
+  for (const std::string& p : s) shard_steps += read_json_file(p)["run"]["rk4_steps"].get<long>();
   CHECK(merged["run"]["rk4_steps"].get<long>() == shard_steps);
   CHECK(shard_steps > full["run"]["rk4_steps"].get<long>());
   std::ifstream csv(d + "/merged.csv");
@@ -464,15 +444,12 @@ TEST_CASE("a model axis gets one snapshot per value, and the demo config loads",
   CHECK(s.snaps[0].x != s.snaps[1].x);
   const SweepConfig demo = sweep_from_json(read_json_file(test::source_path("configs/sweep_demo.json")));
   CHECK(demo.cells() > 500);
-  int n = 0;
-  for (const auto& e : fs::directory_iterator(test::source_path("configs"))) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("sweep_", 0) != 0) continue;
-    INFO(name);
-    CHECK_NOTHROW(adaptive_sweep_from_json(read_json_file(e.path().string())));  // with or without "adaptive"
-    ++n;
+  const std::vector<std::string> configs = test::example_configs("sweep_");
+  for (const std::string& path : configs) {
+    INFO(path);
+    CHECK_NOTHROW(adaptive_sweep_from_json(read_json_file(path)));  // with or without "adaptive"
   }
-  CHECK(n >= 3);
+  CHECK(configs.size() >= 3);
 }
 
 TEST_CASE("early exit on recovery agrees with running to the full horizon", "[sweep][early_exit]") {

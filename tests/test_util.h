@@ -3,9 +3,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -66,6 +68,17 @@ inline Scenario scenario_until(double duration, int horizon) {
 }
 
 inline std::string source_path(const std::string& rel) { return std::string(REINIT_SOURCE_DIR) + "/" + rel; }
+
+// the example configs configs/PREFIX*.json, sorted: the tests that load or dry-run each
+inline std::vector<std::string> example_configs(const std::string& prefix) {
+  std::vector<std::string> paths;
+  for (const auto& e : std::filesystem::directory_iterator(source_path("configs"))) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() == ".json" && name.rfind(prefix, 0) == 0) paths.push_back(e.path().string());
+  }
+  std::sort(paths.begin(), paths.end());
+  return paths;
+}
 
 // reference data kept in the repository (tests/data): a fresh clone needs nothing beside it
 inline std::string reference_path(const std::string& name) {
@@ -145,6 +158,33 @@ inline bool kill_when_journalled(std::vector<std::string> args, const std::strin
   int st = 0;
   ::waitpid(pid, &st, 0);
   return WIFSIGNALED(st);
+}
+
+// `reinit COMMAND CONFIG -o OUT` on one thread killed once OUT.journal holds `lines` lines (OUT
+// not written yet), `torn` appended to the journal (a last line cut short; "" for none), then
+// run again on two threads to its end (the test stops unless each step goes so)
+inline void kill_and_resume(const std::string& command, const std::string& config, const std::string& out,
+                            size_t lines, const std::string& torn = "") {
+  const std::string journal = out + ".journal";
+  REQUIRE(kill_when_journalled({command, config, "-o", out, "-j", "1"}, journal, lines));
+  REQUIRE(std::filesystem::exists(journal));
+  REQUIRE(!std::filesystem::exists(out));
+  if (!torn.empty()) std::ofstream(journal, std::ios::app) << torn;
+  REQUIRE(run_reinit(command + " " + config + " -o " + out + " -j 2").code == 0);
+}
+
+// `reinit COMMAND CONFIG` split into n shards run on one thread each, shard i written to
+// STEM<i>.json: the shards' paths (the test stops unless each exits 0)
+inline std::vector<std::string> run_shards(const std::string& command, const std::string& config,
+                                           const std::string& stem, int n) {
+  std::vector<std::string> paths;
+  for (int i = 0; i < n; ++i) {
+    const std::string shard = std::to_string(i) + "/" + std::to_string(n);
+    INFO("shard " << shard);
+    paths.push_back(stem + std::to_string(i) + ".json");
+    REQUIRE(run_reinit(command + " " + config + " -o " + paths.back() + " --shard " + shard + " -j 1").code == 0);
+  }
+  return paths;
 }
 
 // the default scenario with this stop.duration, its model and its steady gait, made once per
