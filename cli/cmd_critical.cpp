@@ -82,9 +82,7 @@ int run(const CriticalArgs& a) {
   const int threads = batch_threads(a);
   if (a.dry_run) return dry_run(doc, shard, threads);
   const CriticalConfig cfg = critical_from_json(doc);
-  check_distinct(scenario_inputs(a.config, cfg.lattice.base),
-                 {{"--output", a.out}, {"the curve's journal", a.out + ".journal"}, {"--csv", a.csv}});
-  check_batch_outputs(a, "curve", "--dry-run");
+  check_batch_outputs(a, cfg.lattice.base, "curve", "--dry-run");
   const StopSignals signals;
   SweepOptions opt = batch_run_options(a, threads, signals);
   Progress bar("points", "critical");
@@ -103,8 +101,8 @@ int run(const CriticalArgs& a) {
 Subcommand add_critical(CLI::App& app) {
   auto a = std::make_shared<CriticalArgs>();
   auto* sub = app.add_subcommand("critical", "Find the boundary of walking along one axis at every point of the others");
-  sub->add_option("config", a->config, "sweep JSON with one axis marked \"critical\": true (docs/critical.md)")->required();
-  add_batch_options(sub, *a, "curve", "points", "print the points, the runs per point and an estimated wall time");
+  add_batch_options(sub, *a, "sweep JSON with one axis marked \"critical\": true (docs/critical.md)", "curve", "points",
+                    "print the points, the runs per point and an estimated wall time");
   return {sub, [a] { return run(*a); }};
 }
 

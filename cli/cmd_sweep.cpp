@@ -79,9 +79,7 @@ void write_map(const SweepConfig& cfg, const SweepArgs& a, const SweepOutcome& r
 // the sweep itself, resumable from OUTPUT.journal; exit 130 when stopped by a signal
 int run_map(const AdaptiveSweep& s, const SweepArgs& a, int nthreads) {
   const SweepConfig& cfg = s.cfg;
-  check_distinct(scenario_inputs(a.config, cfg.base),
-                 {{"--output", a.out}, {"the map's journal", a.out + ".journal"}, {"--csv", a.csv}});
-  check_batch_outputs(a, "map", "--dry-run / --cell");
+  check_batch_outputs(a, cfg.base, "map", "--dry-run / --cell");
   const StopSignals signals;
   SweepOptions opt = batch_run_options(a, nthreads, signals);
   Progress bar;
@@ -139,8 +137,8 @@ int merge_command(const MergeArgs& a) {
 Subcommand add_sweep(CLI::App& app) {
   auto a = std::make_shared<SweepArgs>();
   auto* sub = app.add_subcommand("sweep", "Run a sweep config and write a survival map (JSON)");
-  sub->add_option("config", a->config, "sweep JSON: {base, axes, horizon, early_exit} (docs/sweep.md)")->required();
-  add_batch_options(sub, *a, "survival map", "cells", "print the cell count and an estimated wall time");
+  add_batch_options(sub, *a, "sweep JSON: {base, axes, horizon, early_exit} (docs/sweep.md)", "survival map", "cells",
+                    "print the cell count and an estimated wall time");
   sub->add_flag("--no-adaptive", a->no_adaptive, "run every cell of a config with \"adaptive\" (the full grid, as a plain sweep)");
   sub->add_option("--cell", a->cell, "print the scenario JSON of cell K (replay it with 'reinit simulate')");
   return {sub, [a] { return sweep_command(*a); }};

@@ -61,8 +61,9 @@ Shard parse_shard(const std::string& s) {
   return Shard{i, n};
 }
 
-void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& doc, const std::string& unit,
-                       const std::string& dry) {
+void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& config, const std::string& doc,
+                       const std::string& unit, const std::string& dry) {
+  sub->add_option("config", a.config, config)->required();
   sub->add_option("-o,--output", a.out, doc + " path (JSON); its journal is OUTPUT.journal");
   sub->add_option("--csv", a.csv, "also write the " + doc + " as CSV here");
   sub->add_option("--shard", a.shard, "run only shard I of N (" + unit + " with index % N == I), e.g. 0/4");
@@ -96,7 +97,10 @@ int batch_threads(const BatchArgs& a) {
 
 Shard batch_shard(const BatchArgs& a) { return a.shard.empty() ? Shard{} : parse_shard(a.shard); }
 
-void check_batch_outputs(const BatchArgs& a, const std::string& doc, const std::string& alternatives) {
+void check_batch_outputs(const BatchArgs& a, const Scenario& base, const std::string& doc,
+                         const std::string& alternatives) {
+  check_distinct(scenario_inputs(a.config, base),
+                 {{"--output", a.out}, {"the " + doc + "'s journal", a.out + ".journal"}, {"--csv", a.csv}});
   if (a.out.empty()) throw ConfigError("--output", "a " + doc + " path is required (or use " + alternatives + ")");
   check_file_output(a.out, "--output");
   check_writable(a.out, "--output");

@@ -59,10 +59,10 @@ struct BatchArgs {
   int threads = 0;
   bool dry_run = false, no_prefix = false;
 };
-// declares them on sub: `doc` names what -o writes ("survival map"), `unit` what a shard splits
-// ("cells"), `dry` what --dry-run prints
-void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& doc, const std::string& unit,
-                       const std::string& dry);
+// declares them on sub: `config` says what the config holds, `doc` names what -o writes
+// ("survival map"), `unit` what a shard splits ("cells"), `dry` what --dry-run prints
+void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& config, const std::string& doc,
+                       const std::string& unit, const std::string& dry);
 // --engine and --simd alone (add_batch_options declares them too)
 void add_engine_options(CLI::App* sub, std::string& engine, std::string& simd);
 // --engine and --simd checked (ConfigError naming the option) and applied: the engine, with the
@@ -72,9 +72,11 @@ Engine engine_from_options(const std::string& engine, const std::string& simd);
 int batch_threads(const BatchArgs& a);
 // --shard parsed (the whole run when not given)
 Shard batch_shard(const BatchArgs& a);
-// before a run: -o given (else ConfigError naming --output, with `alternatives`) and -o and --csv
-// writable
-void check_batch_outputs(const BatchArgs& a, const std::string& doc, const std::string& alternatives);
+// before a run over scenarios like `base`: -o, its journal and --csv none of the files read
+// (the config, its snapshot file), -o given (else ConfigError naming --output, with
+// `alternatives`), -o and --csv writable; `doc` names what -o writes ("map")
+void check_batch_outputs(const BatchArgs& a, const Scenario& base, const std::string& doc,
+                         const std::string& alternatives);
 // a batch run's options: the journal beside -o, the shard, threads, prefixes, the stop flag
 SweepOptions batch_run_options(const BatchArgs& a, int threads, const StopSignals& signals);
 // a batch run stopped by a signal: says that the journal keeps the `kept` and how to resume; 130
