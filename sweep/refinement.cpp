@@ -12,9 +12,9 @@ int depth(size_t len) { return len < 2 ? 0 : 1 + depth(len - len / 2); }
 }  // namespace
 
 Refinement::Refinement(std::vector<size_t> shape, std::vector<size_t> initial)
-    : shape_(std::move(shape)), initial_(std::move(initial)) {
-  for (size_t k = 0; k < shape_.size(); ++k) {
-    ratio_.push_back(initial_[k] < 2 ? 1 : (shape_[k] - 1) / (initial_[k] - 1));
+    : grid_{std::move(shape)}, initial_(std::move(initial)) {
+  for (size_t k = 0; k < grid_.shape.size(); ++k) {
+    ratio_.push_back(initial_[k] < 2 ? 1 : (grid_.shape[k] - 1) / (initial_[k] - 1));
     levels_ = std::max(levels_, depth(ratio_[k]));
   }
 }
@@ -30,27 +30,6 @@ Refinement::Birth Refinement::born(size_t axis, size_t value) const {
   }
 }
 
-size_t Refinement::cells() const {
-  size_t n = 1;
-  for (size_t s : shape_) n *= s;
-  return n;
-}
-
-std::vector<size_t> Refinement::coords(size_t cell) const {
-  std::vector<size_t> c(shape_.size());
-  for (size_t k = shape_.size(); k-- > 0;) {
-    c[k] = cell % shape_[k];
-    cell /= shape_[k];
-  }
-  return c;
-}
-
-size_t Refinement::index(const std::vector<size_t>& c) const {
-  size_t cell = 0;
-  for (size_t k = 0; k < shape_.size(); ++k) cell = cell * shape_[k] + c[k];
-  return cell;
-}
-
 int Refinement::level_of(size_t cell) const {
   const std::vector<size_t> c = coords(cell);
   int level = 0;
@@ -60,11 +39,11 @@ int Refinement::level_of(size_t cell) const {
 
 std::vector<size_t> Refinement::cells_at(int level) const {
   // the values of each axis present at this level; the product, keeping the cells new at it
-  std::vector<std::vector<size_t>> present(shape_.size());
-  for (size_t k = 0; k < shape_.size(); ++k)
-    for (size_t i = 0; i < shape_[k]; ++i)
+  std::vector<std::vector<size_t>> present(grid_.shape.size());
+  for (size_t k = 0; k < grid_.shape.size(); ++k)
+    for (size_t i = 0; i < grid_.shape[k]; ++i)
       if (born(k, i).level <= level) present[k].push_back(i);
-  std::vector<size_t> out, at(shape_.size(), 0), c(shape_.size());
+  std::vector<size_t> out, at(grid_.shape.size(), 0), c(grid_.shape.size());
   for (;;) {
     int newest = 0;
     for (size_t k = 0; k < c.size(); ++k) {
@@ -163,7 +142,7 @@ size_t Refinement::count_covered(const std::function<bool(size_t)>& owns, bool l
     BoxRange boxes;
     size_t values;
   };
-  const size_t d = shape_.size();
+  const size_t d = grid_.shape.size();
   std::vector<std::vector<Class>> classes(d);
   std::vector<size_t> per(d);
   for (size_t k = 0; k < d; ++k) {

@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "sweep/cell_grid.h"
+
 namespace reinit {
 
 class Refinement {
@@ -26,8 +28,8 @@ class Refinement {
   Refinement(std::vector<size_t> shape, std::vector<size_t> initial);
 
   int levels() const { return levels_; }  // the last level: the full grid's resolution
-  size_t cells() const;
-  const std::vector<size_t>& shape() const { return shape_; }
+  size_t cells() const { return grid_.cells(); }
+  const std::vector<size_t>& shape() const { return grid_.shape; }
   std::vector<size_t> cells_at(int level) const;  // the cells new at this level, ascending
   int level_of(size_t cell) const;
   // the corners of the face a cell of level >= 1 is the midpoint of (2^s cells, s the
@@ -51,10 +53,11 @@ class Refinement {
     size_t lo = 0, hi = 0;         // the interval it halves (level >= 1)
   };
   Birth born(size_t axis, size_t value) const;
-  std::vector<size_t> coords(size_t cell) const;
-  size_t index(const std::vector<size_t>& c) const;
+  std::vector<size_t> coords(size_t cell) const { return grid_.coords(cell); }
+  size_t index(const std::vector<size_t>& c) const { return grid_.index(c); }
   size_t boxes_on(size_t axis) const { return initial_[axis] < 2 ? 1 : initial_[axis] - 1; }
-  std::vector<size_t> shape_, initial_, ratio_;
+  Grid grid_;  // the full grid's numbering of cells (sweep/cell_grid.h)
+  std::vector<size_t> initial_, ratio_;
   int levels_ = 0;
 };
 
