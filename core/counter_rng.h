@@ -1,7 +1,12 @@
 // Counter-based random numbers: draw k of stream s under seed S is a pure function of
-// (S, s, k), so a sampled cell (or a realisation) gets the same numbers whatever thread or
-// shard computes it and in whatever order. Built on SplitMix64 (Steele, Lea and Flood 2014):
-// its k-th output from state x0 is mix(x0 + k * gamma), a counter-based generator by design.
+// (S, s, k), so a sampled cell gets the same numbers whatever thread or shard computes it and in
+// whatever order. Built on SplitMix64 (Steele, Lea and Flood 2014): its k-th output from state
+// x0 is mix(x0 + k * gamma), a counter-based generator by design.
+// Used by sampled sweeps only: a cell's draws ("method": "random", sweep/sample.cpp) and the
+// Sobol scrambling keys (sweep/sobol.cpp). The push process of `reinit mfpt` draws from
+// Philox4x32-10 instead (core/philox.h, core/push_process.cpp). The two stay apart on purpose:
+// each fixes the numbers of its recorded outputs (sampled maps; mfpt records), and moving
+// either onto the other generator would change every one of them.
 #pragma once
 
 #include <cstdint>

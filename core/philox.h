@@ -3,6 +3,9 @@
 // draw depends only on where it is asked for (seed, realisation, BSP, slot), never on the thread
 // or the order in which draws are made. Checked against Random123's known-answer vectors
 // (tests/push_process_test.cpp).
+// Used by the random push process only (core/push_process.cpp, process_uniform: every draw of
+// `reinit mfpt` and of a scenario's push_process). Sampled sweeps draw from SplitMix64 instead
+// (core/counter_rng.h); merging the two would change every mfpt record or every sampled map.
 #pragma once
 
 #include <array>

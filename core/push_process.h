@@ -21,6 +21,11 @@ struct NormalDist {
 
 // one of: uniform [lo, hi], normal {mean, sd}, log_uniform [lo, hi] (0 < lo), choice [values]
 // (each equally likely); a plain number in a config is read as choice [number]. None given: 0.
+// The same kinds as a sampled sweep axis (sweep/distribution.h, AxisDistribution), but not the
+// same type: this one is a scenario field (visit_fields: read, written back and swept as every
+// field is), is drawn by its own maps (two uniforms and Box-Muller for the normal, pow for the
+// log-uniform) where an axis maps one uniform through its inverse CDF, and its numbers are
+// fixed by the mfpt records: one map for both would change the records or the sampled maps.
 struct ProcessDistribution {
   std::vector<double> uniform, log_uniform, choice;
   NormalDist normal;

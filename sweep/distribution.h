@@ -11,6 +11,8 @@
 
 namespace reinit {
 
+// the kinds of a push process's distributions too (core/push_process.h, ProcessDistribution),
+// which draws them by other maps (Box-Muller for the normal) and so stays a type of its own
 struct AxisDistribution {
   enum Kind { uniform, normal, log_uniform, choice, points } kind = uniform;
   double lo = 0, hi = 0;            // uniform, log_uniform: the interval; normal: the bounds (+-inf: none)
