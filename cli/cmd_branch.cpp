@@ -129,11 +129,7 @@ int run(const BranchArgs& a) {
     have_prev = true;
   }
   for (int i = static_cast<int>(resumed); i <= s.steps && (i == 0 || have_prev); ++i) {
-    if (signals.flag()->load()) {
-      std::fprintf(stderr, "reinit: branch stopped; %s keeps the finished values: rerun the same command to resume\n",
-                   journal.c_str());
-      return 130;
-    }
+    if (signals.flag()->load()) return stopped_exit("branch", journal, "finished values");
     const BranchPoint p = branch_point(base, s, i, have_prev ? &prev : nullptr);
     const Json snap = p.ended ? Json(nullptr) : snapshot_to_json(p.snap, branch_scenario(base, s, i).model);
     append_journal(journal, Json{{"index", i}, {"row", p.row}, {"snapshot", snap}});

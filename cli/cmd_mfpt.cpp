@@ -83,11 +83,7 @@ int run(const MfptArgs& a) {
   Progress bar("realisations", "mfpt");
   opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
   const MfptRun r = run_mfpt(cfg, opt);
-  if (r.interrupted) {
-    std::fprintf(stderr, "reinit: mfpt stopped; %s keeps the finished realisations: rerun the same command to resume\n",
-                 opt.journal_path.c_str());
-    return 130;
-  }
+  if (r.interrupted) return stopped_exit("mfpt", opt.journal_path, "finished realisations");
   Json doc = mfpt_to_json(cfg, r);
   doc["run"]["config_file"] = a.config;
   write_finished(doc, a.out, a.csv, a.csv.empty() ? "" : mfpt_csv(doc), opt.journal_path);

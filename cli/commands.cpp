@@ -89,11 +89,7 @@ Engine engine_from_options(const std::string& engine, const std::string& simd) {
   return engine == "scalar" ? Engine::scalar : Engine::batch;
 }
 
-int batch_threads(const BatchArgs& a) {
-  if (a.threads < 0 || a.threads > 1024)
-    throw ConfigError("--threads", "expected 0 (all cores) to 1024, got " + std::to_string(a.threads));
-  return a.threads > 0 ? a.threads : omp_get_max_threads();
-}
+int batch_threads(const BatchArgs& a) { return thread_count(a.threads); }
 
 Shard batch_shard(const BatchArgs& a) { return a.shard.empty() ? Shard{} : parse_shard(a.shard); }
 
