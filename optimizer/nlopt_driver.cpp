@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <condition_variable>
 #include <cmath>
 #include <cstring>
 #include <exception>
 #include <mutex>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 #include <nlopt.hpp>
 
@@ -23,15 +26,17 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// shared by all starts: the first exception, and the stop request it implies
+// shared by all starts: the first exception (of the lowest start that failed), and the stop
+// request it implies
 struct Shared {
   std::atomic<bool> abort{false};
   std::mutex mu;
   std::string error;
+  size_t error_start = SIZE_MAX;
 
-  void fail(const std::string& what) {
+  void fail(size_t k, const std::string& what) {
     std::lock_guard<std::mutex> lock(mu);
-    if (error.empty()) error = what;
+    if (k < error_start) error = what, error_start = k;
     abort = true;
   }
 };
@@ -47,6 +52,76 @@ std::string current_message() {
   }
 }
 
+std::string message_of(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (...) {
+    return current_message();
+  }
+}
+
+// the rounds of minimize_rounds: each start's thread posts its point and waits; the evaluator
+// (the calling thread) takes a round once every live start has posted or ended
+class Gate {
+ public:
+  explicit Gate(size_t starts) : slots_(starts) {}
+  // start k's thread: post x, wait for its value
+  RoundValue evaluate(size_t k, const std::vector<double>& x) {
+    std::unique_lock<std::mutex> lock(mu_);
+    Slot& s = slots_[k];
+    s.x = x;
+    s.posted = true;
+    ++posted_;
+    idle_.notify_one();
+    answered_.wait(lock, [&] { return s.answered; });
+    s.answered = false;
+    return std::move(s.v);
+  }
+  void begin() {
+    const std::lock_guard<std::mutex> lock(mu_);
+    ++live_;
+  }
+  void end() {  // a start's thread, as it ends (or a start whose thread did not begin)
+    const std::lock_guard<std::mutex> lock(mu_);
+    --live_;
+    idle_.notify_one();
+  }
+  // the evaluator: wait until every live start has posted or ended; the starts live
+  size_t wait_idle() {
+    std::unique_lock<std::mutex> lock(mu_);
+    idle_.wait(lock, [&] { return posted_ == live_; });
+    return live_;
+  }
+  // the points posted, in start order
+  void posted(std::vector<size_t>& ks, std::vector<std::vector<double>>& xs) {
+    const std::lock_guard<std::mutex> lock(mu_);
+    for (size_t k = 0; k < slots_.size(); ++k)
+      if (slots_[k].posted) ks.push_back(k), xs.push_back(slots_[k].x);
+  }
+  void answer(const std::vector<size_t>& ks, std::vector<RoundValue>& v) {
+    const std::lock_guard<std::mutex> lock(mu_);
+    for (size_t i = 0; i < ks.size(); ++i) {
+      Slot& s = slots_[ks[i]];
+      s.v = std::move(v[i]);
+      s.posted = false;
+      s.answered = true;
+    }
+    posted_ -= ks.size();
+    answered_.notify_all();
+  }
+
+ private:
+  struct Slot {
+    bool posted = false, answered = false;
+    std::vector<double> x;
+    RoundValue v;
+  };
+  std::mutex mu_;
+  std::condition_variable idle_, answered_;
+  std::vector<Slot> slots_;
+  size_t live_ = 0, posted_ = 0;
+};
+
 // one start's evaluation record; the NLopt callback's data
 struct Tracker {
   const Objective* f = nullptr;
@@ -54,6 +129,8 @@ struct Tracker {
   const std::vector<double>* lower = nullptr;
   const std::vector<double>* upper = nullptr;
   Shared* shared = nullptr;
+  Gate* gate = nullptr;           // minimize_rounds: the point goes through the gate
+  size_t index = 0;               // the start
   std::vector<double> xbuf;       // the point handed to f, clamped into the bounds
   std::vector<double> best_x;
   double best_f = HUGE_VAL;
@@ -66,6 +143,19 @@ struct Tracker {
   }
 };
 
+// the value of t.xbuf, from f or from the gate's round; `ran` false: the round did not evaluate
+// it (a stop), thrown as a forced stop
+double value_at(Tracker& t, bool& ran) {
+  if (!t.gate) return (*t.f)(t.xbuf);
+  RoundValue r = t.gate->evaluate(t.index, t.xbuf);
+  if (r.error) std::rethrow_exception(r.error);
+  if (!r.evaluated) {
+    ran = false;
+    throw nlopt::forced_stop();
+  }
+  return r.value;
+}
+
 // an exception thrown here ends the stage: nlopt::opt's objective wrapper catches it, forces a
 // stop (result FORCED_STOP) and optimize() throws
 double callback(unsigned n, const double* x, double* /*grad*/, void* data) {
@@ -76,10 +166,11 @@ double callback(unsigned n, const double* x, double* /*grad*/, void* data) {
   }
   for (unsigned i = 0; i < n; ++i) t.xbuf[i] = std::clamp(x[i], (*t.lower)[i], (*t.upper)[i]);
   double v;
+  bool ran = true;
   try {
-    v = (*t.f)(t.xbuf);
-  } catch (...) {  // the first message is kept; the other starts stop at their next call
-    t.shared->fail(current_message());
+    v = value_at(t, ran);
+  } catch (...) {  // the lowest start's message is kept; the other starts stop at their next call
+    if (ran) t.shared->fail(t.index, current_message());
     t.stopped = true;
     throw;
   }
@@ -263,35 +354,135 @@ void combine(DriverResult& out) {
 
 }  // namespace
 
-DriverResult minimize(const Objective& f, const std::vector<double>& lower,
-                      const std::vector<double>& upper, const DriverSettings& s) {
+namespace {
+
+void check_bounds(const std::vector<double>& lower, const std::vector<double>& upper) {
   const size_t n = lower.size();
   if (n == 0 || upper.size() != n) throw std::invalid_argument("minimize: bad bounds");
   for (size_t i = 0; i < n; ++i)
     if (!(lower[i] < upper[i])) throw std::invalid_argument("minimize: lower bound not below upper");
-  validate(s);
+}
 
-  const auto t0 = Clock::now();
-  Shared shared;
+// a result with every start's x0
+DriverResult with_starts(const std::vector<double>& lower, const std::vector<double>& upper, const DriverSettings& s) {
   DriverResult out;
   out.starts.resize(static_cast<size_t>(s.starts));
   const std::vector<std::vector<double>> x0 = start_points(lower, upper, s);
   for (size_t k = 0; k < x0.size(); ++k) out.starts[k].x0 = x0[k];
+  return out;
+}
+
+Tracker tracker(const Objective* f, const DriverSettings& s, const std::vector<double>& lower,
+                const std::vector<double>& upper, Shared& shared, size_t k) {
+  Tracker t;
+  t.f = f;
+  t.s = &s;
+  t.lower = &lower;
+  t.upper = &upper;
+  t.shared = &shared;
+  t.index = k;
+  return t;
+}
+
+// one search's state: the bounds and settings checked, every start's x0, the clock
+struct SearchState {
+  SearchState(const std::vector<double>& lower, const std::vector<double>& upper, const DriverSettings& s)
+      : settings(s) {
+    check_bounds(lower, upper);
+    validate(s);
+    out = with_starts(lower, upper, s);
+  }
+  DriverResult finish() {
+    out.wall_time = seconds_since(t0);
+    out.error = shared.error;
+    out.interrupted = settings.interrupt && settings.interrupt->load();
+    combine(out);
+    return std::move(out);
+  }
+  const DriverSettings& settings;
+  const Clock::time_point t0 = Clock::now();
+  Shared shared;
+  DriverResult out;
+};
+
+// a round's values from f: one per point, an exception of f itself being every point's error
+std::vector<RoundValue> evaluate_round(const RoundObjective& f, const std::vector<std::vector<double>>& xs) {
+  std::vector<RoundValue> v;
+  try {
+    v = f(xs);
+    if (v.size() != xs.size()) throw std::logic_error("the round objective returned " + std::to_string(v.size()) +
+                                                      " values for " + std::to_string(xs.size()) + " points");
+  } catch (...) {
+    v.assign(xs.size(), RoundValue{false, 0, std::current_exception()});
+  }
+  return v;
+}
+
+// the evaluator's loop: begin starts up to kRoundStarts live, wait until each live one has
+// posted or ended, evaluate the round, record its errors (lowest start first) before any
+// start goes on, answer; until no start is live and none is left
+void run_rounds(const RoundObjective& f, Gate& gate, Shared& shared, const std::function<void(size_t)>& launch,
+                size_t starts) {
+  size_t next = 0;
+  for (;;) {
+    size_t live = gate.wait_idle();
+    if (live < static_cast<size_t>(kRoundStarts) && next < starts) {
+      for (; live < static_cast<size_t>(kRoundStarts) && next < starts; ++live) launch(next++);
+      continue;
+    }
+    std::vector<size_t> ks;
+    std::vector<std::vector<double>> xs;
+    gate.posted(ks, xs);
+    if (ks.empty()) return;
+    std::vector<RoundValue> v = evaluate_round(f, xs);
+    for (size_t i = 0; i < ks.size(); ++i)
+      if (v[i].error) shared.fail(ks[i], message_of(v[i].error));
+    gate.answer(ks, v);
+  }
+}
+
+}  // namespace
+
+DriverResult minimize(const Objective& f, const std::vector<double>& lower,
+                      const std::vector<double>& upper, const DriverSettings& s) {
+  SearchState st(lower, upper, s);
 #pragma omp parallel for schedule(dynamic, 1) if (s.parallel_starts)
   for (int k = 0; k < s.starts; ++k) {
-    Tracker t;
-    t.f = &f;
-    t.s = &s;
-    t.lower = &lower;
-    t.upper = &upper;
-    t.shared = &shared;
-    run_start(k, t, out.starts[static_cast<size_t>(k)], t0);
+    Tracker t = tracker(&f, s, lower, upper, st.shared, static_cast<size_t>(k));
+    run_start(k, t, st.out.starts[static_cast<size_t>(k)], st.t0);
   }
-  out.wall_time = seconds_since(t0);
-  out.error = shared.error;
-  out.interrupted = s.interrupt && s.interrupt->load();
-  combine(out);
-  return out;
+  return st.finish();
+}
+
+DriverResult minimize_rounds(const RoundObjective& f, const std::vector<double>& lower,
+                             const std::vector<double>& upper, const DriverSettings& s) {
+  SearchState st(lower, upper, s);
+  const size_t n = st.out.starts.size();
+  Gate gate(n);
+  std::vector<std::thread> threads;
+  threads.reserve(n);
+  const auto body = [&](size_t k) {
+    try {
+      Tracker t = tracker(nullptr, s, lower, upper, st.shared, k);
+      t.gate = &gate;
+      run_start(static_cast<int>(k), t, st.out.starts[k], st.t0);
+    } catch (...) {
+      st.shared.fail(k, current_message());
+    }
+    gate.end();
+  };
+  const auto launch = [&](size_t k) {
+    gate.begin();
+    try {
+      threads.emplace_back(body, k);
+    } catch (...) {  // no thread: the start does not run, and the search stops
+      st.shared.fail(k, current_message());
+      gate.end();
+    }
+  };
+  run_rounds(f, gate, st.shared, launch, n);
+  for (std::thread& t : threads) t.join();
+  return st.finish();
 }
 
 }  // namespace reinit::opt

@@ -1,12 +1,16 @@
 // A multi-start NLopt driver for bound-constrained, derivative-free minimisation: per start an
-// optional global stage then an optional local polish from the best point so far. Starts run in
-// parallel with OpenMP (NLopt evaluates one point at a time within a start); each start has its
-// own slot, its own x0 and its own NLopt RNG seed, so the result does not depend on the thread
-// count. Exceptions in the objective, a stop flag (Ctrl-C) and the time limit all end the search
-// cleanly with the best point seen.
+// optional global stage then an optional local polish from the best point so far. NLopt
+// evaluates one point at a time within a start. minimize() runs the starts in parallel with
+// OpenMP, each calling the objective for its points; minimize_rounds() runs each start on a
+// thread of its own and evaluates the points of all starts together, in rounds, through one
+// batch objective (the walkers of a round in SIMD lanes). Each start has its own slot, its own
+// x0 and its own NLopt RNG seed, so the result does not depend on the thread count or on which
+// of the two runs it. Exceptions in the objective, a stop flag (Ctrl-C) and the time limit all
+// end the search cleanly with the best point seen.
 #pragma once
 
 #include <atomic>
+#include <exception>
 #include <functional>
 #include <string>
 #include <vector>
@@ -15,6 +19,16 @@ namespace reinit::opt {
 
 // f(x) to minimise; called concurrently from several threads (one per running start)
 using Objective = std::function<double(const std::vector<double>& x)>;
+
+// one point's value in a round: evaluated (value), failed (error) or neither (not run: a stop)
+struct RoundValue {
+  bool evaluated = false;
+  double value = 0;
+  std::exception_ptr error;
+};
+// the points of one round (one per start still searching, in start order) evaluated together;
+// called on minimize_rounds' calling thread, one round at a time
+using RoundObjective = std::function<std::vector<RoundValue>(const std::vector<std::vector<double>>& xs)>;
 
 // the search: its stages, budgets and starts. reinit optimize reads it from its config's
 // "optimize" object (optimizer/optimize.h); validate() is its one check
@@ -64,7 +78,9 @@ struct DriverResult {
   double wall_time = 0;           // [s]
   bool interrupted = false;       // the stop flag ended the search
   bool timed_out = false;         // maxtime ended the search
-  std::string error;              // message of the first objective exception ("" = none)
+  std::string error;              // message of the first objective exception ("" = none): of
+                                  // the lowest start that failed (in rounds: in the first round
+                                  // with a failure)
   std::vector<StartResult> starts;
   std::vector<double> history;    // best so far over the evaluations of start 0, then 1, ...
 };
@@ -80,5 +96,16 @@ std::vector<std::string> usable_algorithms(bool local);
 // validate(s) first (ConfigError); std::invalid_argument for empty or inverted bounds
 DriverResult minimize(const Objective& f, const std::vector<double>& lower,
                       const std::vector<double>& upper, const DriverSettings& s);
+
+// the same search in rounds: each start's NLopt search on a thread of its own (at most
+// kRoundStarts at a time, the next start beginning when one ends) posts its next point and
+// waits; once every start still searching has posted, f evaluates the round's points together
+// and each start goes on with its own value. A start's points depend only on its own values, so
+// with the same values the result is minimize()'s, bit for bit (parallel_starts is not used).
+// Rounds are deterministic: the first error of a round (lowest start) is the search's error,
+// and every start stops after that round; a point f did not evaluate (a stop) stops its start
+constexpr int kRoundStarts = 64;
+DriverResult minimize_rounds(const RoundObjective& f, const std::vector<double>& lower,
+                             const std::vector<double>& upper, const DriverSettings& s);
 
 }  // namespace reinit::opt

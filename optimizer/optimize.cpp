@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <mutex>
 #include <cmath>
 #include <cstdio>
 
@@ -131,16 +130,19 @@ Evaluation WalkerObjective::evaluate_schedule(const std::vector<double>& values,
 }
 
 std::vector<Evaluation> WalkerObjective::evaluate_all(const std::vector<Scenario>& list, RunEngine e,
-                                                      std::vector<char>* ok, const std::function<bool()>& stop) const {
+                                                      std::vector<char>* ok, const std::function<bool()>& stop,
+                                                      std::vector<std::exception_ptr>* errors) const {
   std::vector<Evaluation> out(list.size());
   std::vector<char> ran(list.size(), 0);
   std::exception_ptr first;
   size_t first_at = list.size();
+  if (errors) errors->assign(list.size(), nullptr);
   stream_scenarios(
       model_, list.size(), [&](size_t k) { return list[k]; }, snapshot(), omp_get_max_threads(), e,
       [&](size_t k, const RunResult* r, std::exception_ptr err) {
         if (r) out[k] = scored(*this, *r), ran[k] = 1;
         if (err && k < first_at) first = err, first_at = k;
+        if (err && errors) (*errors)[k] = err;
       },
       stop);
   if (ok) {
@@ -149,6 +151,18 @@ std::vector<Evaluation> WalkerObjective::evaluate_all(const std::vector<Scenario
     std::rethrow_exception(first);
   }
   return out;
+}
+
+std::vector<opt::RoundValue> WalkerObjective::evaluate_round(const std::vector<std::vector<double>>& xs, RunEngine e,
+                                                             const std::function<bool()>& stop) const {
+  std::vector<Scenario> list;
+  for (const std::vector<double>& x : xs) list.push_back(scheduled(schedule(x), sc_));
+  std::vector<char> ok;
+  std::vector<std::exception_ptr> errors;
+  const std::vector<Evaluation> ev = evaluate_all(list, e, &ok, stop, &errors);
+  std::vector<opt::RoundValue> v(xs.size());
+  for (size_t i = 0; i < xs.size(); ++i) v[i] = opt::RoundValue{ok[i] != 0, ev[i].objective, errors[i]};
+  return v;
 }
 
 // ---- the run
@@ -258,9 +272,10 @@ Json constant_scan(const WalkerObjective& obj, const SearchParams& s, const std:
 
 namespace {
 
-// the NLopt search over the free phi_c, start 0 at phi_c_normal; on_evaluation after each
+// the NLopt search over the free phi_c, start 0 at phi_c_normal, in rounds through the engine e;
+// on_evaluation after each evaluation (in start order within a round)
 opt::DriverResult search(const OptimizeConfig& c, const WalkerObjective& obj, const std::atomic<bool>* interrupt,
-                         const EvaluationProgress& on_evaluation) {
+                         const EvaluationProgress& on_evaluation, RunEngine e) {
   const SearchParams& s = c.optimize;
   const int dim = obj.dimension();
   opt::DriverSettings ds;
@@ -269,18 +284,16 @@ opt::DriverResult search(const OptimizeConfig& c, const WalkerObjective& obj, co
   ds.x0.assign(static_cast<size_t>(dim), c.scenario.model.posture.phi_c_normal);
   ds.interrupt = interrupt;
   const std::vector<double> lo(static_cast<size_t>(dim), s.lower), hi(static_cast<size_t>(dim), s.upper);
-  std::mutex mu;
   size_t done = 0;
   const size_t budget = evaluation_budget(c);
-  const auto f = [&](const std::vector<double>& x) {
-    const double v = obj.evaluate(x).objective;
-    if (on_evaluation) {
-      const std::lock_guard<std::mutex> lock(mu);
-      on_evaluation(std::min(++done, budget), budget);
-    }
+  const auto stopped = [interrupt] { return interrupt && interrupt->load(); };
+  const auto f = [&](const std::vector<std::vector<double>>& xs) {
+    std::vector<opt::RoundValue> v = obj.evaluate_round(xs, e, stopped);
+    for (const opt::RoundValue& r : v)
+      if (r.evaluated && on_evaluation) on_evaluation(std::min(++done, budget), budget);
     return v;
   };
-  return opt::minimize(f, lo, hi, ds);
+  return opt::minimize_rounds(f, lo, hi, ds);
 }
 
 // the independent check of a schedule (ver: a new model and snapshot), its runs as one list:
@@ -362,7 +375,7 @@ OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* in
   if (progress)
     std::fprintf(stderr, "reinit: phi_c_normal (%.4f rad) everywhere: %s (objective %.4f)\n",
                  c.scenario.model.posture.phi_c_normal, outcome_name(baseline.run.outcome), baseline.objective);
-  const opt::DriverResult res = search(c, obj, interrupt, on_evaluation);
+  const opt::DriverResult res = search(c, obj, interrupt, on_evaluation, e);
   if (progress)
     std::fprintf(stderr, "reinit: %s after %d evaluations in %.1f s, best objective %.6g\n", res.result.c_str(),
                  res.evaluations, res.wall_time, res.f);
@@ -385,7 +398,7 @@ OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* in
   if (c.verify.pushes_stop) j["pushes_stop"] = std::move(stops);
   if (c.optimize.mode == OptMode::constant) j["constant_scan"] = constant_scan(ver, c.optimize, interrupt, e);
   search_json(res, j);
-  j["engine"] = engine_name(e.engine);  // of the runs besides the search
+  j["engine"] = engine_name(e.engine);
   j["hip_reference"] = obj.hip_reference();
   j["search_wall_time_s"] = res.wall_time;
   j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0).count();

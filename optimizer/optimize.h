@@ -148,9 +148,15 @@ class WalkerObjective {
   // independent runs (scenarios of this objective's model and snapshot) as one list through the
   // engine's lanes on all OpenMP threads, scored; the same as evaluate_schedule one by one.
   // ok (may be null) marks the runs that ran: without it the first error is rethrown; a run
-  // not begun before stop() (may be empty) returns true is not ok
+  // not begun before stop() (may be empty) returns true is not ok; errors (may be null) gets
+  // each run's error (null for a run that ran or did not begin)
   std::vector<Evaluation> evaluate_all(const std::vector<Scenario>& list, RunEngine e, std::vector<char>* ok = nullptr,
-                                       const std::function<bool()>& stop = {}) const;
+                                       const std::function<bool()>& stop = {},
+                                       std::vector<std::exception_ptr>* errors = nullptr) const;
+  // the search's rounds (opt::minimize_rounds): the points' schedules as one list through e;
+  // a point not run after stop() (may be empty) returns true is not evaluated
+  std::vector<opt::RoundValue> evaluate_round(const std::vector<std::vector<double>>& xs, RunEngine e,
+                                              const std::function<bool()>& stop = {}) const;
 
   const Scenario& scenario() const { return sc_; }
   const Snapshot* snapshot() const { return has_snap_ ? &snap_ : nullptr; }
@@ -187,10 +193,10 @@ size_t evaluation_budget(const OptimizeConfig& c);
 using EvaluationProgress = std::function<void(size_t done, size_t budget)>;
 
 // run the search and the independent verification; `interrupt` (may be null) stops it early
-// with the best so far. std::runtime_error when the scenario's steady gait is not reached. The
-// runs besides the search (the verification, the long run, the pushes-stop runs, the constant
-// scan's grid and each round of its edge bisections) run as lists through the engine `e`; the
-// search evaluates one point at a time per start
+// with the best so far. std::runtime_error when the scenario's steady gait is not reached. Every
+// list of independent runs goes through the engine `e`: the search's rounds (one point of each
+// start still searching, opt::minimize_rounds), the verification, the long run, the
+// pushes-stop runs, the constant scan's grid and each round of its edge bisections
 OptimizeOutput run_optimize(const OptimizeConfig& c, const std::atomic<bool>* interrupt = nullptr,
                             bool progress = false, const EvaluationProgress& on_evaluation = {}, RunEngine e = {});
 

@@ -4,12 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <mutex>
 
 #include "core/error.h"
 #include "core/model.h"
 #include "core/report.h"
 #include "core/snapshot.h"
+#include "sweep/batch.h"
 
 namespace reinit {
 
@@ -188,10 +188,13 @@ TuneEvaluation PolicyObjective::evaluate(const std::vector<double>& x, int threa
   SweepOptions opt;
   opt.threads = threads;
   opt.engine = cfg_.engine;
-  const MfptRun r = run_mfpt(c, opt, model_, snap_);
+  return scored(run_mfpt(c, opt, model_, snap_).records);
+}
+
+TuneEvaluation PolicyObjective::scored(std::vector<MfptRecord> records) const {
   TuneEvaluation e;
-  e.records = r.records;
-  const int K = c.sc.push_process.max_steps;
+  e.records = std::move(records);
+  const int K = cfg_.mfpt.sc.push_process.max_steps;
   e.estimates = mfpt_estimates(e.records, K);
   const double rmst = e.estimates["mfpt_steps"]["estimate"].get<double>();
   if (cfg_.objective == TuneObjective::mfpt) {
@@ -202,6 +205,31 @@ TuneEvaluation PolicyObjective::evaluate(const std::vector<double>& x, int threa
     e.objective = (1.0 - walking / R) + (1.0 - std::clamp(rmst / K, 0.0, 1.0)) / (2.0 * R);
   }
   return e;
+}
+
+std::vector<opt::RoundValue> PolicyObjective::evaluate_round(const std::vector<std::vector<double>>& xs, int threads,
+                                                             const std::function<bool()>& stop) const {
+  const size_t R = static_cast<size_t>(cfg_.mfpt.realisations), n = xs.size();
+  std::vector<MfptConfig> point(n, cfg_.mfpt);  // as run_mfpt prepares each point's policy
+  for (size_t i = 0; i < n; ++i) {
+    point[i].sc.phi_c_policy = policy(xs[i]);
+    prepare_policy(point[i].sc.phi_c_policy, model_, snap_, point[i].sc.dt);
+  }
+  std::vector<std::vector<MfptRecord>> recs(n, std::vector<MfptRecord>(R));
+  std::vector<size_t> ran(n, 0), first_at(n, R);
+  std::vector<opt::RoundValue> v(n);
+  stream_scenarios(
+      model_, n * R, [&](size_t k) { return realisation_scenario(point[k / R], static_cast<int>(k % R)); }, &snap_,
+      threads, RunEngine{cfg_.engine, 0},
+      [&](size_t k, const RunResult* r, std::exception_ptr err) {
+        const size_t i = k / R, j = k % R;
+        if (r) recs[i][j] = mfpt_record(static_cast<int>(j), *r), ++ran[i];
+        if (err && j < first_at[i]) v[i].error = err, first_at[i] = j;
+      },
+      stop);
+  for (size_t i = 0; i < n; ++i)
+    if (!v[i].error && ran[i] == R) v[i].evaluated = true, v[i].value = scored(std::move(recs[i])).objective;
+  return v;
 }
 
 Json PolicyObjective::mfpt_config(const std::vector<double>& x) const {
@@ -253,25 +281,19 @@ opt::DriverResult tune_search(const PolicyTuneConfig& c, const PolicyObjective& 
   static_cast<opt::SearchSettings&>(ds) = c.search;
   ds.x0 = x0;
   ds.interrupt = interrupt;
-  // starts in parallel (each candidate's realisations on one thread), or one start at a time
-  // with its realisations on every thread; the values do not depend on which
-  ds.parallel_starts = c.search.starts > 1 && threads > 1;
-  const int inner = ds.parallel_starts ? 1 : threads;
   std::vector<double> lo, hi;
   for (const TuneParameter& p : c.params) lo.push_back(p.lower), hi.push_back(p.upper);
-  std::mutex mu;
   size_t done = 0;
   const size_t budget = tune_evaluation_budget(c);
-  const auto f = [&](const std::vector<double>& x) {
-    if (interrupt && interrupt->load()) return ds.bad_value;
-    const double v = obj.evaluate(x, inner).objective;
-    if (on_evaluation) {
-      const std::lock_guard<std::mutex> lock(mu);
-      on_evaluation(std::min(++done, budget), budget);
-    }
+  const auto stopped = [interrupt] { return interrupt && interrupt->load(); };
+  // a round: the realisations of every start's point as one list on all threads
+  const auto f = [&](const std::vector<std::vector<double>>& xs) {
+    std::vector<opt::RoundValue> v = obj.evaluate_round(xs, threads, stopped);
+    for (const opt::RoundValue& r : v)
+      if (r.evaluated && on_evaluation) on_evaluation(std::min(++done, budget), budget);
     return v;
   };
-  return opt::minimize(f, lo, hi, ds);
+  return opt::minimize_rounds(f, lo, hi, ds);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -59,10 +60,17 @@ class PolicyObjective {
   PhiPolicy policy(const std::vector<double>& x) const;
   // run the realisations of the policy at x on `threads` threads
   TuneEvaluation evaluate(const std::vector<double>& x, int threads) const;
+  // the search's rounds (opt::minimize_rounds): the realisations of every point's policy as one
+  // list on `threads` threads through the config's engine, each point's value evaluate()'s; a
+  // point with a realisation not run after stop() (may be empty) returns true is not evaluated,
+  // one with a failing realisation has that error (the lowest realisation's)
+  std::vector<opt::RoundValue> evaluate_round(const std::vector<std::vector<double>>& xs, int threads,
+                                              const std::function<bool()>& stop = {}) const;
   // the mfpt config of the policy at x (`reinit mfpt` of it gives evaluate(x))
   Json mfpt_config(const std::vector<double>& x) const;
 
  private:
+  TuneEvaluation scored(std::vector<MfptRecord> records) const;  // estimates and objective
   PolicyTuneConfig cfg_;
   Model model_;
   Snapshot snap_;
