@@ -8,6 +8,7 @@
 #include <omp.h>
 
 #include "core/error.h"
+#include "core/lanes.h"
 #include "core/report.h"
 
 namespace reinit {
@@ -132,13 +133,19 @@ Evaluation WalkerObjective::evaluate_schedule(const std::vector<double>& values,
 std::vector<Evaluation> WalkerObjective::evaluate_all(const std::vector<Scenario>& list, RunEngine e,
                                                       std::vector<char>* ok, const std::function<bool()>& stop,
                                                       std::vector<std::exception_ptr>* errors) const {
+  return evaluate_list(list, e, omp_get_max_threads(), ok, stop, errors);
+}
+
+std::vector<Evaluation> WalkerObjective::evaluate_list(const std::vector<Scenario>& list, RunEngine e, int threads,
+                                                       std::vector<char>* ok, const std::function<bool()>& stop,
+                                                       std::vector<std::exception_ptr>* errors) const {
   std::vector<Evaluation> out(list.size());
   std::vector<char> ran(list.size(), 0);
   std::exception_ptr first;
   size_t first_at = list.size();
   if (errors) errors->assign(list.size(), nullptr);
   stream_scenarios(
-      model_, list.size(), [&](size_t k) { return list[k]; }, snapshot(), omp_get_max_threads(), e,
+      model_, list.size(), [&](size_t k) { return list[k]; }, snapshot(), threads, e,
       [&](size_t k, const RunResult* r, std::exception_ptr err) {
         if (r) out[k] = scored(*this, *r), ran[k] = 1;
         if (err && k < first_at) first = err, first_at = k;
@@ -157,9 +164,14 @@ std::vector<opt::RoundValue> WalkerObjective::evaluate_round(const std::vector<s
                                                              const std::function<bool()>& stop) const {
   std::vector<Scenario> list;
   for (const std::vector<double>& x : xs) list.push_back(scheduled(schedule(x), sc_));
+  int threads = omp_get_max_threads();
+  if (e.engine == Engine::batch) {
+    const size_t half = static_cast<size_t>(std::max(1, (e.width > 0 ? e.width : simd_lanes()) / 2));
+    threads = std::max(1, std::min(threads, static_cast<int>((xs.size() + half - 1) / half)));
+  }
   std::vector<char> ok;
   std::vector<std::exception_ptr> errors;
-  const std::vector<Evaluation> ev = evaluate_all(list, e, &ok, stop, &errors);
+  const std::vector<Evaluation> ev = evaluate_list(list, e, threads, &ok, stop, &errors);
   std::vector<opt::RoundValue> v(xs.size());
   for (size_t i = 0; i < xs.size(); ++i) v[i] = opt::RoundValue{ok[i] != 0, ev[i].objective, errors[i]};
   return v;

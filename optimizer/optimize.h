@@ -154,11 +154,21 @@ class WalkerObjective {
                                        const std::function<bool()>& stop = {},
                                        std::vector<std::exception_ptr>* errors = nullptr) const;
   // the search's rounds (opt::minimize_rounds): the points' schedules as one list through e;
-  // a point not run after stop() (may be empty) returns true is not evaluated
+  // a point not run after stop() (may be empty) returns true is not evaluated. The batch engine
+  // runs a round on as many threads as give each at least half the instruction set's lanes
+  // (4 starts on AVX-512: one thread at width 4, not two at width 2, which cost twice the CPU
+  // per walker-step and gain no wall time)
   std::vector<opt::RoundValue> evaluate_round(const std::vector<std::vector<double>>& xs, RunEngine e,
                                               const std::function<bool()>& stop = {}) const;
 
   const Scenario& scenario() const { return sc_; }
+
+ private:
+  std::vector<Evaluation> evaluate_list(const std::vector<Scenario>& list, RunEngine e, int threads, std::vector<char>* ok,
+                                        const std::function<bool()>& stop,
+                                        std::vector<std::exception_ptr>* errors) const;
+
+ public:
   const Snapshot* snapshot() const { return has_snap_ ? &snap_ : nullptr; }
   double hip_reference() const { return h_ref_; }  // lowest hip height of the unpushed gait [m]
 
