@@ -3,6 +3,7 @@
 // preemption) ends the search with the best so far and still writes the output (exit 130); a
 // second signal kills the process.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -101,6 +102,25 @@ int search_exit(const std::string& error, bool interrupted) {
   return 0;
 }
 
+// before a search: the outputs are not the inputs, and can be written
+void check_outputs(const OptimizeArgs& a, const Scenario& sc) {
+  check_distinct(scenario_inputs(a.config, sc), {{"--output", a.out}, {"--scenario", a.scenario}});
+  check_writable(a.out, "--output");
+  check_writable(a.scenario, "--scenario");
+}
+
+// run(stop flag, progress) under the stop signals (SIGINT, SIGTERM) and a progress bar of
+// evaluations (none with --quiet)
+template <class Run> auto with_progress(const OptimizeArgs& a, const Run& run) {
+  const StopSignals signals;
+  Progress bar("evaluations", "optimize");
+  EvaluationProgress show;
+  if (!a.quiet) show = [&bar](size_t d, size_t t) { bar(d, t); };
+  auto o = run(signals.flag(), show);
+  bar.end();
+  return o;
+}
+
 // a policy tuning's --dry-run: its budget, bounded by one timed evaluation (the starting policy)
 int tune_dry_run(const PolicyTuneConfig& c, int threads) {
   const size_t budget = tune_evaluation_budget(c);
@@ -136,18 +156,10 @@ int tune_command(const OptimizeArgs& a, const Json& doc) {
   c.engine = engine_from_options(a.engine, a.simd);
   const int threads = thread_count(a.threads);
   if (a.dry_run) return tune_dry_run(c, threads);
-  check_distinct(scenario_inputs(a.config, c.mfpt.sc), {{"--output", a.out}, {"--scenario", a.scenario}});
-  check_writable(a.out, "--output");
-  check_writable(a.scenario, "--scenario");
-  PolicyTuneOutput o;
-  {
-    const StopSignals signals;
-    Progress bar("evaluations", "optimize");
-    EvaluationProgress show;
-    if (!a.quiet) show = [&bar](size_t d, size_t t) { bar(d, t); };
-    o = run_policy_tune(c, threads, signals.flag(), !a.quiet, show);
-    bar.end();
-  }
+  check_outputs(a, c.mfpt.sc);
+  PolicyTuneOutput o = with_progress(a, [&](const std::atomic<bool>* stop, const EvaluationProgress& show) {
+    return run_policy_tune(c, threads, stop, !a.quiet, show);
+  });
   Json j = metadata();
   j["config_file"] = a.config;
   j["threads"] = threads;
@@ -165,18 +177,10 @@ int optimize_command(const OptimizeArgs& a) {
   const OptimizeConfig c = optimize_config_from_json(doc);
   const Engine engine = engine_from_options(a.engine, a.simd);
   if (a.dry_run) return dry_run(c);
-  check_distinct(scenario_inputs(a.config, c.scenario), {{"--output", a.out}, {"--scenario", a.scenario}});
-  check_writable(a.out, "--output");
-  check_writable(a.scenario, "--scenario");
-  OptimizeOutput o;
-  {
-    const StopSignals signals;
-    Progress bar("evaluations", "optimize");
-    EvaluationProgress show;
-    if (!a.quiet) show = [&bar](size_t d, size_t t) { bar(d, t); };
-    o = run_optimize(c, signals.flag(), !a.quiet, show, RunEngine{engine, 0});
-    bar.end();
-  }
+  check_outputs(a, c.scenario);
+  OptimizeOutput o = with_progress(a, [&](const std::atomic<bool>* stop, const EvaluationProgress& show) {
+    return run_optimize(c, stop, !a.quiet, show, RunEngine{engine, 0});
+  });
   Json j = metadata();
   j["config_file"] = a.config;
   for (auto it = o.json.begin(); it != o.json.end(); ++it) j[it.key()] = std::move(it.value());
