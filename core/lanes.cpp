@@ -1,7 +1,8 @@
 // Run-time dispatch of the lane physics: this file is compiled once per instruction set
 // (Highway's foreach_target re-includes it), each copy instantiating core/physics-inl.h for
 // widths 1, 2, 4 and 8; a width wider than the instruction set's vector runs as several
-// vectors side by side.
+// vectors side by side. The walker's kernels take the switches by sign (BySign), the switched
+// field's (core/switched_rhs.h) by mode bit (ByModes, NoteModes): the same physics.
 #include "core/lanes.h"
 
 #include <cmath>
@@ -38,7 +39,7 @@ void RhsLanes(int width, const Model& m, const LaneDiscrete& ld, const double* x
   WithWidth<kMaxLanes>(width, [&](auto d, size_t off) {
     using D = decltype(d);
     const DiscV<D> dv = LoadDisc(d, ld, off);
-    Rhs(d, m, dv, SoaIn<D>{d, x + off, w}, Soa<D>{d, dx + off, w}, Soa<D>{d, terms ? terms + off : nullptr, w});
+    Rhs(d, m, BySign{}, dv, SoaIn<D>{d, x + off, w}, Soa<D>{d, dx + off, w}, Soa<D>{d, terms ? terms + off : nullptr, w});
   });
 }
 
@@ -50,7 +51,7 @@ void ForcesLanes(int width, const Model& m, const LaneDiscrete& ld, const double
     const SoaIn<D> xs{d, x + off, w};
     V<D> qv[6];
     TermsV<D> tm;
-    Forces(d, m, dv, xs, Trig(d, xs), qv, tm);
+    Forces(d, m, BySign{}, dv, xs, Trig(d, xs), qv, tm);
     tm.u0 = hn::Zero(d);
     const Soa<D> qs{d, q + off, w};
     for (int i = 0; i < 6; ++i) qs.set(i, qv[i]);
@@ -64,8 +65,47 @@ void Rk4Lanes(int width, const Model& m, const LaneDiscrete& ld, double* x, cons
   WithWidth<kMaxLanes>(width, [&](auto d, size_t off) {
     using D = decltype(d);
     const DiscV<D> dv = LoadDisc(d, ld, off);
-    Rk4(d, m, dv, Soa<D>{d, x + off, w}, hn::LoadU(d, dt + off), work + off,
+    Rk4(d, m, BySign{}, dv, Soa<D>{d, x + off, w}, hn::LoadU(d, dt + off), work + off,
         Soa<D>{d, terms ? terms + off : nullptr, w});
+  });
+}
+
+// the switched field (ByModes: every lane with the same bits), its RK4 step, and its switching
+// functions (z: sw::count x width, switch k of lane j at z[k * width + j])
+void SwitchedRhsLanes(int width, const Model& m, const LaneDiscrete& ld, Modes modes, const double* x, double* dx) {
+  const size_t w = static_cast<size_t>(width);
+  WithWidth<kMaxLanes>(width, [&](auto d, size_t off) {
+    using D = decltype(d);
+    const DiscV<D> dv = LoadDisc(d, ld, off);
+    Rhs(d, m, ByModes{modes}, dv, SoaIn<D>{d, x + off, w}, Soa<D>{d, dx + off, w}, Soa<D>{d, nullptr, w});
+  });
+}
+
+void SwitchedRk4Lanes(int width, const Model& m, const LaneDiscrete& ld, Modes modes, double* x, const double* dt,
+                      double* work) {
+  const size_t w = static_cast<size_t>(width);
+  WithWidth<kMaxLanes>(width, [&](auto d, size_t off) {
+    using D = decltype(d);
+    const DiscV<D> dv = LoadDisc(d, ld, off);
+    Rk4(d, m, ByModes{modes}, dv, Soa<D>{d, x + off, w}, hn::LoadU(d, dt + off), work + off, Soa<D>{d, nullptr, w});
+  });
+}
+
+void SwitchValuesLanes(int width, const Model& m, const LaneDiscrete& ld, Modes modes, const double* x, double* z) {
+  const size_t w = static_cast<size_t>(width);
+  WithWidth<kMaxLanes>(width, [&](auto d, size_t off) {
+    using D = decltype(d);
+    const DiscV<D> dv = LoadDisc(d, ld, off);
+    const SoaIn<D> xs{d, x + off, w};
+    V<D> zv[sw::count];
+    for (int k = 0; k < sw::count; ++k) zv[k] = hn::Zero(d);
+    const NoteModes<D> pol{{modes}, zv};
+    V<D> q[6], in[kNeurons];
+    TermsV<D> tm;
+    Forces(d, m, pol, dv, xs, Trig(d, xs), q, tm);
+    NeuralInputs(d, m, pol, xs, in);
+    const Soa<D> zs{d, z + off, w};
+    for (int k = 0; k < sw::count; ++k) zs.set(k, zv[k]);
   });
 }
 
@@ -159,6 +199,9 @@ HWY_EXPORT(RhsLanes);
 HWY_EXPORT(Rk4Lanes);
 HWY_EXPORT(ForcesLanes);
 HWY_EXPORT(SinCosLanes);
+HWY_EXPORT(SwitchedRhsLanes);
+HWY_EXPORT(SwitchedRk4Lanes);
+HWY_EXPORT(SwitchValuesLanes);
 HWY_EXPORT(GuardsLanes);
 HWY_EXPORT(TargetNameHere);
 HWY_EXPORT(LanesHere);
@@ -212,6 +255,19 @@ void guards_lanes(int width, const Model& m, const LaneDiscrete& d, const double
 
 void sincos_lanes(int width, const double* a, double* s, double* c, size_t n) {
   HWY_DYNAMIC_DISPATCH(SinCosLanes)(width, a, s, c, n);
+}
+
+void switched_rhs_lanes(int width, const Model& m, const LaneDiscrete& d, Modes modes, const double* x, double* dx) {
+  HWY_DYNAMIC_DISPATCH(SwitchedRhsLanes)(width, m, d, modes, x, dx);
+}
+
+void switched_rk4_lanes(int width, const Model& m, const LaneDiscrete& d, Modes modes, double* x, const double* dt,
+                        double* work) {
+  HWY_DYNAMIC_DISPATCH(SwitchedRk4Lanes)(width, m, d, modes, x, dt, work);
+}
+
+void switch_values_lanes(int width, const Model& m, const LaneDiscrete& d, Modes modes, const double* x, double* z) {
+  HWY_DYNAMIC_DISPATCH(SwitchValuesLanes)(width, m, d, modes, x, z);
 }
 
 }  // namespace reinit

@@ -12,6 +12,7 @@
 
 #include "core/model.h"
 #include "core/state.h"
+#include "core/switches.h"
 
 namespace reinit {
 
@@ -65,6 +66,14 @@ struct LaneTrack {
 // updated as Run::end_step updates a run's peaks and lowest hip height
 void guards_lanes(int width, const Model& m, const LaneDiscrete& d, const double* x0, const double* x,
                   const double* terms, LaneTrack& track, double* fire);
+
+// the switched field (core/switched_rhs.h) of `width` walkers, all with the switches `modes`:
+// dx/dt, an RK4 step (work as rk4_lanes'), and the switching functions z (sw::count x width,
+// the clip's with the other bits as given)
+void switched_rhs_lanes(int width, const Model& m, const LaneDiscrete& d, Modes modes, const double* x, double* dx);
+void switched_rk4_lanes(int width, const Model& m, const LaneDiscrete& d, Modes modes, double* x, const double* dt,
+                        double* work);
+void switch_values_lanes(int width, const Model& m, const LaneDiscrete& d, Modes modes, const double* x, double* z);
 
 // sin and cos of n angles (n a multiple of width) as the lanes compute them, for tests and benchmarks
 void sincos_lanes(int width, const double* a, double* s, double* c, size_t n);

@@ -24,6 +24,7 @@
 #include "core/lanes.h"
 #include "core/model.h"
 #include "core/sleef_decl.h"
+#include "core/switches.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace reinit {
@@ -87,14 +88,102 @@ HWY_INLINE void SinCos(D d, V<D> a, V<D>& s, V<D>& c) {
 #endif
 }
 
+// Switch policies. Every switch k of the field (core/switches.h) is decided by one, given z_k
+// as the equations compute it: BySign by its sign (the walker's field), ByModes by mode bit k
+// (one smooth piece of the field, extended past its switches: the switched field), NoteModes
+// as ByModes, recording each z_k on the way (switch_values). The walker's code is BySign's, the
+// decisions as the scalar code takes them, inlined; a policy is never stored or dispatched.
+struct BySign {
+  // switch k on: z > 0
+  template <class D>
+  HWY_INLINE hn::Mask<D> On(D d, int, V<D> z) const {
+    return hn::Gt(z, hn::Zero(d));
+  }
+  // the other side of switch k: z < 0
+  template <class D>
+  HWY_INLINE hn::Mask<D> Under(D d, int, V<D> z) const {
+    return hn::Lt(z, hn::Zero(d));
+  }
+  // switch k on: a > b (z = a - b)
+  template <class D>
+  HWY_INLINE hn::Mask<D> Above(D, int, V<D> a, V<D> b) const {
+    return hn::Gt(a, b);
+  }
+  // v within [lo, hi] (switches clip_high + leg: v > hi and clip_low + leg: v < lo)
+  template <class D>
+  HWY_INLINE V<D> Clip(D, int, V<D> v, V<D> lo, V<D> hi) const {
+    return hn::Min(hn::Max(v, lo), hi);
+  }
+  // z_k of a switch this field does not test here (the posture's with the controller off)
+  template <class D>
+  HWY_INLINE void Note(D, int, V<D>) const {}
+};
+
+// every lane with the same bits
+struct ByModes {
+  Modes md;
+  template <class D>
+  HWY_INLINE hn::Mask<D> Bit(D d, int k) const {
+    return hn::FirstN(d, on(md, k) ? hn::Lanes(d) : 0);
+  }
+  template <class D>
+  HWY_INLINE hn::Mask<D> On(D d, int k, V<D>) const {
+    return Bit(d, k);
+  }
+  template <class D>
+  HWY_INLINE hn::Mask<D> Under(D d, int k, V<D>) const {
+    return hn::Not(Bit(d, k));
+  }
+  template <class D>
+  HWY_INLINE hn::Mask<D> Above(D d, int k, V<D>, V<D>) const {
+    return Bit(d, k);
+  }
+  template <class D>
+  HWY_INLINE V<D> Clip(D d, int leg, V<D> v, V<D> lo, V<D> hi) const {
+    return hn::IfThenElse(Bit(d, sw::clip_high + leg), hi, hn::IfThenElse(Bit(d, sw::clip_low + leg), lo, v));
+  }
+  template <class D>
+  HWY_INLINE void Note(D, int, V<D>) const {}
+};
+
+// ByModes, with z_k written to z[k] at every decision and note
 template <class D>
-HWY_INLINE V<D> Relu(D d, V<D> z) {
-  return hn::IfThenElseZero(hn::Gt(z, hn::Zero(d)), z);
+struct NoteModes : ByModes {
+  V<D>* z;
+  HWY_INLINE hn::Mask<D> On(D d, int k, V<D> zk) const {
+    z[k] = zk;
+    return Bit(d, k);
+  }
+  HWY_INLINE hn::Mask<D> Under(D d, int k, V<D> zk) const {
+    z[k] = zk;
+    return hn::Not(Bit(d, k));
+  }
+  HWY_INLINE hn::Mask<D> Above(D d, int k, V<D> a, V<D> b) const {
+    z[k] = a - b;
+    return Bit(d, k);
+  }
+  HWY_INLINE V<D> Clip(D d, int leg, V<D> v, V<D> lo, V<D> hi) const {
+    z[sw::clip_high + leg] = v - hi;
+    z[sw::clip_low + leg] = lo - v;
+    return ByModes::Clip(d, leg, v, lo, hi);
+  }
+  HWY_INLINE void Note(D, int k, V<D> zk) const { z[k] = zk; }
+};
+
+// f(z) = max(0, z) and g(z) of switch k, and g(-z)
+template <class D, class P>
+HWY_INLINE V<D> Relu(D d, const P& pol, int k, V<D> z) {
+  return hn::IfThenElseZero(pol.On(d, k, z), z);
 }
 
-template <class D>
-HWY_INLINE V<D> Step(D d, V<D> z) {
-  return hn::IfThenElseZero(hn::Gt(z, hn::Zero(d)), hn::Set(d, 1.0));
+template <class D, class P>
+HWY_INLINE V<D> Step(D d, const P& pol, int k, V<D> z) {
+  return hn::IfThenElseZero(pol.On(d, k, z), hn::Set(d, 1.0));
+}
+
+template <class D, class P>
+HWY_INLINE V<D> StepUnder(D d, const P& pol, int k, V<D> z) {
+  return hn::IfThenElseZero(pol.Under(d, k, z), hn::Set(d, 1.0));
 }
 
 template <class D>
@@ -159,18 +248,19 @@ template <class D>
 struct KinV {
   V<D> xd3, xd4, xd5, xd6;
   V<D> s, sd, kl, kld, kr, krd;
-  V<D> cl, cr;
+  V<D> cl, cr;  // clearances
+  V<D> zl, zr;  // the below switches' z: -clearance
 };
 
 // spring-damper ground on one ankle (Appendix A)
-template <class D>
-HWY_INLINE void GroundForce(D d, const GroundParams& g, const AnkleV<D>& a, V<D> clear, hn::Mask<D> contact,
-                            V<D> anchor, V<D>& fx, V<D>& fy) {
+template <class D, class P>
+HWY_INLINE void GroundForce(D d, const P& pol, Leg leg, const GroundParams& g, const AnkleV<D>& a, V<D> clear,
+                            V<D> z_below, hn::Mask<D> contact, V<D> anchor, V<D>& fx, V<D>& fy) {
   const V<D> x0 = hn::IfThenElse(contact, anchor, a.x);  // no anchor set yet: no spring force
   const V<D> nk = hn::Set(d, -g.k_g), bg = hn::Set(d, g.b_g);
-  const hn::Mask<D> inside = hn::Lt(clear, hn::Zero(d));
+  const hn::Mask<D> inside = pol.On(d, sw::below + leg, z_below);
   fx = hn::IfThenElseZero(inside, nk * (a.x - x0) - bg * a.xd);
-  fy = hn::IfThenElseZero(inside, nk * clear + bg * Relu(d, hn::Neg(a.yd)));
+  fy = hn::IfThenElseZero(inside, nk * clear + bg * Relu(d, pol, sw::foot_down + leg, hn::Neg(a.yd)));
 }
 
 template <class D, class X>
@@ -183,79 +273,91 @@ HWY_INLINE KinV<D> JointKinematics(const X& x) {
   return k;
 }
 
-template <class D, class X>
-HWY_INLINE void GroundStage(D d, const Model& m, const DiscV<D>& dv, const X& x, const TrigV<D>& t, KinV<D>& k,
-                            TermsV<D>& out) {
+template <class D, class P, class X>
+HWY_INLINE void GroundStage(D d, const Model& m, const P& pol, const DiscV<D>& dv, const X& x, const TrigV<D>& t,
+                            KinV<D>& k, TermsV<D>& out) {
   const ModelParams& p = m.params;
   const AnkleV<D> al = AnkleOf(d, p.body, x, t, kLeft), ar = AnkleOf(d, p.body, x, t, kRight);
   k.cl = al.y - TerrainHeight(d, p.ground, al.x);
   k.cr = ar.y - TerrainHeight(d, p.ground, ar.x);
-  GroundForce(d, p.ground, al, k.cl, dv.contact_l, dv.anchor_l, out.F_g[0], out.F_g[1]);
-  GroundForce(d, p.ground, ar, k.cr, dv.contact_r, dv.anchor_r, out.F_g[2], out.F_g[3]);
+  k.zl = hn::Neg(k.cl), k.zr = hn::Neg(k.cr);
+  GroundForce(d, pol, kLeft, p.ground, al, k.cl, k.zl, dv.contact_l, dv.anchor_l, out.F_g[0], out.F_g[1]);
+  GroundForce(d, pol, kRight, p.ground, ar, k.cr, k.zr, dv.contact_r, dv.anchor_r, out.F_g[2], out.F_g[3]);
 }
 
 // hip spread and knee flexion limiters gated by the hip flexor neurons 1 and 7
-template <class D, class X>
-HWY_INLINE void LimiterStage(D d, const Model& m, const X& x, const KinV<D>& k, V<D> lim[4]) {
+template <class D, class P, class X>
+HWY_INLINE void LimiterStage(D d, const Model& m, const P& pol, const X& x, const KinV<D>& k, V<D> lim[4]) {
   const JointParams& jp = m.params.joints;
-  const V<D> g_l = Step(d, x[ix::u(0)]), g_r = Step(d, x[ix::u(6)]);
+  const V<D> g_l = Step(d, pol, sw::neuron + 0, x[ix::u(0)]), g_r = Step(d, pol, sw::neuron + 6, x[ix::u(6)]);
   const V<D> xh = hn::Set(d, jp.x_h), xk = hn::Set(d, jp.x_k);
   const V<D> eh_l = k.s - xh, eh_r = hn::Neg(k.s) - xh;
   const V<D> ek_l = k.kl - xk, ek_r = k.kr - xk;
   const V<D> he = hn::Set(d, m.hip_limit_e), pv1 = hn::Set(d, jp.p_v1);
   const V<D> pe2 = hn::Set(d, jp.p_e2), kv = hn::Set(d, m.knee_limit_v);
-  lim[0] = g_l * Step(d, eh_l) * (he * eh_l - pv1 * k.sd);
-  lim[1] = g_r * Step(d, eh_r) * (he * eh_r + pv1 * k.sd);
-  lim[2] = g_l * Step(d, ek_l) * (pe2 * ek_l + kv * k.kld);
-  lim[3] = g_r * Step(d, ek_r) * (pe2 * ek_r + kv * k.krd);
+  lim[0] = g_l * Step(d, pol, sw::hip_limit, eh_l) * (he * eh_l - pv1 * k.sd);
+  lim[1] = g_r * Step(d, pol, sw::hip_limit + 1, eh_r) * (he * eh_r + pv1 * k.sd);
+  lim[2] = g_l * Step(d, pol, sw::knee_limit, ek_l) * (pe2 * ek_l + kv * k.kld);
+  lim[3] = g_r * Step(d, pol, sw::knee_limit + 1, ek_r) * (pe2 * ek_r + kv * k.krd);
 }
 
 // active torques T_r1..T_r6; the ankle's stance gain acts only with the foot below the terrain
-template <class D, class X>
-HWY_INLINE void ActiveStage(D d, const Model& m, const X& x, const KinV<D>& k, const V<D> lim[4],
+template <class D, class P, class X>
+HWY_INLINE void ActiveStage(D d, const Model& m, const P& pol, const X& x, const KinV<D>& k, const V<D> lim[4],
                             TermsV<D>& out) {
   const JointParams& jp = m.params.joints;
-  auto fu = [&](int i) { return Relu(d, x[ix::u(i)]); };
+  auto fu = [&](int i) { return Relu(d, pol, sw::neuron + i, x[ix::u(i)]); };
   auto g = [&](double v) { return hn::Set(d, v); };
   out.T_r[0] = g(jp.p1) * fu(0) - g(jp.p2) * fu(1) + lim[0];
   out.T_r[1] = g(jp.p3) * fu(m.tr2_neuron) - g(jp.p4) * fu(3) + lim[2];
-  out.T_r[2] = g(jp.p5) * fu(4) - g(jp.p6) * fu(5) * Step(d, hn::Neg(k.cl));
+  out.T_r[2] = g(jp.p5) * fu(4) - g(jp.p6) * fu(5) * Step(d, pol, sw::below, k.zl);
   out.T_r[3] = g(jp.p1) * fu(6) - g(jp.p2) * fu(7) + lim[1];
   out.T_r[4] = g(jp.p3) * fu(8) - g(jp.p4) * fu(9) + lim[3];
-  out.T_r[5] = g(jp.p5) * fu(10) - g(jp.p6) * fu(11) * Step(d, hn::Neg(k.cr));
+  out.T_r[5] = g(jp.p5) * fu(10) - g(jp.p6) * fu(11) * Step(d, pol, sw::below + 1, k.zr);
 }
 
 // passive torques: the knee stop on hyperextension and joint damping
-template <class D>
-HWY_INLINE void PassiveStage(D d, const Model& m, const KinV<D>& k, TermsV<D>& out) {
+template <class D, class P>
+HWY_INLINE void PassiveStage(D d, const Model& m, const P& pol, const KinV<D>& k, TermsV<D>& out) {
   const V<D> b = hn::Set(d, m.params.joints.b);
   const V<D> hl = hn::Neg(k.kl), hld = hn::Neg(k.kld), hr = hn::Neg(k.kr), hrd = hn::Neg(k.krd);
   const V<D> sk = hn::Set(d, m.knee_stop_k), sb = hn::Set(d, m.knee_stop_b);
-  const V<D> Kl = sk * Relu(d, hl) + sb * Step(d, hl) * hld;
-  const V<D> Kr = sk * Relu(d, hr) + sb * Step(d, hr) * hrd;
+  const V<D> Kl = sk * Relu(d, pol, sw::knee_stop, hl) + sb * Step(d, pol, sw::knee_stop, hl) * hld;
+  const V<D> Kr = sk * Relu(d, pol, sw::knee_stop + 1, hr) + sb * Step(d, pol, sw::knee_stop + 1, hr) * hrd;
   out.T_p[0] = Kl - b * (k.xd3 - k.xd5) - b * (k.xd3 - k.xd4);
   out.T_p[1] = hn::Neg(Kl) - b * (k.xd4 - k.xd3) - b * k.xd4;
   out.T_p[2] = Kr - b * (k.xd5 - k.xd3) - b * (k.xd5 - k.xd6);
   out.T_p[3] = hn::Neg(Kr) - b * (k.xd6 - k.xd5) - b * k.xd6;
 }
 
-// posture controller (eq 2.4) on the knees
-template <class D, class X>
-HWY_INLINE void PostureStage(D d, const Model& m, const DiscV<D>& dv, const X& x, const KinV<D>& k,
+// posture controller (eq 2.4) on the knees; with it off, its switches are noted, the clip's off
+template <class D, class P, class X>
+HWY_INLINE void PostureStage(D d, const Model& m, const P& pol, const DiscV<D>& dv, const X& x, const KinV<D>& k,
                              TermsV<D>& out) {
   out.T_bsp[0] = out.T_bsp[1] = hn::Zero(d);
   const PostureParams& pp = m.params.posture;
-  if (!pp.enabled) return;
   const V<D> el = k.kl - dv.phi_c, er = k.kr - dv.phi_c;
+  if (!pp.enabled) {
+    const V<D> never = hn::Set(d, -1.0);
+    for (int leg = 0; leg < 2; ++leg) {
+      pol.Note(d, sw::posture_err + leg, leg == kLeft ? el : er);
+      pol.Note(d, sw::clip_high + leg, never);
+      pol.Note(d, sw::clip_low + leg, never);
+    }
+    return;
+  }
   const V<D> up1 = x[ix::up1], up2 = x[ix::up2];
   const V<D> pb1 = hn::Set(d, pp.p_b1), pb2 = hn::Set(d, m.posture_b2), al = hn::Set(d, pp.alpha);
   const V<D> always = hn::Set(d, m.antagonist_always), dl = hn::Set(d, pp.delta), ndl = hn::Set(d, -pp.delta);
-  const V<D> Tl = Step(d, up1) * Step(d, k.cl) * Step(d, el) * (pb1 * el + pb2 * k.kld);
-  const V<D> Tr = Step(d, up2) * Step(d, k.cr) * Step(d, er) * (pb1 * er + pb2 * k.krd);
-  const V<D> Al = al * Relu(d, up1) * hn::Max(Step(d, k.cl) * Step(d, hn::Neg(el)), always);
-  const V<D> Ar = al * Relu(d, up2) * hn::Max(Step(d, k.cr) * Step(d, hn::Neg(er)), always);
-  out.T_bsp[0] = hn::Min(hn::Max(Tl - Al, ndl), dl);
-  out.T_bsp[1] = hn::Min(hn::Max(Tr - Ar, ndl), dl);
+  const int p1 = sw::neuron + 12, p2 = sw::neuron + 13, el_k = sw::posture_err, er_k = sw::posture_err + 1;
+  // g(clearance) is the below switch's other side
+  const V<D> gcl = StepUnder(d, pol, sw::below, k.zl), gcr = StepUnder(d, pol, sw::below + 1, k.zr);
+  const V<D> Tl = Step(d, pol, p1, up1) * gcl * Step(d, pol, el_k, el) * (pb1 * el + pb2 * k.kld);
+  const V<D> Tr = Step(d, pol, p2, up2) * gcr * Step(d, pol, er_k, er) * (pb1 * er + pb2 * k.krd);
+  const V<D> Al = al * Relu(d, pol, p1, up1) * hn::Max(gcl * StepUnder(d, pol, el_k, el), always);
+  const V<D> Ar = al * Relu(d, pol, p2, up2) * hn::Max(gcr * StepUnder(d, pol, er_k, er), always);
+  out.T_bsp[0] = pol.Clip(d, kLeft, Tl - Al, ndl, dl);
+  out.T_bsp[1] = pol.Clip(d, kRight, Tr - Ar, ndl, dl);
 }
 
 // Q of Appendix A: velocity products, gravity, ground forces, the push and the joint torques
@@ -281,16 +383,16 @@ HWY_INLINE void Assemble(D d, const Model& m, const DiscV<D>& dv, const TrigV<D>
   q[5] = hn::Neg(B56) * s65 * x5d2 - g(m.G6) * t.s6 + Fg3 * l4 * t.c6 + Fg4 * l4 * t.s6 + P[3] + T[4] - T[5] + Tbr;
 }
 
-template <class D, class X>
-HWY_INLINE void Forces(D d, const Model& m, const DiscV<D>& dv, const X& x, const TrigV<D>& t, V<D>* q,
-                       TermsV<D>& out) {
+template <class D, class P, class X>
+HWY_INLINE void Forces(D d, const Model& m, const P& pol, const DiscV<D>& dv, const X& x, const TrigV<D>& t,
+                       V<D>* q, TermsV<D>& out) {
   KinV<D> k = JointKinematics<D>(x);
-  GroundStage(d, m, dv, x, t, k, out);
+  GroundStage(d, m, pol, dv, x, t, k, out);
   V<D> lim[4];
-  LimiterStage(d, m, x, k, lim);
-  ActiveStage(d, m, x, k, lim, out);
-  PassiveStage(d, m, k, out);
-  PostureStage(d, m, dv, x, k, out);
+  LimiterStage(d, m, pol, x, k, lim);
+  ActiveStage(d, m, pol, x, k, lim, out);
+  PassiveStage(d, m, pol, k, out);
+  PostureStage(d, m, pol, dv, x, k, out);
   Assemble(d, m, dv, t, k, out, q);
 }
 
@@ -326,17 +428,20 @@ HWY_INLINE void SolveBody(D d, const Model& m, const TrigV<D>& t, const V<D>* q,
   a[5] = wr6 - (Wr6x * ax + Wr6y * ay);
 }
 
-// the neurons: tau ud = u - v - u^3/3 + sum_j w f(u_j) + u0 + E_i;  vd = r (u + a - b v)
-template <class D, class X>
-HWY_INLINE void Neurons(D d, const Model& m, const X& x, const Soa<D>& dx, V<D>& u0_out) {
+// the neurons' inputs u0 + E_i + sum_j w f(u_j) (in) and the tonic input u0 (returned); the
+// neurons' own switches noted (a neuron no synapse, torque or gate reads has one too)
+template <class D, class P, class X>
+HWY_INLINE V<D> NeuralInputs(D d, const Model& m, const P& pol, const X& x, V<D>* in) {
   const NeuralParams& np = m.params.neural;
+  for (int i = 0; i < kNeurons; ++i) pol.Note(d, sw::neuron + i, x[ix::u(i)]);
   const V<D> h = x[ix::x2] - TerrainHeight(d, m.params.ground, x[ix::x1]);
-  const V<D> u0 = hn::IfThenElseZero(hn::Gt(h, hn::Set(d, np.Gamma)), hn::Set(d, np.gamma));
-  u0_out = u0;
-  V<D> in[kNeurons];
+  const V<D> u0 = hn::IfThenElseZero(pol.Above(d, sw::tonic, h, hn::Set(d, np.Gamma)), hn::Set(d, np.gamma));
   for (int i = 0; i < kNeurons; ++i) in[i] = u0;
+  const V<D> z3 = hn::Neg(x[ix::x3]), z5 = hn::Neg(x[ix::x5]);
+  pol.Note(d, sw::feedback, z3);
+  pol.Note(d, sw::feedback + 1, z5);
   if (np.feedback) {
-    const V<D> E = Relu(d, hn::Neg(x[ix::x3])) - Relu(d, hn::Neg(x[ix::x5]));
+    const V<D> E = Relu(d, pol, sw::feedback, z3) - Relu(d, pol, sw::feedback + 1, z5);
     in[0] = in[0] + E;
     in[1] = in[1] - E;
     in[6] = in[6] - E;
@@ -344,8 +449,17 @@ HWY_INLINE void Neurons(D d, const Model& m, const X& x, const Soa<D>& dx, V<D>&
   }
   for (int c = 0; c < m.n_conn; ++c) {
     const Connection& k = m.conn[c];
-    in[k.to] = in[k.to] + hn::Set(d, k.w) * Relu(d, x[ix::u(k.from)]);
+    in[k.to] = in[k.to] + hn::Set(d, k.w) * Relu(d, pol, sw::neuron + k.from, x[ix::u(k.from)]);
   }
+  return u0;
+}
+
+// the neurons: tau ud = u - v - u^3/3 + sum_j w f(u_j) + u0 + E_i;  vd = r (u + a - b v)
+template <class D, class P, class X>
+HWY_INLINE void Neurons(D d, const Model& m, const P& pol, const X& x, const Soa<D>& dx, V<D>& u0_out) {
+  const NeuralParams& np = m.params.neural;
+  V<D> in[kNeurons];
+  u0_out = NeuralInputs(d, m, pol, x, in);
   const V<D> third = hn::Set(d, 3.0), a = hn::Set(d, np.a), b = hn::Set(d, np.b);
   for (int i = 0; i < kNeurons; ++i) {
     const V<D> u = x[ix::u(i)], v = x[ix::v(i)];
@@ -364,40 +478,40 @@ HWY_INLINE void StoreTerms(const TermsV<D>& t, const Soa<D>& out) {
 }
 
 // dx/dt of the kernel's lanes; terms (kTermsSize components) when terms.p is non-null
-template <class D>
-HWY_INLINE void Rhs(D d, const Model& m, const DiscV<D>& dv, const SoaIn<D>& x, const Soa<D>& dx,
+template <class D, class P>
+HWY_INLINE void Rhs(D d, const Model& m, const P& pol, const DiscV<D>& dv, const SoaIn<D>& x, const Soa<D>& dx,
                     const Soa<D>& terms) {
   const TrigV<D> t = Trig(d, x);
   V<D> q[6], a[6];
   TermsV<D> tm;
-  Forces(d, m, dv, x, t, q, tm);
+  Forces(d, m, pol, dv, x, t, q, tm);
   SolveBody(d, m, t, q, a);
   for (int i = 0; i < 6; ++i) {
     dx.set(i, x[6 + i]);
     dx.set(6 + i, a[i]);
   }
-  Neurons(d, m, x, dx, tm.u0);
+  Neurons(d, m, pol, x, dx, tm.u0);
   if (terms.p) StoreTerms(tm, terms);
 }
 
 // one classic RK4 step of the kernel's lanes, in place, each lane with its own dt; the stage
 // buffers are five state-sized blocks at work (offset to the kernel's first lane, with x's
 // stride); terms of the first stage when terms.p is non-null
-template <class D>
-HWY_INLINE void Rk4(D d, const Model& m, const DiscV<D>& dv, const Soa<D>& x, V<D> dt, double* work,
+template <class D, class P>
+HWY_INLINE void Rk4(D d, const Model& m, const P& pol, const DiscV<D>& dv, const Soa<D>& x, V<D> dt, double* work,
                     const Soa<D>& terms) {
   const size_t n = static_cast<size_t>(kStateSize) * x.stride;
   const Soa<D> k1{d, work, x.stride}, k2{d, work + n, x.stride}, k3{d, work + 2 * n, x.stride};
   const Soa<D> k4{d, work + 3 * n, x.stride}, tmp{d, work + 4 * n, x.stride};
   const Soa<D> none{d, nullptr, x.stride};
   const V<D> h2 = hn::Set(d, 0.5) * dt, h6 = dt / hn::Set(d, 6.0), two = hn::Set(d, 2.0);
-  Rhs(d, m, dv, SoaIn<D>{d, x.p, x.stride}, k1, terms);
+  Rhs(d, m, pol, dv, SoaIn<D>{d, x.p, x.stride}, k1, terms);
   for (int i = 0; i < kStateSize; ++i) tmp.set(i, x[i] + h2 * k1[i]);
-  Rhs(d, m, dv, SoaIn<D>{d, tmp.p, x.stride}, k2, none);
+  Rhs(d, m, pol, dv, SoaIn<D>{d, tmp.p, x.stride}, k2, none);
   for (int i = 0; i < kStateSize; ++i) tmp.set(i, x[i] + h2 * k2[i]);
-  Rhs(d, m, dv, SoaIn<D>{d, tmp.p, x.stride}, k3, none);
+  Rhs(d, m, pol, dv, SoaIn<D>{d, tmp.p, x.stride}, k3, none);
   for (int i = 0; i < kStateSize; ++i) tmp.set(i, x[i] + dt * k3[i]);
-  Rhs(d, m, dv, SoaIn<D>{d, tmp.p, x.stride}, k4, none);
+  Rhs(d, m, pol, dv, SoaIn<D>{d, tmp.p, x.stride}, k4, none);
   for (int i = 0; i < kStateSize; ++i) x.set(i, x[i] + h6 * (k1[i] + two * (k2[i] + k3[i]) + k4[i]));
 }
 

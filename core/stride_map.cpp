@@ -5,20 +5,13 @@
 
 #include <Eigen/Dense>
 
-#include "core/rk4.h"
+#include "core/lanes.h"
 
 namespace reinit {
 
 namespace {
 
 constexpr int kMaxEvents = 20000;  // per stride: more is chatter on a switch
-
-struct Frozen {
-  const Model* m;
-  const Discrete* d;
-  Modes md;
-  void operator()(const State& x, State& dx) const { switched_rhs(*m, *d, md, x, dx); }
-};
 
 inline bool side(double z) { return z > 0.0; }
 
@@ -70,7 +63,10 @@ class Located {
  private:
   void partial(State& y, double h, Stride& s) {
     if (h <= 0.0) return;
-    rk4_.step(Frozen{&m_, &d_, md_}, y, h);
+    // the walker's RK4 step (core/physics-inl.h) of the switched field
+    LaneDiscrete ld;
+    ld.set(0, d_);
+    switched_rk4_lanes(1, m_, ld, md_, y.data(), &h, work_.data());
     ++s.rk4_steps;
   }
 
@@ -135,7 +131,7 @@ class Located {
   Discrete d_;
   Modes md_ = 0;
   double t_ = 0;
-  Rk4<State> rk4_;
+  std::array<double, rk4_work_size(1)> work_{};
 };
 
 // fall or divergence per the model's fall rules, or "" while walking

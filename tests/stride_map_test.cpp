@@ -6,10 +6,13 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <Eigen/Dense>
 
 #include "core/gait_stability.h"
+#include "core/lanes.h"
+#include "core/rk4.h"
 #include "core/simulate.h"
 
 using namespace reinit;
@@ -51,6 +54,117 @@ TEST_CASE("the frozen-switch right-hand side is rhs() with the state's own switc
     for (int i = 0; i < kStateSize; ++i) REQUIRE(a[i] == b[i]);
   }
   CHECK(seen == (Modes{1} << sw::count) - 1);  // every switch was on somewhere
+}
+
+TEST_CASE("the switching functions are the expressions the field tests, written out", "[stride_map]") {
+  std::mt19937 rng(11);
+  ModelParams p;
+  p.posture.delta = 5.0;
+  const Model on_model = make_model(p);
+  p.posture.enabled = false;
+  p.neural.feedback = false;
+  const Model off_model = make_model(p);
+  int clip_checked = 0;
+  for (int n = 0; n < 400; ++n) {
+    const Model& m = n % 2 ? on_model : off_model;
+    const State x = random_state(rng);
+    Discrete d;
+    d.contact[kLeft] = n % 3 == 0, d.contact[kRight] = n % 5 == 0;
+    d.anchor[kLeft] = x[ix::x1] + 0.1, d.anchor[kRight] = x[ix::x1] - 0.2;
+    const Modes md = modes_of(m, d, x);
+    double z[sw::count];
+    switch_values(m, d, md, x, z);
+    const JointParams& jp = m.params.joints;
+    const double s = x[ix::x3] - x[ix::x5];
+    for (int i = 0; i < kNeurons; ++i) REQUIRE(z[sw::neuron + i] == x[ix::u(i)]);
+    for (Leg leg : {kLeft, kRight}) {
+      const double k = knee_angle(x, leg);
+      REQUIRE(z[sw::below + leg] == -clearance(m, x, leg));
+      REQUIRE(z[sw::hip_limit + leg] == (leg == kLeft ? s : -s) - jp.x_h);
+      REQUIRE(z[sw::knee_limit + leg] == k - jp.x_k);
+      REQUIRE(z[sw::knee_stop + leg] == -k);
+      REQUIRE(z[sw::posture_err + leg] == k - d.phi_c);
+      REQUIRE(z[sw::foot_down + leg] == -ankle(m, x, leg).yd);
+    }
+    REQUIRE(z[sw::tonic] == x[ix::x2] - terrain_height(m.params.ground, x[ix::x1]) - m.params.neural.Gamma);
+    REQUIRE(z[sw::feedback] == -x[ix::x3]);
+    REQUIRE(z[sw::feedback + 1] == -x[ix::x5]);
+    Terms t;
+    State dx;
+    rhs(m, d, x, dx, &t);
+    for (Leg leg : {kLeft, kRight}) {
+      if (!m.params.posture.enabled) {  // the clip never acts: its switches stay off
+        REQUIRE(z[sw::clip_high + leg] == -1.0);
+        REQUIRE(z[sw::clip_low + leg] == -1.0);
+      } else if (std::fabs(t.T_bsp[leg]) < m.params.posture.delta) {  // unclipped: T_bsp is T - A
+        REQUIRE(z[sw::clip_high + leg] == t.T_bsp[leg] - m.params.posture.delta);
+        REQUIRE(z[sw::clip_low + leg] == -m.params.posture.delta - t.T_bsp[leg]);
+        ++clip_checked;
+      }
+    }
+  }
+  CHECK(clip_checked > 50);
+}
+
+TEST_CASE("a switch held on its other side is the field of the other piece", "[stride_map]") {
+  std::mt19937 rng(13);
+  ModelParams p;
+  const Model m = make_model(p);  // the random hips are above Gamma: u0 on
+  p.neural.Gamma = 2.0;
+  const Model high_gate = make_model(p);  // and below this one: u0 off
+  ModelParams q;
+  q.posture.enabled = false;
+  const Model no_posture = make_model(q);
+  for (int n = 0; n < 200; ++n) {
+    const State x = random_state(rng);
+    Discrete d;
+    d.contact[kLeft] = n % 2 == 0, d.anchor[kLeft] = x[ix::x1];
+    State a, b;
+    // the u0 gate flipped either way: the other model's field, where Gamma alone moved the gate
+    const Modes md = modes_of(m, d, x), mh = modes_of(high_gate, d, x);
+    REQUIRE(on(md, sw::tonic));
+    REQUIRE(!on(mh, sw::tonic));
+    rhs(high_gate, d, x, a);
+    switched_rhs(m, d, md ^ (Modes{1} << sw::tonic), x, b);
+    for (int i = 0; i < kStateSize; ++i) REQUIRE(a[i] == b[i]);
+    rhs(m, d, x, a);
+    switched_rhs(high_gate, d, mh ^ (Modes{1} << sw::tonic), x, b);
+    for (int i = 0; i < kStateSize; ++i) REQUIRE(a[i] == b[i]);
+    // both posture neurons held off and the clip off: the controller exerts nothing
+    Modes quiet = md;
+    for (int k : {sw::neuron + 12, sw::neuron + 13, sw::clip_high, sw::clip_high + 1, sw::clip_low, sw::clip_low + 1})
+      quiet &= ~(Modes{1} << k);
+    rhs(no_posture, d, x, a);
+    switched_rhs(m, d, quiet, x, b);
+    for (int i = 0; i < kStateSize; ++i) REQUIRE(a[i] == b[i]);
+  }
+}
+
+TEST_CASE("the switched field's RK4 step is the classic step of switched_rhs, in any lane", "[stride_map]") {
+  std::mt19937 rng(17);
+  const Model m = make_model(ModelParams{});
+  for (int n = 0; n < 50; ++n) {
+    State x[4];
+    for (State& xi : x) xi = random_state(rng);
+    Discrete d;
+    d.contact[kLeft] = n % 2 == 0, d.anchor[kLeft] = x[0][ix::x1];
+    const Modes md = modes_of(m, d, x[0]) ^ (Modes{1} << (n % sw::count));  // one switch off its side
+    const double dt = 5e-4;
+    LaneDiscrete ld;
+    double soa[kStateSize * 4], dts[4] = {dt, dt, dt, dt};
+    for (int j = 0; j < 4; ++j) {
+      ld.set(j, d);
+      for (int i = 0; i < kStateSize; ++i) soa[i * 4 + j] = x[j][i];
+    }
+    std::vector<double> work(rk4_work_size(4));
+    switched_rk4_lanes(4, m, ld, md, soa, dts, work.data());
+    Rk4<State> rk;
+    for (int j = 0; j < 4; ++j) {
+      State y = x[j];
+      rk.step([&](const State& s, State& ds) { switched_rhs(m, d, md, s, ds); }, y, dt);
+      for (int i = 0; i < kStateSize; ++i) REQUIRE(soa[i * 4 + j] == y[i]);
+    }
+  }
 }
 
 namespace {
