@@ -64,13 +64,14 @@ TEST_CASE("the switching functions are the expressions the field tests, written 
   p.posture.enabled = false;
   p.neural.feedback = false;
   const Model off_model = make_model(p);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
   int clip_checked = 0;
   for (int n = 0; n < 400; ++n) {
     const Model& m = n % 2 ? on_model : off_model;
     const State x = random_state(rng);
     Discrete d;
-    d.contact[kLeft] = n % 3 == 0, d.contact[kRight] = n % 5 == 0;
-    d.anchor[kLeft] = x[ix::x1] + 0.1, d.anchor[kRight] = x[ix::x1] - 0.2;
+    d.phi_c = u(rng);
+    for (Leg leg : {kLeft, kRight}) d.contact[leg] = u(rng) > 0.0, d.anchor[leg] = x[ix::x1] + u(rng);
     const Modes md = modes_of(m, d, x);
     double z[sw::count];
     switch_values(m, d, md, x, z);
