@@ -22,7 +22,7 @@ find_library(SLEEF_LIBRARY sleef REQUIRED)
 
 # the commit the binary is built from (+dirty), stamped into every output; refreshed at every
 # build, the header changes only when the commit does
-set(REINIT_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/core/version.h)
+set(REINIT_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/core/engine/version.h)
 add_custom_target(reinit_version
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DDST=${REINIT_VERSION_HEADER}
           -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
@@ -39,33 +39,46 @@ if(REINIT_WERROR)
 endif()
 add_compile_options(-ffp-contract=off)
 
-# ---- core: the model, events, scenarios, snapshot
-add_library(reinit_core
-  core/model.cpp core/dynamics.cpp core/walker.cpp core/simulate.cpp core/scenario.cpp
-  core/drive.cpp core/snapshot.cpp core/snapshot_io.cpp core/trajectory.cpp
-  core/config_io.cpp core/file_io.cpp core/json_strict.cpp core/report.cpp
-  core/field_docs.cpp core/field_descriptions.cpp
-  core/switched_rhs.cpp core/stride_map.cpp core/floquet.cpp core/gait_stability.cpp
-  core/push_process.cpp core/phi_policy.cpp
-  core/lanes.cpp core/batch.cpp)
-# the lanes for AVX-512, AVX2, SSE4 and the scalar fallback (SSSE3 only costs compile time)
-set_source_files_properties(core/lanes.cpp PROPERTIES COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=HWY_SSSE3")
-target_include_directories(reinit_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(reinit_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json hwy::hwy ${SLEEF_LIBRARY})
-target_compile_options(reinit_core PRIVATE ${REINIT_WARNINGS})
-add_dependencies(reinit_core reinit_version)
+# ---- the layers: one static library per folder of core/ and sweep/, each linking only the
+# layers it may use. The table of who may use whom is docs/architecture.md ("Layers");
+# scripts/check_layers.py (the test layer_check) checks these links and every #include against it.
+#   reinit_layer(TARGET FOLDER USES target... [EXTERNAL lib...])
+function(reinit_layer target folder)
+  cmake_parse_arguments(L "" "" "USES;EXTERNAL" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
+  add_library(${target} STATIC ${srcs})
+  target_link_libraries(${target} PUBLIC ${L_USES} ${L_EXTERNAL})
+  target_compile_options(${target} PRIVATE ${REINIT_WARNINGS})
+endfunction()
 
-# ---- sweep: grids, OpenMP runner, journal, shards and merge, survival maps
-file(GLOB REINIT_SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sweep/*.cpp)
-add_library(reinit_sweep STATIC ${REINIT_SWEEP_SOURCES})
-target_link_libraries(reinit_sweep PUBLIC reinit_core OpenMP::OpenMP_CXX)
-target_compile_options(reinit_sweep PRIVATE ${REINIT_WARNINGS})
+# core: JSON and files < model (parameters, scenario, policies) < physics (the right-hand side
+# over SIMD lanes) < engine (walker, runs, batch, snapshot) < stability (stride map, Floquet)
+reinit_layer(reinit_core_io core/io EXTERNAL nlohmann_json::nlohmann_json)
+target_include_directories(reinit_core_io PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+reinit_layer(reinit_core_model core/model USES reinit_core_io EXTERNAL Eigen3::Eigen)
+reinit_layer(reinit_core_physics core/physics USES reinit_core_model EXTERNAL hwy::hwy ${SLEEF_LIBRARY})
+# the lanes for AVX-512, AVX2, SSE4 and the scalar fallback (SSSE3 only costs compile time)
+set_source_files_properties(core/physics/lanes.cpp PROPERTIES COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=HWY_SSSE3")
+reinit_layer(reinit_core_engine core/engine USES reinit_core_physics)
+add_dependencies(reinit_core_engine reinit_version)
+reinit_layer(reinit_core_stability core/stability USES reinit_core_engine)
+add_library(reinit_core INTERFACE)
+target_link_libraries(reinit_core INTERFACE reinit_core_stability)
+
+# sweep: sampling < config (grids, axes, cell numbering) < store (maps, journals, shards) <
+# run (cells on threads and lanes) < boundary (critical, adaptive, branch) | random (mfpt)
+reinit_layer(reinit_sweep_sampling sweep/sampling USES reinit_core_model)
+reinit_layer(reinit_sweep_config sweep/config USES reinit_sweep_sampling)
+reinit_layer(reinit_sweep_store sweep/store USES reinit_sweep_config reinit_core_engine)
+reinit_layer(reinit_sweep_run sweep/run USES reinit_sweep_store EXTERNAL OpenMP::OpenMP_CXX)
+reinit_layer(reinit_sweep_boundary sweep/boundary USES reinit_sweep_run reinit_core_stability)
+reinit_layer(reinit_sweep_random sweep/random USES reinit_sweep_run)
+add_library(reinit_sweep INTERFACE)
+target_link_libraries(reinit_sweep INTERFACE reinit_sweep_boundary reinit_sweep_random)
 
 # ---- optimizer: phi_c schedules with NLopt
-file(GLOB REINIT_OPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/optimizer/*.cpp)
-add_library(reinit_optimizer STATIC ${REINIT_OPT_SOURCES})
-target_link_libraries(reinit_optimizer PUBLIC reinit_core reinit_sweep NLopt::nlopt OpenMP::OpenMP_CXX)
-target_compile_options(reinit_optimizer PRIVATE ${REINIT_WARNINGS})
+reinit_layer(reinit_optimizer optimizer USES reinit_sweep_boundary reinit_sweep_random
+             EXTERNAL NLopt::nlopt OpenMP::OpenMP_CXX)
 
 # ---- the one executable
 file(GLOB REINIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
@@ -110,6 +123,16 @@ if(REINIT_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_function_length.py --max 80
                    core sweep optimizer cli bench
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+  # the layers of docs/architecture.md: every #include and library link obeys its table
+  add_test(NAME layer_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_layers.py)
+  # the dependency picture in docs/ is what the build gives (configures a scratch tree)
+  add_test(NAME architecture_graph COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/architecture_graph.py --check)
+  set_tests_properties(architecture_graph PROPERTIES TIMEOUT 300)
+  # four outputs byte for byte against the recorded ones (scripts/same_bits.py says when to rerecord)
+  add_test(NAME same_bits COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/same_bits.py
+           $<TARGET_FILE:reinit> --compare ${CMAKE_SOURCE_DIR}/tests/data/same_bits)
+  set_tests_properties(same_bits PROPERTIES TIMEOUT 300)
 
   # a real one-node Slurm cluster (tests/slurm/); label "slurm" runs it on its own
   if(EXISTS ${CMAKE_SOURCE_DIR}/tests/slurm/run_slurm_test.sh)

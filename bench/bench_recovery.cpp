@@ -30,11 +30,11 @@
 
 #include <omp.h>
 
-#include "core/config_io.h"
-#include "core/dynamics.h"
-#include "core/simulate.h"
-#include "sweep/grid.h"
-#include "sweep/runner.h"
+#include "core/engine/simulate.h"
+#include "core/io/config_io.h"
+#include "core/physics/dynamics.h"
+#include "sweep/config/grid.h"
+#include "sweep/run/runner.h"
 
 using namespace reinit;
 

@@ -16,11 +16,11 @@
 
 #include <Eigen/Dense>
 
-#include "core/batch.h"
-#include "core/dynamics.h"
-#include "core/lanes.h"
-#include "core/rk4.h"
-#include "core/simulate.h"
+#include "core/engine/batch.h"
+#include "core/engine/simulate.h"
+#include "core/physics/dynamics.h"
+#include "core/physics/lanes.h"
+#include "core/physics/rk4.h"
 #include "tests/batch_jobs.h"
 
 using namespace reinit;

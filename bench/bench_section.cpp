@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "core/simulate.h"
+#include "core/engine/simulate.h"
 
 using namespace reinit;
 

@@ -11,8 +11,8 @@
 #include <cstdlib>
 #include <vector>
 
-#include "core/gait_stability.h"
-#include "core/simulate.h"
+#include "core/engine/simulate.h"
+#include "core/stability/gait_stability.h"
 
 using namespace reinit;
 

@@ -60,7 +60,7 @@ HWY_AFTER_NAMESPACE();
 
 #include <immintrin.h>
 
-#include "core/sleef_decl.h"  // both families, u10 and u35
+#include "core/physics/sleef_decl.h"  // both families, u10 and u35
 
 namespace trig {
 

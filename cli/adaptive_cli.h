@@ -5,8 +5,8 @@
 #include <string>
 
 #include "cli/progress.h"
-#include "sweep/adaptive.h"
-#include "sweep/runner.h"
+#include "sweep/config/adaptive.h"
+#include "sweep/run/runner.h"
 
 namespace reinit::cli {
 

@@ -3,9 +3,9 @@
 
 #include "cli/adaptive_cli.h"
 #include "cli/commands.h"
-#include "sweep/adaptive_map.h"
-#include "sweep/refinement.h"
-#include "sweep/estimate.h"
+#include "sweep/boundary/adaptive_map.h"
+#include "sweep/config/refinement.h"
+#include "sweep/run/estimate.h"
 
 namespace reinit::cli {
 

@@ -7,9 +7,9 @@
 
 #include "cli/commands.h"
 #include "cli/progress.h"
-#include "core/snapshot_io.h"
-#include "sweep/branch.h"
-#include "sweep/journal.h"
+#include "core/engine/snapshot_io.h"
+#include "sweep/boundary/branch.h"
+#include "sweep/store/journal.h"
 
 namespace reinit::cli {
 

@@ -11,10 +11,10 @@
 
 #include "cli/commands.h"
 #include "cli/progress.h"
-#include "core/model.h"
-#include "core/snapshot.h"
+#include "core/engine/snapshot.h"
+#include "core/model/model.h"
 #include "optimizer/calibrate.h"
-#include "sweep/estimate.h"
+#include "sweep/run/estimate.h"
 
 namespace reinit::cli {
 

@@ -7,8 +7,8 @@
 
 #include "cli/commands.h"
 #include "cli/progress.h"
-#include "sweep/critical_curve.h"
-#include "sweep/estimate.h"
+#include "sweep/boundary/critical_curve.h"
+#include "sweep/run/estimate.h"
 
 namespace reinit::cli {
 

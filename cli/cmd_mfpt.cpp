@@ -5,10 +5,11 @@
 
 #include "cli/commands.h"
 #include "cli/progress.h"
-#include "core/model.h"
-#include "core/snapshot.h"
-#include "sweep/batch.h"
-#include "sweep/mfpt.h"
+#include "core/engine/drive.h"
+#include "core/engine/snapshot.h"
+#include "core/model/model.h"
+#include "sweep/random/mfpt.h"
+#include "sweep/run/batch.h"
 
 namespace reinit::cli {
 

@@ -15,7 +15,7 @@
 #include "cli/progress.h"
 #include "optimizer/optimize.h"
 #include "optimizer/policy_tune.h"
-#include "sweep/estimate.h"
+#include "sweep/run/estimate.h"
 
 namespace reinit::cli {
 

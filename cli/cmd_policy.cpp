@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "cli/commands.h"
-#include "sweep/policy_fit.h"
+#include "sweep/random/policy_fit.h"
 
 namespace reinit::cli {
 

@@ -5,8 +5,8 @@
 #include <memory>
 
 #include "cli/commands.h"
-#include "core/field_docs.h"
-#include "core/gait_stability.h"
+#include "core/model/field_docs.h"
+#include "core/stability/gait_stability.h"
 
 namespace reinit::cli {
 

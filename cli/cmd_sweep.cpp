@@ -12,10 +12,10 @@
 #include "cli/adaptive_cli.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
-#include "sweep/critical_curve.h"
-#include "sweep/estimate.h"
-#include "sweep/mfpt.h"
-#include "sweep/runner.h"
+#include "sweep/boundary/critical_curve.h"
+#include "sweep/random/mfpt.h"
+#include "sweep/run/estimate.h"
+#include "sweep/run/runner.h"
 
 namespace reinit::cli {
 

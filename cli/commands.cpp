@@ -10,7 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "core/lanes.h"
+#include "core/physics/lanes.h"
 
 namespace reinit::cli {
 

@@ -9,10 +9,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "core/report.h"
-#include "sweep/estimate.h"
-#include "sweep/runner.h"
-#include "sweep/survival_map.h"
+#include "core/engine/report.h"
+#include "sweep/run/estimate.h"
+#include "sweep/run/runner.h"
+#include "sweep/store/survival_map.h"
 
 namespace reinit::cli {
 

@@ -6,9 +6,9 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
-#include "core/error.h"
-#include "core/lanes.h"
-#include "core/report.h"
+#include "core/engine/report.h"
+#include "core/io/error.h"
+#include "core/physics/lanes.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"reinit: batch simulation of the Ohgane & Ei walker under pushes, with per-step "

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "core/config_io.h"
-#include "core/scenario.h"
+#include "core/io/config_io.h"
+#include "core/model/scenario.h"
 #include "optimizer/nlopt_driver.h"
 #include "optimizer/optimize.h"
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <set>
 
-#include "core/error.h"
+#include "core/io/error.h"
 #include "optimizer/calibrate.h"
-#include "sweep/field_path.h"
+#include "sweep/config/field_path.h"
 
 namespace reinit {
 

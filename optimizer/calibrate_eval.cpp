@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/gait_stability.h"
-#include "core/model.h"
-#include "core/report.h"
-#include "core/snapshot.h"
+#include "core/engine/report.h"
+#include "core/engine/snapshot.h"
+#include "core/model/model.h"
+#include "core/stability/gait_stability.h"
 #include "optimizer/calibrate.h"
-#include "sweep/branch.h"
+#include "sweep/boundary/branch.h"
 
 namespace reinit {
 

@@ -13,10 +13,10 @@
 #include <map>
 #include <mutex>
 
-#include "core/error.h"
-#include "core/report.h"
+#include "core/engine/report.h"
+#include "core/io/error.h"
 #include "optimizer/calibrate.h"
-#include "sweep/journal.h"
+#include "sweep/store/journal.h"
 
 namespace reinit {
 

@@ -14,7 +14,7 @@
 
 #include <nlopt.hpp>
 
-#include "core/error.h"
+#include "core/io/error.h"
 
 namespace reinit::opt {
 

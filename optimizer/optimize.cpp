@@ -7,9 +7,9 @@
 
 #include <omp.h>
 
-#include "core/error.h"
-#include "core/lanes.h"
-#include "core/report.h"
+#include "core/engine/report.h"
+#include "core/io/error.h"
+#include "core/physics/lanes.h"
 
 namespace reinit {
 

@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "core/config_io.h"
-#include "core/model.h"
-#include "core/scenario.h"
-#include "core/simulate.h"
+#include "core/engine/simulate.h"
+#include "core/io/config_io.h"
+#include "core/model/model.h"
+#include "core/model/scenario.h"
 #include "optimizer/nlopt_driver.h"
-#include "sweep/batch.h"
+#include "sweep/run/batch.h"
 
 namespace reinit {
 

@@ -5,11 +5,12 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/error.h"
-#include "core/model.h"
-#include "core/report.h"
-#include "core/snapshot.h"
-#include "sweep/batch.h"
+#include "core/engine/drive.h"
+#include "core/engine/report.h"
+#include "core/engine/snapshot.h"
+#include "core/io/error.h"
+#include "core/model/model.h"
+#include "sweep/run/batch.h"
 
 namespace reinit {
 

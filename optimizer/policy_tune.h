@@ -2,7 +2,7 @@
 // policy's gains K_j or the table's phi_c values, searched with the NLopt driver
 // (optimizer/nlopt_driver.h) for survival or MFPT over one fixed set of seeded realisations of
 // the scenario's push process, the same realisations (common random numbers) for every
-// candidate; each candidate is one run of the mfpt runner (sweep/mfpt.h).
+// candidate; each candidate is one run of the mfpt runner (sweep/random/mfpt.h).
 #pragma once
 
 #include <atomic>
@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "core/config_io.h"
+#include "core/io/config_io.h"
 #include "optimizer/nlopt_driver.h"
 #include "optimizer/optimize.h"
-#include "sweep/mfpt.h"
+#include "sweep/random/mfpt.h"
 
 namespace reinit {
 

@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <functional>
 
-#include "sweep/adaptive_fill.h"
-#include "sweep/adaptive_map.h"
-#include "sweep/adaptive_run.h"
+#include "sweep/boundary/adaptive_fill.h"
+#include "sweep/boundary/adaptive_map.h"
+#include "sweep/boundary/adaptive_run.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

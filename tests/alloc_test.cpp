@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <new>
 
-#include "core/rk4.h"
-#include "core/simulate.h"
+#include "core/engine/simulate.h"
+#include "core/physics/rk4.h"
 
 namespace {
 std::atomic<long> g_allocs{0};

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <string>
 
-#include "sweep/axis_values.h"
-#include "sweep/grid.h"
+#include "sweep/config/axis_values.h"
+#include "sweep/config/grid.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "core/batch.h"
+#include "core/engine/batch.h"
 
 namespace reinit::test {
 

@@ -1,4 +1,4 @@
-// The batch engine (core/batch.h) against the scalar engine: every cell of a sweep equal bit
+// The batch engine (core/engine/batch.h) against the scalar engine: every cell of a sweep equal bit
 // for bit (all result columns and the work), at every width, on 1 and 2 threads, on the demo's
 // grid thinned out and on a grid whose cells change the model (lanes wait for their model);
 // run_jobs returns each run's result in order, equal to simulate(). critical, mfpt and the
@@ -8,14 +8,14 @@
 
 #include <cstring>
 
-#include "core/batch.h"
-#include "core/report.h"
+#include "core/engine/batch.h"
+#include "core/engine/report.h"
 #include "optimizer/optimize.h"
-#include "sweep/batch.h"
-#include "sweep/critical_curve.h"
-#include "sweep/critical_run.h"
-#include "sweep/mfpt.h"
-#include "sweep/runner.h"
+#include "sweep/boundary/critical_curve.h"
+#include "sweep/boundary/critical_run.h"
+#include "sweep/random/mfpt.h"
+#include "sweep/run/batch.h"
+#include "sweep/run/runner.h"
 #include "tests/batch_jobs.h"
 #include "tests/sweep_util.h"
 #include "tests/test_util.h"

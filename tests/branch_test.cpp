@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/config_io.h"
+#include "core/io/config_io.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

@@ -11,9 +11,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "core/config_io.h"
-#include "core/simulate.h"
-#include "sweep/mfpt.h"
+#include "core/engine/simulate.h"
+#include "core/io/config_io.h"
+#include "sweep/random/mfpt.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

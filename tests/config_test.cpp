@@ -1,7 +1,7 @@
 // Config loading: every field validated at load with an error that names the path and value.
 #include <catch2/catch.hpp>
 
-#include "core/report.h"
+#include "core/engine/report.h"
 
 using namespace reinit;
 

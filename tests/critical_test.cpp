@@ -6,7 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "sweep/critical_curve.h"
+#include "sweep/boundary/critical_curve.h"
 #include "tests/sweep_util.h"
 #include "tests/test_util.h"
 

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "core/report.h"
-#include "core/simulate.h"
+#include "core/engine/report.h"
+#include "core/engine/simulate.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

@@ -5,10 +5,10 @@
 
 #include <string>
 
-#include "core/model.h"
-#include "sweep/axis_values.h"
-#include "sweep/critical.h"
-#include "sweep/estimate.h"
+#include "core/model/model.h"
+#include "sweep/boundary/critical.h"
+#include "sweep/config/axis_values.h"
+#include "sweep/run/estimate.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

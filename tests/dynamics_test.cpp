@@ -8,8 +8,8 @@
 
 #include <Eigen/Dense>
 
-#include "core/dynamics.h"
-#include "core/model.h"
+#include "core/model/model.h"
+#include "core/physics/dynamics.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

@@ -6,8 +6,8 @@
 #include <set>
 #include <string>
 
-#include "core/field_docs.h"
-#include "core/report.h"
+#include "core/engine/report.h"
+#include "core/model/field_docs.h"
 #include "tests/test_util.h"
 
 using namespace reinit;
@@ -41,14 +41,14 @@ TEST_CASE("every scenario field has a unit, default, range and description", "[c
     CHECK(!f.default_text.empty());
     CHECK(!f.range_text.empty());
   }
-  INFO("fields without a line in core/field_descriptions.cpp:" << missing);
+  INFO("fields without a line in core/model/field_descriptions.cpp:" << missing);
   CHECK(missing.empty());
   CHECK(written == described);
   CHECK(field_description("model.joints.k_r") == "passive knee-stop stiffness");
   CHECK(field_description("no.such.field").empty());
   // and no line of the table names a field that is gone
   for (const std::string& p : described_field_paths()) {
-    INFO("core/field_descriptions.cpp describes " << p);
+    INFO("core/model/field_descriptions.cpp describes " << p);
     CHECK(described.count(p) == 1);
   }
 }

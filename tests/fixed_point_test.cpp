@@ -1,4 +1,4 @@
-// Newton from the orbit (core/gait_stability.h newton_from_orbit), the fallback when Newton
+// Newton from the orbit (core/stability/gait_stability.h newton_from_orbit), the fallback when Newton
 // fails from the snapshot's own section: on a chaotic map with an unstable fixed point, where the
 // map fails at the orbit's mean, the search goes on from the visited points and converges.
 #include <catch2/catch.hpp>
@@ -7,7 +7,7 @@
 
 #include <Eigen/Dense>
 
-#include "core/gait_stability.h"
+#include "core/stability/gait_stability.h"
 
 using namespace reinit;
 

@@ -12,7 +12,7 @@
 #include <sys/sysmacros.h>
 #include <unistd.h>
 
-#include "core/config_io.h"
+#include "core/io/config_io.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

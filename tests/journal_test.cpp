@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "sweep/cell_check.h"
-#include "sweep/journal.h"
+#include "sweep/store/cell_check.h"
+#include "sweep/store/journal.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

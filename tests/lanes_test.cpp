@@ -1,4 +1,4 @@
-// The lanes (core/lanes.h): a walker's numbers do not depend on its lane, the batch width or
+// The lanes (core/physics/lanes.h): a walker's numbers do not depend on its lane, the batch width or
 // the instruction set. sin/cos of every width and instruction set against SLEEF's scalar
 // function; the right-hand side and the RK4 step of each reference state in every lane
 // position of widths 2, 4 and 8 against width 1, bit for bit, on every instruction set the
@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/lanes.h"
-#include "core/simulate.h"
-#include "core/sleef_decl.h"
+#include "core/engine/simulate.h"
+#include "core/physics/lanes.h"
+#include "core/physics/sleef_decl.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

@@ -4,8 +4,8 @@
 
 #include <cstdio>
 
-#include "core/report.h"
-#include "sweep/mfpt.h"
+#include "core/engine/report.h"
+#include "sweep/random/mfpt.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

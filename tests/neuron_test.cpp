@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "core/dynamics.h"
-#include "core/rk4.h"
+#include "core/physics/dynamics.h"
+#include "core/physics/rk4.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

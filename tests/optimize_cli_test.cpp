@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/field_docs.h"
+#include "core/model/field_docs.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

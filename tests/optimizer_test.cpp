@@ -18,7 +18,7 @@
 #include <cstdio>
 #include <unistd.h>
 
-#include "core/report.h"
+#include "core/engine/report.h"
 #include "optimizer/nlopt_driver.h"
 #include "optimizer/optimize.h"
 #include "tests/test_util.h"

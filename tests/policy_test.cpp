@@ -5,11 +5,12 @@
 
 #include <cmath>
 
-#include "core/phi_policy.h"
-#include "core/report.h"
-#include "core/simulate.h"
-#include "sweep/grid.h"
-#include "sweep/policy_fit.h"
+#include "core/engine/drive.h"
+#include "core/engine/report.h"
+#include "core/engine/simulate.h"
+#include "core/model/phi_policy.h"
+#include "sweep/config/grid.h"
+#include "sweep/random/policy_fit.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

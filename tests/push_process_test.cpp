@@ -6,10 +6,10 @@
 #include <cmath>
 #include <map>
 
-#include "core/philox.h"
-#include "core/push_process.h"
-#include "core/report.h"
-#include "core/simulate.h"
+#include "core/engine/report.h"
+#include "core/engine/simulate.h"
+#include "core/model/philox.h"
+#include "core/model/push_process.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

@@ -1,13 +1,13 @@
 // Each printed reading of the equations (docs/model.md), switched on alone, changes the term it
 // names and nothing else, by the amount the printed equation gives. The expected values are
-// written out here from the paper's equations, independently of core/dynamics.cpp, at states
+// written out here from the paper's equations, independently of core/physics/dynamics.cpp, at states
 // chosen so that the term is active.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
-#include "core/dynamics.h"
-#include "core/model.h"
+#include "core/model/model.h"
+#include "core/physics/dynamics.h"
 
 using namespace reinit;
 

@@ -8,13 +8,13 @@
 #include <cmath>
 #include <vector>
 
-#include "core/counter_rng.h"
-#include "sweep/binomial.h"
-#include "sweep/distribution.h"
-#include "sweep/grid.h"
-#include "sweep/runner.h"
-#include "sweep/sample.h"
-#include "sweep/sobol.h"
+#include "core/model/counter_rng.h"
+#include "sweep/config/grid.h"
+#include "sweep/run/runner.h"
+#include "sweep/sampling/binomial.h"
+#include "sweep/sampling/distribution.h"
+#include "sweep/sampling/sample.h"
+#include "sweep/sampling/sobol.h"
 #include "tests/sweep_util.h"
 #include "tests/test_util.h"
 

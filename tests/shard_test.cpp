@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "sweep/runner.h"
-#include "sweep/shard_check.h"
+#include "sweep/run/runner.h"
+#include "sweep/store/shard_check.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

@@ -10,10 +10,10 @@
 
 #include <Eigen/Dense>
 
-#include "core/gait_stability.h"
-#include "core/lanes.h"
-#include "core/rk4.h"
-#include "core/simulate.h"
+#include "core/engine/simulate.h"
+#include "core/physics/lanes.h"
+#include "core/physics/rk4.h"
+#include "core/stability/gait_stability.h"
 
 using namespace reinit;
 

@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "sweep/survival_km.h"
+#include "sweep/random/survival_km.h"
 
 using namespace reinit;
 

@@ -14,9 +14,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "sweep/adaptive.h"
-#include "sweep/journal.h"
-#include "sweep/runner.h"
+#include "sweep/config/adaptive.h"
+#include "sweep/run/runner.h"
+#include "sweep/store/journal.h"
 #include "tests/sweep_util.h"
 #include "tests/test_util.h"
 

@@ -4,8 +4,8 @@
 
 #include <cstddef>
 
-#include "sweep/runner.h"
-#include "sweep/survival_map.h"
+#include "sweep/run/runner.h"
+#include "sweep/store/survival_map.h"
 
 namespace reinit::test {
 

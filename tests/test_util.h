@@ -19,11 +19,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "core/config_io.h"
-#include "core/report.h"
-#include "core/scenario.h"
-#include "core/simulate.h"
-#include "core/snapshot.h"
+#include "core/engine/report.h"
+#include "core/engine/simulate.h"
+#include "core/engine/snapshot.h"
+#include "core/io/config_io.h"
+#include "core/model/scenario.h"
 
 namespace reinit::test {
 

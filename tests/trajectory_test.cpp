@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/simulate.h"
+#include "core/engine/simulate.h"
 
 using namespace reinit;
 

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "core/simulate.h"
+#include "core/engine/simulate.h"
 #include "tests/test_util.h"
 
 using namespace reinit;

@@ -432,7 +432,7 @@ class Heatmap(PlotTestBase):
         self.assertGreater(color_fraction(png, rp.OUTCOME_COLORS["walking"]), 0.0005)
 
     def test_every_outcome_class_of_a_map_has_a_colour_and_a_label(self):
-        # the class list is core/outcome.h's table, written into every map by reinit
+        # the class list is core/model/outcome.h's table, written into every map by reinit
         classes = rp.load_json(self.path("map_mixed.json"))["outcome_classes"]
         self.assertEqual(list(rp.OUTCOME_COLORS), classes)
         self.assertEqual(list(rp.OUTCOME_LABELS), classes)

@@ -1,0 +1,138 @@
+// reinit mfpt's report: Kaplan-Meier estimates from the records, the document, its CSV and
+// the merge of shard documents.
+#include <algorithm>
+#include <cmath>
+
+#include "core/engine/report.h"
+#include "core/model/outcome.h"
+#include "core/physics/lanes.h"
+#include "sweep/random/mfpt.h"
+#include "sweep/random/survival_km.h"
+#include "sweep/run/runner.h"
+#include "sweep/store/shard_merge.h"
+
+namespace reinit {
+
+namespace {
+
+Json interval_json(const Interval& r, double tau, bool restricted) {
+  return Json{{"estimate", r.estimate}, {"ci95", Json{r.lo, r.hi}}, {"se", r.se}, {"restricted_to", tau},
+              {"restricted", restricted}};
+}
+
+Json survival_json(const std::vector<KmPoint>& curve, int max_steps) {
+  Json k = Json::array(), s = Json::array(), lo = Json::array(), hi = Json::array(), n = Json::array();
+  for (int step = 0; step <= max_steps; ++step) {
+    const KmPoint p = survival_at(curve, step);
+    k.push_back(step), s.push_back(p.s), lo.push_back(p.lo), hi.push_back(p.hi), n.push_back(p.at_risk);
+  }
+  return Json{{"steps", k}, {"s", s}, {"lo", lo}, {"hi", hi}, {"at_risk", n}};
+}
+
+}  // namespace
+
+Json mfpt_estimates(const std::vector<MfptRecord>& done, int max_steps) {
+  std::vector<Observation> by_steps, by_seconds;
+  bool censored = false;
+  double tau_s = 0;
+  Json classes = Json::object();
+  for (int c = 0; c < 4; ++c) classes[outcome_name(static_cast<Outcome>(c))] = 0;
+  for (const MfptRecord& r : done) {
+    by_steps.push_back({static_cast<double>(r.steps), !r.censored()});
+    by_seconds.push_back({r.seconds, !r.censored()});
+    censored = censored || r.censored();
+    tau_s = std::max(tau_s, r.seconds);
+    classes[outcome_name(r.outcome)] = classes[outcome_name(r.outcome)].get<int>() + 1;
+  }
+  const std::vector<KmPoint> ks = kaplan_meier(by_steps), kt = kaplan_meier(by_seconds);
+  // steps: restricted to max_steps; seconds: to the longest time observed
+  int tau_k = 0;
+  for (const MfptRecord& r : done) tau_k = std::max(tau_k, r.steps);
+  if (censored) tau_k = max_steps;
+  return Json{{"estimator", "Kaplan-Meier restricted mean survival time, Greenwood variance (docs/random_pushes.md)"},
+              {"mfpt_steps", interval_json(restricted_mean(ks, tau_k), tau_k, censored)},
+              {"mfpt_seconds", interval_json(restricted_mean(kt, tau_s), tau_s, censored)},
+              {"survival", survival_json(ks, max_steps)},
+              {"fall_classes", classes},
+              {"realisations_done", done.size()}};
+}
+
+Json mfpt_to_json(const MfptConfig& cfg, const MfptRun& r) {
+  std::vector<MfptRecord> done;
+  Json recs = Json::array();
+  for (const MfptRecord& m : r.records)
+    if (m.done) done.push_back(m), recs.push_back(record_to_json(m));
+  Json doc = Json{{"kind", "reinit-mfpt"}, {"config", cfg.echo}, {"config_hash", cfg.hash},
+                  {"realisations", static_cast<size_t>(cfg.realisations)}};
+  doc["reinit_version"] = version();
+  doc["git_commit"] = git_commit();
+  doc.update(mfpt_estimates(done, cfg.sc.push_process.max_steps));
+  doc["snapshot"] = r.snapshot;
+  doc["run"] = Json{{"threads", r.threads},
+                    {"shard", r.sharded ? Json{{"index", r.shard.index}, {"count", r.shard.count}} : Json(nullptr)},
+                    {"cells_run", r.run},
+                    {"cells_resumed", r.resumed},
+                    {"wall_time_s", r.wall_time_s},
+                    {"realisations_per_s", r.wall_time_s > 0 ? static_cast<double>(r.run) / r.wall_time_s : 0.0},
+                    {"peak_rss_mb", peak_rss_mb()},
+                    {"rk4_steps", r.rk4_steps},
+                    {"engine", r.engine},
+                    {"simd", simd_target()}};
+  doc["records"] = recs;
+  return doc;
+}
+
+std::string mfpt_csv(const Json& doc) {
+  std::string t = "index,steps,seconds,outcome,censored,pushes,push_bsps,push_onsets,push_forces,push_durations,push_directions,phi_c\n";
+  for (const Json& r : doc["records"]) {
+    std::string cols[5];
+    for (const Json& p : r["pushes"]) {
+      const std::string sep = cols[0].empty() ? "" : " ";
+      cols[0] += sep + p["bsp"].dump(), cols[1] += sep + p["onset"].dump(), cols[2] += sep + p["force"].dump();
+      cols[3] += sep + p["duration"].dump(), cols[4] += sep + p["direction"].get<std::string>();
+    }
+    t += r["index"].dump() + "," + r["steps"].dump() + "," + r["seconds"].dump() + "," + r["outcome"].get<std::string>() + "," +
+         r["censored"].dump() + "," + std::to_string(r["pushes"].size());
+    for (const std::string& c : cols) t += "," + c;
+    std::string phis;
+    for (const Json& v : r["phi_c"]) phis += (phis.empty() ? "" : " ") + v.dump();
+    t += "," + phis + "\n";
+  }
+  return t;
+}
+
+bool is_mfpt(const Json& doc) { return doc.is_object() && doc.contains("kind") && doc["kind"] == "reinit-mfpt"; }
+
+Json merge_mfpt(const std::vector<Json>& docs, const std::vector<std::string>& paths, bool allow_mixed) {
+  const ShardSet set = check_shard_set(docs, paths, "realisations", allow_mixed);
+  const size_t R = docs[0]["realisations"].get<size_t>();
+  std::vector<MfptRecord> recs(R);
+  for (size_t s = 0; s < docs.size(); ++s) {
+    if (!is_mfpt(docs[s]) || !docs[s].contains("records") || !docs[s]["records"].is_array())
+      throw ConfigError(paths[s], "not a reinit mfpt document (kind, records)");
+    const int idx = docs[s]["run"]["shard"]["index"].get<int>();
+    for (const Json& j : docs[s]["records"]) {
+      MfptRecord r;
+      try {
+        r = record_from_json(j);
+      } catch (const std::exception& e) {
+        throw ConfigError(paths[s], std::string("records: ") + e.what());
+      }
+      if (r.index < 0 || static_cast<size_t>(r.index) >= R || r.index % set.count != idx || recs[static_cast<size_t>(r.index)].done)
+        throw ConfigError(paths[s], "records: realisation " + std::to_string(r.index) + " is not one of shard " +
+                                        std::to_string(idx) + "/" + std::to_string(set.count) + " (or is given twice)");
+      recs[static_cast<size_t>(r.index)] = r;
+    }
+  }
+  std::vector<MfptRecord> done;
+  Json out = docs[0], all = Json::array();
+  for (const MfptRecord& r : recs)
+    if (r.done) done.push_back(r), all.push_back(record_to_json(r));
+  const int max_steps = out["config"]["scenario"]["push_process"]["max_steps"].get<int>();
+  out.update(mfpt_estimates(done, max_steps));
+  out["run"] = merged_run(docs, set.count);
+  out["records"] = all;
+  return out;
+}
+
+}  // namespace reinit
