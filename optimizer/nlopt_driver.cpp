@@ -485,4 +485,19 @@ DriverResult minimize_rounds(const RoundObjective& f, const std::vector<double>&
   return st.finish();
 }
 
+DriverResult minimize_rounds_counted(const RoundEvaluation& eval, const std::vector<double>& lower,
+                                     const std::vector<double>& upper, const DriverSettings& s, size_t budget,
+                                     const EvaluationCount& on_evaluation) {
+  size_t done = 0;
+  const std::atomic<bool>* interrupt = s.interrupt;
+  const StopPredicate stopped = [interrupt] { return interrupt && interrupt->load(); };
+  const RoundObjective f = [&](const std::vector<std::vector<double>>& xs) {
+    std::vector<RoundValue> v = eval(xs, stopped);
+    for (const RoundValue& r : v)
+      if (r.evaluated && on_evaluation) on_evaluation(std::min(++done, budget), budget);
+    return v;
+  };
+  return minimize_rounds(f, lower, upper, s);
+}
+
 }  // namespace reinit::opt

@@ -108,4 +108,16 @@ constexpr int kRoundStarts = 64;
 DriverResult minimize_rounds(const RoundObjective& f, const std::vector<double>& lower,
                              const std::vector<double>& upper, const DriverSettings& s);
 
+// minimize_rounds for a search that counts its evaluated points against a budget (the progress
+// bar of `reinit optimize`): eval(xs, stopped) evaluates a round, stopped() true once
+// s.interrupt is set; on_evaluation(done, budget) (may be empty) after each evaluated point,
+// done capped at budget
+using StopPredicate = std::function<bool()>;
+using RoundEvaluation =
+    std::function<std::vector<RoundValue>(const std::vector<std::vector<double>>& xs, const StopPredicate& stopped)>;
+using EvaluationCount = std::function<void(size_t done, size_t budget)>;
+DriverResult minimize_rounds_counted(const RoundEvaluation& eval, const std::vector<double>& lower,
+                                     const std::vector<double>& upper, const DriverSettings& s, size_t budget,
+                                     const EvaluationCount& on_evaluation);
+
 }  // namespace reinit::opt

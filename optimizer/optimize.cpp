@@ -296,16 +296,10 @@ opt::DriverResult search(const OptimizeConfig& c, const WalkerObjective& obj, co
   ds.x0.assign(static_cast<size_t>(dim), c.scenario.model.posture.phi_c_normal);
   ds.interrupt = interrupt;
   const std::vector<double> lo(static_cast<size_t>(dim), s.lower), hi(static_cast<size_t>(dim), s.upper);
-  size_t done = 0;
-  const size_t budget = evaluation_budget(c);
-  const auto stopped = [interrupt] { return interrupt && interrupt->load(); };
-  const auto f = [&](const std::vector<std::vector<double>>& xs) {
-    std::vector<opt::RoundValue> v = obj.evaluate_round(xs, e, stopped);
-    for (const opt::RoundValue& r : v)
-      if (r.evaluated && on_evaluation) on_evaluation(std::min(++done, budget), budget);
-    return v;
+  const auto round = [&](const std::vector<std::vector<double>>& xs, const opt::StopPredicate& stopped) {
+    return obj.evaluate_round(xs, e, stopped);
   };
-  return opt::minimize_rounds(f, lo, hi, ds);
+  return opt::minimize_rounds_counted(round, lo, hi, ds, evaluation_budget(c), on_evaluation);
 }
 
 // the independent check of a schedule (ver: a new model and snapshot), its runs as one list:

@@ -284,17 +284,11 @@ opt::DriverResult tune_search(const PolicyTuneConfig& c, const PolicyObjective& 
   ds.interrupt = interrupt;
   std::vector<double> lo, hi;
   for (const TuneParameter& p : c.params) lo.push_back(p.lower), hi.push_back(p.upper);
-  size_t done = 0;
-  const size_t budget = tune_evaluation_budget(c);
-  const auto stopped = [interrupt] { return interrupt && interrupt->load(); };
   // a round: the realisations of every start's point as one list on all threads
-  const auto f = [&](const std::vector<std::vector<double>>& xs) {
-    std::vector<opt::RoundValue> v = obj.evaluate_round(xs, threads, stopped);
-    for (const opt::RoundValue& r : v)
-      if (r.evaluated && on_evaluation) on_evaluation(std::min(++done, budget), budget);
-    return v;
+  const auto round = [&](const std::vector<std::vector<double>>& xs, const opt::StopPredicate& stopped) {
+    return obj.evaluate_round(xs, threads, stopped);
   };
-  return opt::minimize_rounds(f, lo, hi, ds);
+  return opt::minimize_rounds_counted(round, lo, hi, ds, tune_evaluation_budget(c), on_evaluation);
 }
 
 }  // namespace

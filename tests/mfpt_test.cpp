@@ -100,15 +100,21 @@ TEST_CASE("mfpt: the same bits on 1 and 2 threads, merged shards and after a kil
   const test::Ran missing = test::run_reinit("merge " + test::temp_dir() + "/mfpt_s1.json -o " + merged);
   CHECK(missing.code == 2);
 
+  // killed after 4 of 200 realisations (10 would end before the kill on a loaded machine)
+  Json many = Json::parse(kConfig);
+  many["realisations"] = 200;
+  const std::string many_cfg = test::write_temp("mfpt_many.json", many.dump());
+  const Json whole = report("mfpt_many_whole.json", many_cfg + " -j 2");
   const std::string out = test::temp_dir() + "/mfpt_killed.json";
-  CHECK(test::kill_when_journalled({"mfpt", cfg, "-j", "1", "-o", out}, out + ".journal", 4));
+  CHECK(test::kill_when_journalled({"mfpt", many_cfg, "-j", "1", "-o", out}, out + ".journal", 4));
   REQUIRE(test::count_lines(out + ".journal") >= 2);
-  const test::Ran resumed = test::run_reinit("mfpt " + cfg + " -j 2 -o " + out);
+  const test::Ran resumed = test::run_reinit("mfpt " + many_cfg + " -j 2 -o " + out);
   INFO(resumed.err);
   REQUIRE(resumed.code == 0);
   const Json r = Json::parse(test::read_text(out));
   CHECK(r["run"]["cells_resumed"].get<size_t>() >= 1);
-  CHECK(results(r) == results(one));
+  CHECK(r["run"]["cells_resumed"].get<size_t>() < 200);
+  CHECK(results(r) == results(whole));
 }
 
 TEST_CASE("mfpt: with and without a policy, the same seed meets the same pushes (common random numbers)", "[mfpt][crn]") {
