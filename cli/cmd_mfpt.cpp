@@ -101,7 +101,8 @@ Subcommand add_mfpt(CLI::App& app) {
       ->required();
   sub->add_option("-o,--output", a->out, "report path (JSON); its journal is OUTPUT.journal");
   sub->add_option("--csv", a->csv, "also write one CSV row per realisation here");
-  sub->add_option("--shard", a->shard, "run only shard I of N (realisations with index % N == I), e.g. 0/4; join with reinit merge");
+  sub->add_option("--shard", a->shard, "run only shard I of N (realisations with index % N == I), e.g. 0/4, or auto (auto/N) from "
+                  "the array engine (docs/cluster.md); join with reinit merge");
   sub->add_option("-j,--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
   sub->add_flag("--dry-run", a->dry_run, "print the realisations and an estimated wall time from a few timed runs, write nothing");
   add_engine_options(sub, a->engine, a->simd);

@@ -1,6 +1,7 @@
 #include "cli/commands.h"
 
 #include <cerrno>
+#include <cstdlib>
 #include <csignal>
 #include <cstring>
 #include <cstdio>
@@ -44,20 +45,87 @@ int run_selected(const std::vector<Subcommand>& subs) {
   return 2;
 }
 
-Shard parse_shard(const std::string& s) {
+namespace {
+
+// "I/N" (the whole text) or "" when it is not that
+bool index_over_count(const std::string& s, int& i, int& n) {
   const size_t slash = s.find('/');
-  int i = -1, n = -1;
+  i = n = -1;
   try {
-    if (slash != std::string::npos) {
-      size_t p1 = 0, p2 = 0;
-      i = std::stoi(s.substr(0, slash), &p1);
-      n = std::stoi(s.substr(slash + 1), &p2);
-      if (p1 != slash || p2 != s.size() - slash - 1) i = -1;
-    }
+    if (slash == std::string::npos) return false;
+    size_t p1 = 0, p2 = 0;
+    i = std::stoi(s.substr(0, slash), &p1);
+    n = std::stoi(s.substr(slash + 1), &p2);
+    return p1 == slash && p2 == s.size() - slash - 1;
   } catch (const std::exception&) {
-    i = -1;
+    return false;
   }
-  if (i < 0 || n < 1 || i >= n) throw ConfigError("--shard", "expected I/N with 0 <= I < N, got '" + s + "'");
+}
+
+// a whole non-negative number from the environment variable `name`; false when it is unset
+bool env_count(const char* name, long& v) {
+  const char* e = std::getenv(name);
+  if (!e) return false;
+  char* end = nullptr;
+  errno = 0;
+  v = std::strtol(e, &end, 10);
+  if (*e == '\0' || *end != '\0' || errno != 0 || v < 0 || v > 1000000000)
+    throw ConfigError("--shard", std::string("auto: ") + name + " is '" + e + "', not a whole number >= 0");
+  return true;
+}
+
+// --shard auto[/N]: the index (and, without /N, the count) from the array engine's variables
+Shard shard_from_environment(long given_count) {
+  long index = 0, count = given_count;
+  const char* from = nullptr;
+  if (env_count("SLURM_ARRAY_TASK_ID", index)) {
+    from = "SLURM_ARRAY_TASK_ID";
+    long first = 0, step = 1, n = 0;
+    if (given_count < 0) {
+      // the whole array 0..N-1: the index is the task id, the count the array's
+      if (!env_count("SLURM_ARRAY_TASK_COUNT", n))
+        throw ConfigError("--shard", "auto: SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not; give the count: --shard auto/N");
+      if ((env_count("SLURM_ARRAY_TASK_MIN", first) && first != 0) || (env_count("SLURM_ARRAY_TASK_STEP", step) && step != 1))
+        throw ConfigError("--shard", "auto: the Slurm array is not 0-" + std::to_string(n - 1) +
+                                         " in steps of 1 (a rerun of some shards?): give the count: --shard auto/N");
+      count = n;
+    }
+  } else if (env_count("JOB_COMPLETION_INDEX", index)) {
+    from = "JOB_COMPLETION_INDEX";
+    if (given_count < 0)
+      throw ConfigError("--shard", "auto: a Kubernetes Indexed Job gives its index only (JOB_COMPLETION_INDEX); give the count of completions: --shard auto/N");
+  } else if (env_count("AWS_BATCH_JOB_ARRAY_INDEX", index)) {
+    from = "AWS_BATCH_JOB_ARRAY_INDEX";
+    long n = 0;
+    if (given_count < 0) {
+      if (!env_count("AWS_BATCH_JOB_ARRAY_SIZE", n))
+        throw ConfigError("--shard", "auto: AWS_BATCH_JOB_ARRAY_INDEX is set but AWS_BATCH_JOB_ARRAY_SIZE is not; give the count: --shard auto/N");
+      count = n;
+    }
+  } else {
+    throw ConfigError("--shard", "auto: none of SLURM_ARRAY_TASK_ID (Slurm job arrays), JOB_COMPLETION_INDEX "
+                                 "(Kubernetes Indexed Jobs) or AWS_BATCH_JOB_ARRAY_INDEX (AWS Batch array jobs) is set");
+  }
+  if (count < 1 || index >= count)
+    throw ConfigError("--shard", std::string("auto: ") + from + " = " + std::to_string(index) + " is not a shard of " +
+                                     std::to_string(count) + " (0 <= index < count)");
+  std::fprintf(stderr, "reinit: --shard auto: shard %ld/%ld (%s)\n", index, count, from);
+  return Shard{static_cast<int>(index), static_cast<int>(count)};
+}
+
+}  // namespace
+
+Shard parse_shard(const std::string& s) {
+  int i = -1, n = -1;
+  if (s == "auto") return shard_from_environment(-1);
+  if (s.rfind("auto/", 0) == 0) {
+    const std::string count = s.substr(5);
+    if (!index_over_count("0/" + count, i, n) || n < 1)
+      throw ConfigError("--shard", "expected auto/N with a count N >= 1, got '" + s + "'");
+    return shard_from_environment(n);
+  }
+  if (!index_over_count(s, i, n) || i < 0 || n < 1 || i >= n)
+    throw ConfigError("--shard", "expected I/N with 0 <= I < N, or auto (auto/N), got '" + s + "'");
   return Shard{i, n};
 }
 
@@ -66,7 +134,8 @@ void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& config, c
   sub->add_option("config", a.config, config)->required();
   sub->add_option("-o,--output", a.out, doc + " path (JSON); its journal is OUTPUT.journal");
   sub->add_option("--csv", a.csv, "also write the " + doc + " as CSV here");
-  sub->add_option("--shard", a.shard, "run only shard I of N (" + unit + " with index % N == I), e.g. 0/4");
+  sub->add_option("--shard", a.shard, "run only shard I of N (" + unit + " with index % N == I), e.g. 0/4; auto (auto/N): I and N from "
+                  "the array engine (Slurm, Kubernetes Indexed Jobs, AWS Batch; docs/cluster.md)");
   sub->add_option("-j,--threads", a.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
   sub->add_flag("--dry-run", a.dry_run, dry + ", run nothing");
   sub->add_flag("--no-prefix", a.no_prefix,

@@ -83,7 +83,8 @@ SweepOptions batch_run_options(const BatchArgs& a, int threads, const StopSignal
 int stopped_exit(const std::string& what, const std::string& journal, const std::string& kept);
 
 // shared helpers
-Shard parse_shard(const std::string& s);  // "I/N" (--shard); ConfigError naming --shard
+// "I/N", or "auto" / "auto/N" from the array engine's environment (--shard); ConfigError naming --shard
+Shard parse_shard(const std::string& s);
 Scenario load_scenario_file(const std::string& path);
 void write_output(const std::string& path, const std::string& text);  // "-" = stdout
 // before a long run: a file can be created beside `path` (ConfigError naming the option if
