@@ -65,11 +65,14 @@ std::vector<Json> edited(const std::function<void(Json&)>& edit, bool reseal = f
   return d;
 }
 
-// another outcome for cell 3
-void flip(Json& j) {
-  Json& o = j["results"]["outcome"][3];
+// another outcome for entry k
+void flip_entry(Json& j, size_t k) {
+  Json& o = j["results"]["outcome"][k];
   o = o == "walking" ? "fell_forward" : "walking";
 }
+// for cell 3 of a whole-grid shard, and of compact shard 1 (its entry 1)
+void flip(Json& j) { flip_entry(j, 3); }
+void flip_entry_1(Json& j) { flip_entry(j, 1); }
 
 }  // namespace
 
@@ -140,4 +143,104 @@ TEST_CASE("no_gait cells say why the model has no steady gait", "[sweep][no_gait
   CHECK(map["results"]["no_gait_reason"][1] == "the walk to the steady gait fell or diverged");
   CHECK(map_json_to_csv(map).find(",no_gait_reason\n") != std::string::npos);
   CHECK(shards().full["results"]["no_gait_reason"] == Json::parse("[null, null, null, null, null, null]"));
+}
+
+namespace {
+
+// the shard maps as `reinit sweep --shard` writes them: their own cells only
+std::vector<Json> compact_docs() {
+  std::vector<Json> d;
+  for (const Json& s : shards().docs) d.push_back(compact_shard_map(s));
+  return d;
+}
+
+// compact shard 1 (cells 1, 3, 5) changed by `edit`; reseal: recompute its checksums
+std::vector<Json> compact_edited(const std::function<void(Json&)>& edit, bool reseal = false) {
+  std::vector<Json> d = compact_docs();
+  edit(d[1]);
+  if (reseal) d[1]["cell_checksums"] = cell_checksums(d[1]["results"], d[1]["cell_index"].size(), &d[1]["cell_index"]);
+  return d;
+}
+
+// drop cell 3 (entry 1) from compact shard 1: the index, every column and its checksum
+void drop_cell_3(Json& j) {
+  j["cell_index"].erase(1);
+  for (auto& [key, col] : j["results"].items()) col.erase(1);
+  j["cell_checksums"].erase(1);
+}
+
+}  // namespace
+
+TEST_CASE("a shard map holds only its own cells and merges to the unsplit map, bit for bit", "[sweep][shard]") {
+  const std::vector<Json> d = compact_docs();
+  CHECK(d[1]["cell_index"] == Json::array({1, 3, 5}));
+  CHECK(d[0]["cell_index"] == Json::array({0, 2, 4}));
+  for (const Json& s : d) {
+    CHECK(s["cells"] == 6);  // the map's cells; the shard stores 3
+    CHECK(s["cell_checksums"].size() == 3);
+    for (auto& [key, col] : s["results"].items()) CHECK(col.size() == 3);
+  }
+  // a cell's checksum is the same in a compact shard and in the whole map
+  CHECK(d[1]["cell_checksums"][1] == shards().full["cell_checksums"][3]);
+  const Json merged = merge_shards(d, shards().names);
+  CHECK(merged["results"] == shards().full["results"]);
+  CHECK(merged["cell_checksums"] == shards().full["cell_checksums"]);
+  CHECK(!merged.contains("cell_index"));
+  // in either order, and a compact shard beside one that holds the whole grid
+  CHECK(merge_shards({d[1], d[0]}, {"s1.json", "s0.json"})["results"] == shards().full["results"]);
+  CHECK(merge_shards({shards().docs[0], d[1]}, shards().names) == merged);
+  // its CSV has a row per own cell
+  CHECK(map_json_to_csv(d[1]).find("\n3,") != std::string::npos);
+  CHECK(map_json_to_csv(d[1]).find("\n2,") == std::string::npos);
+}
+
+TEST_CASE("a compact shard with an edited, missing, duplicated or foreign cell is refused naming it", "[sweep][shard]") {
+  CHECK_THAT(merge_error(compact_edited(flip_entry_1)), Contains("s1.json") && Contains("cell 3: checksum"));
+  CHECK_THAT(merge_error(compact_edited([](Json& j) { j["results"]["distance"][1] = 1e308; }, true)),
+             Contains("cell 3") && Contains("distance 1e+308"));
+  CHECK_THAT(merge_error(compact_edited([](Json& j) { j["cell_index"][1] = 2; }, true)),
+             Contains("cell 2: listed in cell_index but another shard's"));
+  CHECK_THAT(merge_error(compact_edited([](Json& j) { j["cell_index"][1] = 5; })),
+             Contains("cell_index[1]: 5 does not follow 1") || Contains("cell_index[2]: 5 does not follow 5"));
+  CHECK_THAT(merge_error(compact_edited([](Json& j) { j["cell_index"] = Json::array({1, 5, 3}); })),
+             Contains("cell_index[2]: 3 does not follow 5"));
+  CHECK_THAT(merge_error(compact_edited([](Json& j) { j["cell_index"][2] = 99; })),
+             Contains("cell_index[2]: 99 is not a cell of the map"));
+  CHECK_THAT(merge_error(compact_edited([](Json& j) { j["cell_index"][2] = "5"; })), Contains("cell_index[2]"));
+  CHECK_THAT(merge_error(compact_edited([](Json& j) { j["cell_index"] = 7; })), Contains("cell_index: not an array"));
+  CHECK_THAT(merge_error(compact_edited(drop_cell_3)), Contains("s1.json") && Contains("cell 3 has no result"));
+  CHECK_THAT(merge_error(compact_edited([](Json& j) { j["results"]["outcome"].erase(1); })),
+             Contains("results.outcome") && Contains("not an array of 3 cells"));
+  CHECK_THAT(merge_error(compact_edited([](Json& j) { j["cell_checksums"].erase(0); })), Contains("cell_checksums"));
+}
+
+TEST_CASE("shard files of the demo sweep add up to at most 1.2x the merged map", "[sweep][shard][cli]") {
+  // each shard file holds its own cells and a fixed part (config, axes, snapshots: 5.5 kB here);
+  // 3 shards of the demo's 1066 cells measured 1.16x (4: 1.19x, 10: 1.50x)
+  const std::string cfg = test::source_path("configs/sweep_demo.json");
+  const std::vector<std::string> paths = test::run_shards("sweep", cfg, test::temp_dir() + "/demo_shard", 3);
+  const std::string merged = test::temp_dir() + "/demo_merged.json";
+  std::string args = "merge -o " + merged;
+  size_t total = 0;
+  for (size_t s = 0; s < paths.size(); ++s) {
+    args += " " + paths[s];
+    const std::string text = test::read_text(paths[s]);
+    total += text.size();
+    const Json j = Json::parse(text);
+    size_t own = 0;
+    for (size_t i = 0; i < 1066; ++i) own += i % 3 == s;
+    CHECK(j["cell_index"].size() == own);
+    CHECK(j["results"]["outcome"].size() == own);
+  }
+  REQUIRE(test::run_reinit(args).code == 0);
+  const size_t whole = test::read_text(merged).size();
+  INFO("shards " << total << " bytes, merged " << whole);
+  CHECK(static_cast<double>(total) <= 1.2 * static_cast<double>(whole));
+  // and the merged map is the unsplit run's
+  const std::string unsplit = test::temp_dir() + "/demo_unsplit.json";
+  REQUIRE(test::run_reinit("sweep " + cfg + " -j 2 -o " + unsplit).code == 0);
+  const Json a = Json::parse(test::read_text(merged)), b = Json::parse(test::read_text(unsplit));
+  CHECK(a["results"] == b["results"]);
+  CHECK(a["cell_checksums"] == b["cell_checksums"]);
+  CHECK(a["config_hash"] == b["config_hash"]);
 }

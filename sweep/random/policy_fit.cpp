@@ -61,6 +61,8 @@ bool longest_run(const std::vector<bool>& walks, size_t& first, size_t& last) {
 }
 
 Json fit_table_policy(const Json& map, const std::string& name) {
+  if (map.is_object() && map.contains("cell_index"))
+    throw ConfigError(name, "cell_index: a shard map holds one shard's cells; merge the shards first (reinit merge)");
   const MapAxes ax = find_axes(map, name);
   if (!map.contains("config") || !map["config"].contains("base")) throw ConfigError(name, "config.base: missing");
   const Scenario base = scenario_from_json(map["config"]["base"], "config.base");

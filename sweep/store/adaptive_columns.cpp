@@ -5,6 +5,7 @@
 #include "sweep/config/adaptive.h"
 #include "sweep/config/refinement.h"
 #include "sweep/sampling/binomial.h"
+#include "sweep/store/shard_check.h"
 
 namespace reinit {
 
@@ -62,7 +63,7 @@ Json adaptive_summary(const Json& map) {
 }
 
 void check_adaptive_columns(const Json& map, const std::string& name) {
-  const size_t n = map["cells"].get<size_t>();
+  const size_t n = stored_cells(map).count;  // a compact shard map: its own cells
   for (const char* k : {"simulated", "verified_fill"})
     if (!map["results"].contains(k) || !map["results"][k].is_array() || map["results"][k].size() != n)
       throw ConfigError(name, std::string("results.") + k + ": missing or not an array of " + std::to_string(n) + " cells (an adaptive map's)");

@@ -235,15 +235,45 @@ std::string map_json_to_csv(const Json& map) {
   for (const Column& col : kColumns) o << "," << col.name;
   const bool adaptive = res.contains("simulated");  // an adaptive map: run or filled
   o << (adaptive ? ",simulated\n" : "\n");
-  const size_t n = map["cells"].get<size_t>();
+  const StoredCells stored = stored_cells(map);  // a compact shard map: its own cells only
   const MapLayout lay = map_layout(axes, map.contains("sample"), "map");
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t e = 0; e < stored.count; ++e) {
+    const size_t i = stored.cell(e);
     o << i;
     for (size_t k = 0; k < axes.size(); ++k) o << "," << axes[k]["values"][lay.index(k, i)].dump();
-    for (const Column& col : kColumns) o << "," << csv_value(res[col.name][i]);
-    o << (adaptive ? "," + csv_value(res["simulated"][i]) + "\n" : "\n");
+    for (const Column& col : kColumns) o << "," << csv_value(res[col.name][e]);
+    o << (adaptive ? "," + csv_value(res["simulated"][e]) + "\n" : "\n");
   }
   return o.str();
+}
+
+Json compact_shard_map(const Json& map) {
+  const Json& shard = map["run"]["shard"];
+  const size_t n = map["cells"].get<size_t>();
+  const auto shard_of = shard_of_cell(map, shard["count"].get<int>());
+  const size_t index = shard["index"].get<size_t>();
+  Json cells = Json::array();
+  std::vector<size_t> mine;
+  for (size_t i = 0; i < n; ++i)
+    if (shard_of(i) == index) mine.push_back(i), cells.push_back(i);
+  // the fields in their order (merge, erasing cell_index, gives the unsplit map's bytes)
+  Json out = Json::object();
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    if (it.key() == "results") {
+      Json& res = out["results"] = Json::object();
+      for (auto col = it.value().begin(); col != it.value().end(); ++col) {
+        Json& a = res[col.key()] = Json::array();
+        for (size_t i : mine) a.push_back(col.value()[i]);
+      }
+    } else if (it.key() == "cell_checksums") {
+      Json& sums = out["cell_checksums"] = Json::array();
+      for (size_t i : mine) sums.push_back(it.value()[i]);
+      out["cell_index"] = cells;
+    } else {
+      out[it.key()] = it.value();
+    }
+  }
+  return out;
 }
 
 namespace {
@@ -258,7 +288,8 @@ void check_shard_map(const Json& j, const std::string& nm) {
        "format", "not a reinit survival map");
   check_shard_fields(j, nm, "cells");
   need(j.contains("results") && j["results"].is_object(), "results", "missing");
-  const size_t n = j["cells"].get<size_t>();
+  check_cell_index(j, j["cells"].get<size_t>(), nm);
+  const size_t n = stored_cells(j).count;
   for (const Column& col : kColumns)
     need(j["results"].contains(col.name) && j["results"][col.name].is_array() && j["results"][col.name].size() == n,
          std::string("results.") + col.name, "missing or not an array of " + std::to_string(n) + " cells");
@@ -285,15 +316,28 @@ Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string
     check_shard_content(shards[s], names[s], index, shard_of_cell(shards[s], set.count));
   }
   Json out = shards[0];
+  out.erase("cell_index");
   const size_t n = out["cells"].get<size_t>();
   const auto shard_of = shard_of_cell(out, set.count);  // i % count; an adaptive map's by box
   const auto owner = [&](size_t i) { return set.doc_of[shard_of(i)]; };
-  for (auto& [key, arr] : out["results"].items())
-    for (size_t i = 0; i < n; ++i) arr[i] = shards[owner(i)]["results"][key][i];
+  for (auto& [key, arr] : out["results"].items()) {
+    arr = Json::array();
+    arr.get_ref<Json::array_t&>().resize(n);  // null: no result yet
+  }
+  // each shard's own cells, whether it stores them compactly (cell_index) or in a whole grid
+  for (const Json& s : shards) {
+    const StoredCells stored = stored_cells(s);
+    const size_t own = static_cast<size_t>(s["run"]["shard"]["index"].get<int>());
+    for (size_t k = 0; k < stored.count; ++k) {
+      const size_t i = stored.cell(k);
+      if (shard_of(i) != own) continue;  // another shard's (null: checked)
+      for (auto& [key, arr] : out["results"].items()) arr[i] = s["results"][key][k];
+    }
+  }
   out["cell_checksums"] = cell_checksums(out["results"], n);
   for (size_t i = 0; i < n; ++i)
     if (out["results"]["outcome"][i].is_null())
-      throw ConfigError(names[owner(i)], "cell " + std::to_string(i) + " has no result: the shard did not finish");
+      throw ConfigError(names[owner(i)], "cell " + std::to_string(i) + " has no result: the shard did not finish (or lost the cell)");
   merge_snapshots(out, shards);  // each shard computed the snapshots its cells use
   out["run"] = merged_run(shards, set.count);
   if (is_adaptive_map(out)) out["adaptive"] = adaptive_summary(out);

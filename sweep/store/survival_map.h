@@ -83,6 +83,12 @@ Json map_to_json(const SweepConfig& cfg, const SurvivalMap& m);
 // duplicate or mismatched shards
 Json merge_shards(const std::vector<Json>& shards, const std::vector<std::string>& names,
                   bool mixed_builds = false);
+// one row per stored cell (a compact shard map: its own cells)
 std::string map_json_to_csv(const Json& map);
+
+// a shard map (run.shard set) as `reinit sweep --shard` writes it: only the shard's own cells,
+// listed in cell_index, each column and cell_checksums one entry per listed cell (its size
+// follows the shard's cells, not the grid's); every other field as it is (sweep/store/shard_check.h)
+Json compact_shard_map(const Json& map);
 
 }  // namespace reinit
