@@ -110,7 +110,9 @@ if(REINIT_BUILD_TESTS)
       message(FATAL_ERROR "${src}: a test name starts with '-', which the test binary reads as an option: ${dash}")
     endif()
   endforeach()
-  catch_discover_tests(reinit_tests PROPERTIES TIMEOUT 600)
+  # a test that cannot run here prints "reinit-test: skipped: why" (test::skip_visibly): CTest
+  # lists it as skipped, never as passed
+  catch_discover_tests(reinit_tests PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "reinit-test: skipped:")
 
   # plotting scripts, run headless on outputs the tests make with the reinit binary
   add_test(NAME python_plots

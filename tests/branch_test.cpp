@@ -68,7 +68,8 @@ TEST_CASE("branch: the gait followed from value to value, with resume", "[cli][b
                                       "1800", "--steps", "2", "--duration", "3", "-o", resumed},
                                      resumed + ".journal", 2));
   REQUIRE(std::filesystem::exists(resumed + ".journal"));
-  const size_t journalled = test::count_lines(resumed + ".journal") - 1;  // the header, then one line per value
+  // the header, then one line per value; a line the kill cut short is not resumed
+  const size_t journalled = test::count_complete_lines(resumed + ".journal") - 1;
   const Ran again = test::run_reinit(branch_args(resumed));
   REQUIRE(again.code == 0);
   const Json c = read_json_file(resumed);

@@ -32,12 +32,7 @@ Ran run_stdout_to(const std::string& args, const std::string& out) {
 }
 
 // a private copy of /dev/full (every write fails with ENOSPC), or "" when not root
-std::string full_device() {
-  const std::string p = temp_dir() + "/full";
-  if (std::filesystem::exists(p)) return p;
-  if (::geteuid() != 0 || ::mknod(p.c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0) return "";
-  return p;
-}
+std::string full_device() { return test::private_device("full", 1, 7); }
 
 const char* kSweep = R"({"base": {"pushes": [{"force": 10, "duration": 0.1}], "stop": {"duration": 2}}, "horizon": 1,
   "axes": [{"path": "pushes[0].force", "values": [0, 10]}]})";
@@ -46,8 +41,9 @@ const char* kSweep = R"({"base": {"pushes": [{"force": 10, "duration": 0.1}], "s
 
 TEST_CASE("a write that fails for want of space exits 1, not 2", "[cli][exit]") {
   const std::string full = full_device();
-  if (full.empty()) {
-    WARN("not root: no private /dev/full copy, the ENOSPC cases are skipped");
+  const std::string null = test::private_device("null", 1, 3);
+  if (full.empty() || null.empty()) {
+    test::skip_visibly("not root: no private /dev/full and /dev/null copies (mknod), the ENOSPC cases do not run");
     return;
   }
   const std::string d = temp_dir();
@@ -61,7 +57,7 @@ TEST_CASE("a write that fails for want of space exits 1, not 2", "[cli][exit]") 
   };
   const Case cases[] = {
       {"summary", "simulate " + sim + " -o " + full},
-      {"trajectory", "simulate " + sim + " -o /dev/null -t " + full},
+      {"trajectory", "simulate " + sim + " -o " + null + " -t " + full},
       {"snapshot", "snapshot " + sim + " -o " + full},
       {"map", "sweep " + sweep + " -j 1 -o " + full},
       {"map CSV", "sweep " + sweep + " -j 1 -o " + d + "/exit_map2.json --csv " + full},

@@ -52,8 +52,10 @@ TEST_CASE("simulate and snapshot refuse an output that is the config or its snap
   const std::string d = fresh_dir("same_sim");
   const std::string text = R"({"stop": {"duration": 0.5}})";
   const std::string cfg = write_temp("same_sim/c.json", text);
+  const std::string null = test::private_device("null", 1, 3);  // never the system's /dev/null
   check_refused("simulate " + cfg + " -o " + cfg, cfg, text, cfg, "--output");
-  check_refused("simulate " + cfg + " -o /dev/null -t " + d + "/../same_sim/c.json", cfg, text, "c.json", "--trajectory");
+  check_refused("simulate " + cfg + " -o " + d + "/refused.json -t " + d + "/../same_sim/c.json", cfg, text, "c.json",
+                "--trajectory");
   // through a symbolic link and a hard link: the same file by identity, not by name
   std::filesystem::create_symlink(cfg, d + "/link.json");
   check_refused("simulate " + cfg + " -o " + d + "/link.json", cfg, text, "link.json", "--output");
@@ -72,10 +74,15 @@ TEST_CASE("simulate and snapshot refuse an output that is the config or its snap
   check_refused("simulate " + with_snap + " -o " + snap, snap, snap_text, snap, "--output");
   check_refused("snapshot " + with_snap + " -o " + snap, snap, snap_text, snap, "--output");
   // a path not yet there is no input; the run goes ahead
-  CHECK(run("simulate " + cfg + " -o " + d + "/new.json -t /dev/null").code == 0);
+  CHECK(run("simulate " + cfg + " -o " + d + "/new.json -t " + (null.empty() ? d + "/new.csv" : null)).code == 0);
   CHECK(std::filesystem::exists(d + "/new.json"));
   // one character device for both outputs discards both: allowed
-  CHECK(run("simulate " + cfg + " -o /dev/null -t /dev/null").code == 0);
+  if (null.empty()) {
+    test::skip_visibly("not root: no private /dev/null copy (mknod) for two outputs on one device");
+  } else {
+    CHECK(run("simulate " + cfg + " -o " + null + " -t " + null).code == 0);
+    CHECK(test::is_char_device(null));
+  }
 }
 
 TEST_CASE("sweep, critical and merge refuse an output that is an input or another output", "[cli][paths]") {

@@ -38,10 +38,7 @@ std::string node_dir(const std::string& name) {
   return d;
 }
 
-bool is_char_device(const std::string& p) {
-  struct stat st {};
-  return ::lstat(p.c_str(), &st) == 0 && S_ISCHR(st.st_mode);
-}
+using test::is_char_device;
 
 }  // namespace
 
@@ -136,6 +133,10 @@ TEST_CASE("an output that is a device or a FIFO is written in place, a link keep
   REQUIRE(::mkfifo(fifo.c_str(), 0666) == 0);
   const test::Ran ff = test::run_reinit("simulate " + cfg + " -o " + fifo, "cat " + fifo + " > " + got + " &");
   CHECK(ff.code == 0);
+  if (ff.code != 0) {  // reinit never opened the FIFO: open and close it, so that cat sees its end
+    const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+    if (fd >= 0) ::close(fd);
+  }
   struct stat st {};
   REQUIRE(::lstat(fifo.c_str(), &st) == 0);
   CHECK(S_ISFIFO(st.st_mode));

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +17,8 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -132,6 +135,31 @@ inline Ran run_reinit(const std::string& args, const std::string& env = "") {
   const int st = std::system(cmd.c_str());
   return Ran{WIFEXITED(st) ? WEXITSTATUS(st) : -1, read_text(errf), read_text(outf)};
 }
+
+// lines that end with a newline (a last line cut short by a kill is not one)
+inline size_t count_complete_lines(const std::string& path) {
+  const std::string t = read_text(path);
+  return static_cast<size_t>(std::count(t.begin(), t.end(), '\n'));
+}
+
+// a private character device (e.g. 1, 3: a copy of /dev/null) in the test's folder, for the
+// cases that write to devices without touching the system's own; "" when not root (mknod)
+inline std::string private_device(const std::string& name, unsigned major, unsigned minor) {
+  const std::string p = temp_dir() + "/" + name;
+  if (std::filesystem::exists(p)) return p;
+  if (::geteuid() != 0 || ::mknod(p.c_str(), S_IFCHR | 0666, makedev(major, minor)) != 0) return "";
+  return p;
+}
+
+// a character device itself (not a link to one)
+inline bool is_char_device(const std::string& p) {
+  struct stat st {};
+  return ::lstat(p.c_str(), &st) == 0 && S_ISCHR(st.st_mode);
+}
+
+// a test that cannot run here says so in the output CTest keeps, and CTest counts it as skipped
+// (SKIP_REGULAR_EXPRESSION in CMakeLists.txt), so that it is never a silent pass
+inline void skip_visibly(const std::string& why) { std::printf("reinit-test: skipped: %s\n", why.c_str()); }
 
 inline size_t count_lines(const std::string& path) {
   std::ifstream in(path);

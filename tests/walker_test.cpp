@@ -104,7 +104,8 @@ TEST_CASE("a run from a snapshot continues the run it was taken from, bit for bi
   Walker w(m, 5e-4);
   w.start_initial(StartParams{});
   int left = 0;
-  while (left < 5) left += w.advance().left_bsp ? 1 : 0;
+  for (long n = 0; left < 5 && n < 40000; ++n) left += w.advance().left_bsp ? 1 : 0;  // 20 s at most
+  REQUIRE(left == 5);
   const Snapshot s = w.snapshot();
   const size_t before = w.bsps().size();
   const double t_snap = w.t();
