@@ -6,7 +6,9 @@
 
 One bar per map: the fraction of its sampled cells in the outcome class (default walking), from
 the map's `basin_stability` (what reinit sweep writes for a sampled sweep), with the Wilson
-interval as an error bar and the count over the cells above it.
+interval as an error bar and the count over the cells above it. The footer gives the reinit
+version, commit and config hash the maps share, and each map's own (by its label) where they
+differ.
 """
 
 import reinit_plotlib as rp
@@ -47,7 +49,7 @@ def draw(ax, rows, labels, outcome):
     for i, r in enumerate(rows):
         ax.text(i, min(1.0, r[3]) + 0.02, "%d / %d" % (r[4], r[5]), ha="center", va="bottom", fontsize=8)
     ax.set_xticks(x)
-    ax.set_xticklabels(labels)
+    ax.set_xticklabels([rp.notation(label) for label in labels])
     ax.set_ylim(0, 1.1)
     ax.set_ylabel("basin stability: fraction %s (95 %% Wilson)" % rp.OUTCOME_LABELS[outcome])
 
@@ -60,7 +62,7 @@ def main(argv=None):
     fig, ax = rp.subplots(args)
     draw(ax, rows, labels, args.outcome)
     ax.set_title(args.title or "Basin stability over the sampled pushes")
-    rp.provenance_footer(fig, rows[0][0])
+    rp.provenance_footer(fig, [r[0] for r in rows], labels)
     rp.save_figure(fig, args)
     return 0
 

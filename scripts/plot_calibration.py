@@ -108,7 +108,8 @@ def draw(ax, doc, pts, xname, yname, path):
         ax.axvline(b, color="black", ls="--", lw=0.8)
     for b in target_bound(doc, yname):
         ax.axhline(b, color="black", ls="--", lw=0.8)
-    name = lambda n: LABELS.get(n, ("peak %s torque [N m/N]" % n.split(".")[1]) if n.startswith("torques.") else n)
+    name = lambda n: rp.notation(LABELS.get(n, ("peak %s torque [N m/N]" % n.split(".")[1])
+                                            if n.startswith("torques.") else n))
     ax.set_xlabel(name(xname))
     ax.set_ylabel(name(yname))
     ax.legend(loc="best", frameon=False, fontsize=7)

@@ -10,7 +10,8 @@ every walking band per point instead (e.g. the phi_c that rescue each push force
 
 To draw a curve over a survival map with matching axes: scripts/plot_heatmap.py MAP --critical
 curve.json. A curve with more than one other axis is drawn as one series per value of the axes
-not drawn (--x picks the drawn one).
+not drawn (--x picks the drawn one). An onset-phase axis is labelled in step periods, with the
+step period in seconds (half the stride period of the curve's snapshots).
 """
 
 import sys
@@ -53,12 +54,14 @@ def main(argv=None):
     fig, ax = rp.subplots(args)
     handles = rp.draw_critical(ax, curve, xk, critical_on_y=not args.across)
     ca, xa = curve.critical, curve.axes[xk]
-    crit_label = rp.axis_label(ca) + " (tolerance %g)" % ca["tolerance"]
-    ax.set_xlabel(crit_label if args.across else rp.axis_label(xa))
-    ax.set_ylabel(rp.axis_label(xa) if args.across else crit_label)
+    step = rp.step_period_range(curve.doc)
+    crit_label = rp.axis_label(ca, step) + " (tolerance %s)" % rp.fmt_number(ca["tolerance"])
+    ax.set_xlabel(crit_label if args.across else rp.axis_label(xa, step))
+    ax.set_ylabel(rp.axis_label(xa, step) if args.across else crit_label)
     (ax.set_xlim if args.across else ax.set_ylim)(ca["start"], ca["stop"])
     what = "walking bands of %s" % ca["name"] if curve.bands else "critical %s" % ca["name"]
-    ax.set_title(args.title or "%s against %s\n%s" % (what[0].upper() + what[1:], xa["name"], summary(curve)), loc="left")
+    ax.set_title(args.title or rp.notation("%s against %s\n%s" % (what[0].upper() + what[1:], xa["name"], summary(curve))),
+                 loc="left")
     if handles:
         ax.legend(handles=handles, loc="best", frameon=True, framealpha=0.85)
     rp.provenance_footer(fig, curve.doc)

@@ -18,6 +18,7 @@ stability with the 95 % Wilson interval.
 """
 
 import argparse
+import os
 import sys
 
 import numpy as np
@@ -114,11 +115,10 @@ def take_2d(arr, idx, xk, yk):
     return sub if yk < xk else sub.T
 
 
-def unmodulated_threshold(m, idx):
-    """(push magnitude, index along the push axis, phi_c used, phi_c index) or None.
-
-    Along the push axis, the largest |force| still 'walking' at the phi_c grid value nearest
-    phi_c_normal; other axes as sliced. None when the map has no push or no phi_c axis."""
+def threshold_line(m, idx):
+    """(outcomes along the push axis, phi_c used, phi_c index) at the phi_c grid value nearest
+    phi_c_normal, other axes as sliced; None when the map has no push axis or a second drawn axis
+    that is not phi_c (no single threshold then)."""
     pk, ck = m.push_axis(), m.phi_c_axis()
     if pk is None:
         return None
@@ -135,14 +135,44 @@ def unmodulated_threshold(m, idx):
             if len(m.axes) == 1 or k == pk:
                 sel[k] = slice(None)
             else:
-                return None  # a second drawn axis that is not phi_c: no single threshold
-    line = m.result("outcome")[tuple(sel)]
-    forces = np.abs(m.axes[pk]["values"])
+                return None
+    return m.result("outcome")[tuple(sel)], phi_used, ci
+
+
+def unmodulated_threshold(m, idx):
+    """(push magnitude, index along the push axis, phi_c used, phi_c index) or None.
+
+    Along the push axis, the largest |force| still 'walking' at the phi_c grid value nearest
+    phi_c_normal; other axes as sliced. None when the map has no push or no phi_c axis."""
+    tl = threshold_line(m, idx)
+    if tl is None:
+        return None
+    line, phi_used, ci = tl
+    forces = np.abs(m.axes[m.push_axis()]["values"])
     walking = np.array([o == "walking" for o in line])
     if not walking.any():
         return (None, None, phi_used, ci)
     j = int(np.argmax(np.where(walking, forces, -np.inf)))
     return (float(forces[j]), j, phi_used, ci)
+
+
+def threshold_bracket(m, idx, j):
+    """(k, outcome) of the first grid value beyond index j of the push axis (away from zero
+    force) with a verdict: the largest walking push j and k bracket the threshold. Undecided cells
+    are passed over (they say neither walking nor falling); (None, None) when nothing beyond j has
+    a verdict: walking up to the grid's edge, the threshold lies beyond the grid."""
+    line = threshold_line(m, idx)[0]
+    vals = m.axes[m.push_axis()]["values"]
+    if vals[j] != 0:
+        step = 1 if vals[j] > 0 else -1
+    else:
+        step = 1 if abs(vals[-1]) >= abs(vals[0]) else -1
+    k = j + step
+    while 0 <= k < len(vals) and line[k] == "undecided":
+        k += step
+    if not 0 <= k < len(vals):
+        return None, None
+    return k, str(line[k])
 
 
 ONSET_REFS = {"left_bsp": "left BSP", "right_bsp": "right BSP", "any_bsp": "BSP"}
@@ -217,8 +247,7 @@ def shade_filled(ax, m, idx, xk, yk, xe, ye):
                        % (int(filled.sum()), int((~filled).sum())))
 
 
-def fmt_num(v):
-    return ("%.4g" % v).replace("-", "\u2212")
+fmt_num = rp.fmt_number
 
 
 def scatter_axes(m, args):
@@ -264,9 +293,10 @@ def draw_scatter(m, args, paths):
         sel = outcome == c
         ax.scatter(x[sel], y[sel], s=size, c=colors[c], edgecolors="none", label=class_label(m, c, int(sel.sum())),
                    zorder=3)
-    ax.set_xlabel(rp.axis_label(m.axes[xk]))
+    step = rp.step_period_range(m.doc)
+    ax.set_xlabel(rp.axis_label(m.axes[xk], step))
     if yk is not None:
-        ax.set_ylabel(rp.axis_label(m.axes[yk]))
+        ax.set_ylabel(rp.axis_label(m.axes[yk], step))
     else:
         ax.set_yticks([])
     sample = m.doc.get("sample") if isinstance(m.doc.get("sample"), dict) else None
@@ -279,6 +309,217 @@ def draw_scatter(m, args, paths):
     rp.provenance_footer(fig, m.doc)
     rp.save_figure(fig, args)
     return 0
+
+
+def draw_phi_c_normal(ax, m, xk, yk, xe, ye, normal):
+    """phi_c_normal as a dashed line across the phi_c axis when it is drawn, with arrowheads
+    outside both ends; the legend handles."""
+    from matplotlib.lines import Line2D
+    handles = []
+    ck = m.phi_c_axis()
+    for k, draw in ((xk, ax.axvline), (yk, ax.axhline)):
+        if k is None or k != ck:
+            continue
+        lo, hi = sorted((min(xe), max(xe)) if k == xk else (min(ye), max(ye)))
+        inside = lo <= normal <= hi
+        if inside:
+            draw(normal, color="black", lw=1.2, ls="--", zorder=2)
+            # arrowheads outside both ends, so the mark reads even under the numbers
+            for end in (0.0, 1.0):
+                if k == yk:
+                    ax.plot([end], [normal], transform=ax.get_yaxis_transform(), clip_on=False,
+                            marker=">" if end == 0.0 else "<", color="black", ms=6, zorder=5)
+                else:
+                    ax.plot([normal], [end], transform=ax.get_xaxis_transform(), clip_on=False,
+                            marker="^" if end == 0.0 else "v", color="black", ms=6, zorder=5)
+        handles.append(Line2D([], [], color="black", lw=1.3, ls="--",
+                              label="%s = %s %s%s" % (rp.PHI_C_NORMAL, fmt_num(normal), m.axes[k]["unit"],
+                                                      "" if inside else " (outside the map)")))
+    return handles
+
+
+def draw_threshold(ax, m, idx, xk, yk):
+    """The unmodulated survival threshold: a star midway between the largest walking push and the
+    next grid value beyond it with a verdict (the threshold lies between the two: on the edge
+    between their cells when they are neighbours), or at the largest walking push when walking
+    goes on to the grid's edge (the threshold is beyond it then: "≥"); a dotted line across at the
+    star. The legend handles."""
+    from matplotlib.lines import Line2D
+    th = unmodulated_threshold(m, idx)
+    if th is None:
+        return []
+    force, j, phi_used, ci = th
+    pk, ck = m.push_axis(), m.phi_c_axis()
+    unit = m.axes[pk]["unit"]
+    at = "" if phi_used is None else "at %s = %s %s (grid value nearest %s)" % (
+        rp.PHI_C, fmt_num(phi_used), m.axes[ck]["unit"], rp.PHI_C_NORMAL)
+    if force is None:
+        return [Line2D([], [], color="none", label="unmodulated threshold: no push survived" + (" " + at if at else ""))]
+    vals = m.axes[pk]["values"]
+    k, verdict = threshold_bracket(m, idx, j)
+    lo = float(vals[j])
+    if k is None:
+        star_p = lo
+        label = ("unmodulated survival threshold \u2265 %s %s:\n%s %s walks, the grid's largest |%s|"
+                 % (fmt_num(force), unit, fmt_num(force), unit, m.axes[pk]["name"]))
+    else:
+        hi = float(vals[k])
+        star_p = 0.5 * (lo + hi)
+        label = ("unmodulated survival threshold \u2248 %s %s:\nmidway between the last walking grid value "
+                 "(%s %s)\nand the next one (%s %s: %s)"
+                 % (fmt_num(abs(star_p)), unit, fmt_num(abs(lo)), unit, fmt_num(abs(hi)), unit,
+                    rp.OUTCOME_LABELS.get(verdict, verdict)))
+    if at:
+        label += "\n" + at
+    other = None  # the star's place across the push axis
+    if yk is None:
+        other = 0.5
+    elif (pk == xk and yk == ck) or (pk == yk and xk == ck):
+        other = phi_used
+    line = ax.axvline if pk == xk else ax.axhline if pk == yk else None
+    if line is not None:
+        line(star_p, color="black", lw=1.0, ls=":")
+        if other is not None:
+            star = (star_p, other) if pk == xk else (other, star_p)
+            ax.plot(*star, marker="*", ms=13, mfc="white", mec="black", mew=1.0, ls="none", zorder=6)
+    return [Line2D([], [], color="black", lw=1.0, ls=":", marker="*", ms=10, mfc="white", mec="black",
+                   label=rp.notation(label))]
+
+
+def clipped_edges(m, outcome, xk, yk):
+    """[(axis index, 'low'/'high', edge value, [(first, last) cell index along the edge])]: the
+    edges of the drawn grid across the push-force or the phi_c axis with walking cells on them,
+    where the walking band goes on past the grid. An edge at zero force is not one (a push cannot
+    be smaller; the other sign is a push the other way), nor an axis of one value."""
+    walk = outcome == "walking"  # [y, x]
+    out = []
+    for k, along in ((xk, 1), (yk, 0)):
+        if k is None or k not in (m.push_axis(), m.phi_c_axis()):
+            continue
+        vals = m.axes[k]["values"]
+        if len(vals) < 2:
+            continue
+        for side, i in (("low", 0), ("high", len(vals) - 1)):
+            if k == m.push_axis() and vals[i] == 0:
+                continue
+            cells = walk[:, i] if along == 1 else walk[i, :]
+            if cells.any():
+                out.append((k, side, float(vals[i]), rp.runs(cells)))
+    return out
+
+
+CLIP_STYLE = dict(color="black", lw=3.5, ls=(0, (1.5, 1.0)), solid_capstyle="butt", dash_capstyle="butt")
+
+
+def flag_clipped(ax, m, outcome, xk, yk, xe, ye):
+    """Mark where walking touches the grid's edge across the force or phi_c axis (a dotted bar
+    along the edge over those cells) and say so in the legend: the handles."""
+    from matplotlib.lines import Line2D
+    edges = clipped_edges(m, outcome, xk, yk)
+    if not edges:
+        return []
+    where = {}  # axis -> the edge values, low first
+    for k, side, value, spans in edges:
+        on_x = k == xk
+        edge = (xe if on_x else ye)[0 if side == "low" else -1]
+        cross = ye if on_x else xe
+        for a, b in spans:
+            seg = [cross[a], cross[b + 1]]
+            ax.plot(*(([edge, edge], seg) if on_x else (seg, [edge, edge])), clip_on=False, zorder=7, **CLIP_STYLE)
+        where.setdefault(k, []).append(fmt_num(value))
+    at = ["%s = %s %s" % (rp.PHI_C if k == m.phi_c_axis() else m.axes[k]["name"], " and ".join(v), m.axes[k]["unit"])
+          for k, v in where.items()]
+    label = "walking band clipped by the grid edge\nat %s:\nit may extend further" % "\nand at ".join(at)
+    return [Line2D([], [], label=rp.notation(label), **CLIP_STYLE)]
+
+
+def write_numbers(fig, ax, m, idx, xk, yk, xe, ye, outcome, colors, overlay):
+    """The overlay's number in each cell large enough for it once the figure is laid out (the
+    legend and the title take their room first): (cells written, cells with a value)."""
+    from matplotlib import patheffects
+    vals = take_2d(m.result(overlay[0]), idx, xk, yk)
+    fig.draw_without_rendering()
+    to_pt = 72.0 / fig.dpi
+    px = ax.transData.transform(np.column_stack([xe, np.full(len(xe), ye[0])]))[:, 0]
+    py = ax.transData.transform(np.column_stack([np.full(len(ye), xe[0]), ye]))[:, 1]
+    w, h = np.abs(np.diff(px)) * to_pt, np.abs(np.diff(py)) * to_pt
+    xc = np.asarray(m.axes[xk]["values"], float)
+    yc = np.asarray(m.axes[yk]["values"], float) if yk is not None else np.array([0.5])
+    written = 0
+    have = np.isfinite(vals)
+    for iy, ix in zip(*np.nonzero(have)):
+        size = min(9.0, 0.42 * min(w[ix], h[iy]))
+        if size < 3.5:
+            continue
+        cell = colors[outcome[iy, ix]]
+        # a halo in the cell's colour keeps the number legible over marker lines
+        t = ax.text(xc[ix], yc[iy], "%d" % round(vals[iy, ix]), ha="center", va="center", fontsize=size, zorder=4,
+                    color=rp.text_color_on(cell), path_effects=[patheffects.withStroke(linewidth=2.5, foreground=cell)])
+        t.set_in_layout(False)
+        written += 1
+    return written, int(have.sum())
+
+
+def overlay_handle(overlay, written, cells):
+    """The legend's line for the numbers: as they are drawn, or None when none is."""
+    from matplotlib.lines import Line2D
+    if written == 0:
+        if cells:
+            print("plot_heatmap: cells too small to write numbers in; --overlay skipped", file=sys.stderr)
+        return None
+    label = overlay[1]
+    if written < cells:
+        print("plot_heatmap: numbers in %d of %d cells, the others too small" % (written, cells), file=sys.stderr)
+        label += "\n(only in the %d of %d cells large enough)" % (written, cells)
+    return Line2D([], [], color="none", label=label)
+
+
+def draw_grid(ax, m, outcome, present, colors, xk, yk, xe, ye):
+    """The cells in their outcome's colour and the axes' labels and ticks."""
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    code = {c: i for i, c in enumerate(present)}
+    codes = np.vectorize(lambda o: code[o])(outcome).astype(float)
+    cmap = ListedColormap([colors[c] for c in present])
+    norm = BoundaryNorm(np.arange(len(present) + 1) - 0.5, len(present))
+    ny, nx = codes.shape
+    ax.grid(False)
+    small = nx <= 40 and ny <= 40
+    ax.pcolormesh(xe, ye, codes, cmap=cmap, norm=norm, shading="flat", antialiased=False,
+                  edgecolors="white" if small else "none", linewidth=0.4 if small else 0)
+    ax.set_xlim(min(xe), max(xe))
+    ax.set_ylim(min(ye), max(ye))
+    step = rp.step_period_range(m.doc)
+    xa = m.axes[xk]
+    ax.set_xlabel(rp.axis_label(xa, step))
+    if nx <= 14:
+        ax.set_xticks(xa["values"])
+        ax.set_xticklabels([fmt_num(v) for v in xa["values"]])
+    if yk is not None:
+        ya = m.axes[yk]
+        ax.set_ylabel(rp.axis_label(ya, step))
+        if ny <= 14:
+            ax.set_yticks(ya["values"])
+            ax.set_yticklabels([fmt_num(v) for v in ya["values"]])
+    else:
+        ax.set_yticks([])
+
+
+def set_title(ax, m, idx, args):
+    fixed = ["%s = %s %s" % (m.axes[k]["name"], fmt_num(m.axes[k]["values"][i]), m.axes[k]["unit"])
+             for k, i in enumerate(idx) if i is not None]
+    horizon = m.markers.get("horizon")
+    cfg = m.doc.get("config") if isinstance(m.doc.get("config"), dict) else {}
+    early = cfg.get("early_exit") is True  # walking cells may also stop once back at the gait
+    if horizon is None:
+        what = ""
+    elif early:
+        what = "\nwalking = %s BSPs survived after the last push, or back at the steady gait before" % horizon
+    else:
+        what = " (walking = %s BSPs survived after the last push)" % horizon
+    title = args.title or ("Survival map" + what)
+    settings = push_settings(m)
+    ax.set_title(title + rp.notation("".join("\n" + line for line in ([", ".join(fixed)] if fixed else []) + settings)),
+                 loc="left")
 
 
 def main(argv=None):
@@ -297,147 +538,46 @@ def main(argv=None):
     drawn = [k for k in (xk, yk) if k is not None]
     idx = slice_indices(m, args, drawn)
     overlay = OVERLAYS[args.overlay]
-    over = m.result(overlay[0]) if overlay else None
+    if overlay:
+        m.result(overlay[0])  # a map without the overlay's field fails before the work
     need_normal = m.phi_c_axis() is not None and (m.phi_c_axis() in drawn or not args.no_threshold)
     normal = m.marker("phi_c_normal") if need_normal else None
 
-    from matplotlib.colors import BoundaryNorm, ListedColormap
-    from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     outcome = take_2d(m.result("outcome"), idx, xk, yk)
     present = [c for c in m.classes if (outcome == c).any()]
     colors = rp.class_colors(m.classes, m.path)
-    code = {c: i for i, c in enumerate(present)}
-    codes = np.vectorize(lambda o: code[o])(outcome).astype(float)
-    cmap = ListedColormap([colors[c] for c in present])
-    norm = BoundaryNorm(np.arange(len(present) + 1) - 0.5, len(present))
-
-    xa = m.axes[xk]
-    xe = rp.cell_edges(xa["values"])
+    xe = rp.cell_edges(m.axes[xk]["values"])
     ye = rp.cell_edges(m.axes[yk]["values"]) if yk is not None else np.array([0.0, 1.0])
-    ny, nx = codes.shape
 
     fig, ax = rp.subplots(args)
-    ax.grid(False)
-    small = nx <= 40 and ny <= 40
-    ax.pcolormesh(xe, ye, codes, cmap=cmap, norm=norm, shading="flat", antialiased=False,
-                  edgecolors="white" if small else "none", linewidth=0.4 if small else 0)
-    ax.set_xlim(min(xe), max(xe))
-    ax.set_ylim(min(ye), max(ye))
-    ax.set_xlabel(rp.axis_label(xa))
-    if nx <= 14:
-        ax.set_xticks(xa["values"])
-        ax.set_xticklabels([fmt_num(v) for v in xa["values"]])
-    if yk is not None:
-        ya = m.axes[yk]
-        ax.set_ylabel(rp.axis_label(ya))
-        if ny <= 14:
-            ax.set_yticks(ya["values"])
-            ax.set_yticklabels([fmt_num(v) for v in ya["values"]])
-    else:
-        ax.set_yticks([])
-
+    draw_grid(ax, m, outcome, present, colors, xk, yk, xe, ye)
     handles = [Patch(facecolor=colors[c], edgecolor="none",
                      label="%s (%d)" % (rp.OUTCOME_LABELS.get(c, c), int((outcome == c).sum())))
                for c in present]
-
-    # phi_c_normal: a line across the phi_c axis when it is drawn
-    ck = m.phi_c_axis()
-    for k, draw in ((xk, ax.axvline), (yk, ax.axhline)):
-        if k is not None and k == ck:
-            lo, hi = sorted((min(xe), max(xe)) if k == xk else (min(ye), max(ye)))
-            inside = lo <= normal <= hi
-            if inside:
-                draw(normal, color="black", lw=1.2, ls="--", zorder=2)
-                # arrowheads outside both ends, so the mark reads even under the numbers
-                for end in (0.0, 1.0):
-                    if k == yk:
-                        ax.plot([end], [normal], transform=ax.get_yaxis_transform(), clip_on=False,
-                                marker=">" if end == 0.0 else "<", color="black", ms=6, zorder=5)
-                    else:
-                        ax.plot([normal], [end], transform=ax.get_xaxis_transform(), clip_on=False,
-                                marker="^" if end == 0.0 else "v", color="black", ms=6, zorder=5)
-            handles.append(Line2D([], [], color="black", lw=1.3, ls="--",
-                                  label="\u03c6c_normal = %s %s%s" % (fmt_num(normal), m.axes[k]["unit"],
-                                                                    "" if inside else " (outside the map)")))
-
-    # the unmodulated survival threshold
+    handles += draw_phi_c_normal(ax, m, xk, yk, xe, ye, normal)
     if not args.no_threshold:
-        th = unmodulated_threshold(m, idx)
-        if th is not None:
-            force, j, phi_used, ci = th
-            pk = m.push_axis()
-            unit = m.axes[pk]["unit"]
-            at = "" if phi_used is None else " at \u03c6c = %s %s" % (fmt_num(phi_used), m.axes[ck]["unit"])
-            if force is None:
-                handles.append(Line2D([], [], color="none",
-                                      label="unmodulated threshold: no push survived%s" % at))
-            else:
-                pv = float(m.axes[pk]["values"][j])
-                star = None
-                if pk == xk:
-                    ax.axvline(pv, color="black", lw=1.0, ls=":")
-                    if yk is not None and yk == ck:
-                        star = (pv, phi_used)
-                    elif yk is None:
-                        star = (pv, 0.5)
-                elif pk == yk:
-                    ax.axhline(pv, color="black", lw=1.0, ls=":")
-                    if xk == ck:
-                        star = (phi_used, pv)
-                if star is not None:
-                    ax.plot(*star, marker="*", ms=13, mfc="white", mec="black", mew=1.0, ls="none")
-                handles.append(Line2D([], [], color="black", lw=1.0, ls=":", marker="*", ms=10,
-                                      mfc="white", mec="black",
-                                      label="unmodulated survival threshold:\nlargest walking |%s|%s\n"
-                                            "(grid value nearest \u03c6c_normal) = %s %s"
-                                            % (m.axes[pk]["name"], at, fmt_num(force), unit)))
-
+        handles += draw_threshold(ax, m, idx, xk, yk)
+    handles += flag_clipped(ax, m, outcome, xk, yk, xe, ye)
     if args.simulated:
         handles.append(shade_filled(ax, m, idx, xk, yk, xe, ye))
     handles += overlay_critical(ax, m, args.critical, xk, yk)
 
-    if over is not None:
-        vals = take_2d(over, idx, xk, yk)
-        bbox = ax.get_window_extent().transformed(fig.dpi_scale_trans.inverted())
-        cell_pt = 72.0 * min(bbox.width / nx, bbox.height / ny)
-        size = min(9.0, 0.42 * cell_pt)
-        if size < 3.5:
-            print("plot_heatmap: cells too small to write numbers in; --overlay skipped", file=sys.stderr)
-        else:
-            xc = np.asarray(xa["values"], float)
-            yc = np.asarray(m.axes[yk]["values"], float) if yk is not None else np.array([0.5])
-            from matplotlib import patheffects
-            for iy in range(ny):
-                for ix in range(nx):
-                    v = vals[iy, ix]
-                    if np.isfinite(v):
-                        cell = colors[outcome[iy, ix]]
-                        # a halo in the cell's colour keeps the number legible over marker lines
-                        ax.text(xc[ix], yc[iy], "%d" % round(v), ha="center", va="center", fontsize=size, zorder=4,
-                                color=rp.text_color_on(cell),
-                                path_effects=[patheffects.withStroke(linewidth=2.5, foreground=cell)])
-        handles.append(Line2D([], [], color="none", label=overlay[1]))
+    def legend(extra):
+        ax.legend(handles=handles + extra, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0,
+                  frameon=False, title="outcome (cells)", alignment="left")
 
-    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0,
-              frameon=False, title="outcome (cells)", alignment="left")
-
-    fixed = ["%s = %s %s" % (m.axes[k]["name"], fmt_num(m.axes[k]["values"][i]), m.axes[k]["unit"])
-             for k, i in enumerate(idx) if i is not None]
-    horizon = m.markers.get("horizon")
-    cfg = m.doc.get("config") if isinstance(m.doc.get("config"), dict) else {}
-    early = cfg.get("early_exit") is True  # walking cells may also stop once back at the gait
-    if horizon is None:
-        what = ""
-    elif early:
-        what = "\nwalking = %s BSPs survived after the last push, or back at the steady gait before" % horizon
+    set_title(ax, m, idx, args)
+    rp.provenance_footer(fig, [m.doc] + [rp.load_json(c) for c in args.critical],
+                         ["map"] + [os.path.basename(c) for c in args.critical])
+    if overlay:
+        # laid out with the numbers' line in the legend, then the legend says what was drawn
+        legend([overlay_handle(overlay, 1, 1)])
+        h = overlay_handle(overlay, *write_numbers(fig, ax, m, idx, xk, yk, xe, ye, outcome, colors, overlay))
+        legend([h] if h is not None else [])
     else:
-        what = " (walking = %s BSPs survived after the last push)" % horizon
-    title = args.title or ("Survival map" + what)
-    settings = push_settings(m)
-    ax.set_title(title + "".join("\n" + line for line in ([", ".join(fixed)] if fixed else []) + settings), loc="left")
-    rp.provenance_footer(fig, m.doc)
+        legend([])
     rp.save_figure(fig, args)
     return 0
 

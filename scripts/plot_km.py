@@ -7,7 +7,9 @@
 Each report's survival curve P(still walking after k steps) as a step function with its 95 %
 band (log-log Greenwood, as reinit mfpt writes it) shaded, one colour per report; the legend
 gives the MFPT in steps with its 95 % interval (a restricted mean when some runs were
-censored, marked "RMST"). Reports on the same seeds see the same pushes.
+censored, marked "RMST"). Reports on the same seeds see the same pushes. The footer gives the
+reinit version, commit and config hash the reports share, and each report's own (by its label)
+where they differ.
 """
 
 import reinit_plotlib as rp
@@ -54,7 +56,7 @@ def draw(ax, docs, labels):
         color = COLORS[i % len(COLORS)]
         ms = doc["mfpt_steps"]
         tag = "RMST" if ms.get("restricted") else "MFPT"
-        text = "%s: %s %.2f [%.2f, %.2f] steps, n = %d" % (label, tag, ms["estimate"], ms["ci95"][0], ms["ci95"][1],
+        text = "%s: %s %.2f [%.2f, %.2f] steps, n = %d" % (rp.notation(label), tag, ms["estimate"], ms["ci95"][0], ms["ci95"][1],
                                                           doc.get("realisations_done", len(doc.get("records", []))))
         ax.fill_between(c["steps"], c["lo"], c["hi"], step="post", color=color, alpha=0.15, lw=0)
         ax.step(c["steps"], c["s"], where="post", color=color, lw=1.5, label=text)
@@ -72,7 +74,7 @@ def main(argv=None):
     fig, ax = rp.subplots(args)
     draw(ax, docs, labels)
     ax.set_title(args.title or "Kaplan-Meier survival under the push process (95 % bands)")
-    rp.provenance_footer(fig, docs[0][0])
+    rp.provenance_footer(fig, [doc for doc, _ in docs], labels)
     rp.save_figure(fig, args)
     return 0
 

@@ -61,7 +61,7 @@ def main(argv=None):
         if tb:
             ak.plot(tb, np.interp(tb, t, traj[col]), ls="none", marker="v", ms=5,
                     color=rp.LEG_COLORS[leg], mec="black", mew=0.5, label="%s BSP" % leg)
-    ak.plot(t, traj["phi_c"], color="black", lw=0.9, ls=":", drawstyle="steps-post", label="\u03c6c (knee target)")
+    ak.plot(t, traj["phi_c"], color="black", lw=0.9, ls=":", drawstyle="steps-post", label=rp.PHI_C + " (knee target)")
     ak.set_ylabel("knee angle [rad]")
     ak.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, borderaxespad=0)
 
@@ -74,17 +74,17 @@ def main(argv=None):
     ap.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, borderaxespad=0)
 
     # (c) the phi_c schedule
-    ac.plot(t, traj["phi_c"], color="black", lw=1.4, drawstyle="steps-post", label="\u03c6c in force")
-    ac.axhline(normal, color=rp.GREY, lw=1.0, ls="--", label="\u03c6c_normal = %g rad" % normal)
+    ac.plot(t, traj["phi_c"], color="black", lw=1.4, drawstyle="steps-post", label=rp.PHI_C + " in force")
+    ac.axhline(normal, color=rp.GREY, lw=1.0, ls="--", label="%s = %s rad" % (rp.PHI_C_NORMAL, rp.fmt_number(normal)))
     for leg in ("left", "right"):
         pts = [(b[0], b[2]) for b in bsps if b[1] == leg and b[2] is not None]
         if pts:
             ac.plot(*zip(*pts), ls="none", marker="v", ms=5, color=rp.LEG_COLORS[leg], mec="black", mew=0.5,
-                    label="\u03c6c at %s BSP" % leg)
+                    label="%s at %s BSP" % (rp.PHI_C, leg))
     lo, hi = min(np.nanmin(traj["phi_c"]), normal), max(np.nanmax(traj["phi_c"]), normal)
     pad = max(0.05, 0.15 * (hi - lo))
     ac.set_ylim(lo - pad, hi + pad)
-    ac.set_ylabel("\u03c6c [rad]")
+    ac.set_ylabel(rp.PHI_C + " [rad]")
     ac.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, borderaxespad=0)
 
     # (d) the push
@@ -97,7 +97,7 @@ def main(argv=None):
     for ax, letter in zip(axes, "abcd"):
         ax.text(-0.13, 1.0, "(%s)" % letter, transform=ax.transAxes, ha="right", va="top", fontweight="bold")
     outcome = summary.outcome().replace("_", " ")
-    fig.suptitle(args.title or "Knee angles, posture neurons, \u03c6c and push (%s)" % outcome,
+    fig.suptitle(args.title or "Knee angles, posture neurons, %s and push (%s)" % (rp.PHI_C, outcome),
                  x=0.01, ha="left", fontsize=10)
     rp.save_figure(fig, args)
     return 0

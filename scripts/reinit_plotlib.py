@@ -11,6 +11,7 @@ import csv
 import json
 import math
 import os
+import re
 import sys
 
 import numpy as np
@@ -56,6 +57,13 @@ LEG_COLORS = {"left": OKABE_ITO["blue"], "right": OKABE_ITO["orange"]}
 LEG_STYLES = {"left": "-", "right": "--"}
 PUSH_COLOR = OKABE_ITO["vermillion"]
 PUSH_SHADE = dict(color=OKABE_ITO["vermillion"], alpha=0.15, lw=0)
+
+# the knee target in every figure: mathtext phi with subscript c (notation() rewrites the
+# config's identifiers phi_c and phi_c_normal into these wherever a figure shows them)
+PHI_C = r"$\varphi_c$"
+PHI_C_NORMAL = r"$\varphi_{c,\mathrm{normal}}$"
+_PHI_C_WORD = re.compile(r"phi_c(_normal)?")
+MU = "|\u03bc|"  # a Floquet multiplier's modulus (reinit's reasons write |mu|)
 
 MAP_FORMAT = "reinit-survival-map"
 MAP_VERSIONS = (1,)
@@ -492,9 +500,91 @@ def is_phi_c_path(p):
     return p.startswith("phi_c_schedule.values[") or p == "model.posture.phi_c_normal"
 
 
-def axis_label(axis):
+def notation(text):
+    """Text as a figure shows it: the config's phi_c written PHI_C and phi_c_normal PHI_C_NORMAL
+    (also inside paths: phi_c_schedule.values[0] reads as the phi symbol then _schedule...), |mu|
+    as MU, outside any $...$ mathtext the text already holds. Every script passes the names it
+    takes from its inputs through this."""
+    parts = re.split(r"(?<!\\)\$", str(text))
+    for i in range(0, len(parts), 2):
+        parts[i] = _PHI_C_WORD.sub(lambda m: PHI_C_NORMAL if m.group(1) else PHI_C, parts[i]).replace("|mu|", MU)
+    return "$".join(parts)
+
+
+def is_phase_path(p):
+    """A push onset phase: a delay counted in steady-gait step periods (unit "1" in the output)."""
+    return p.endswith("onset.phase") or p.startswith("push_process.phase")
+
+
+def step_period_range(doc):
+    """(lo, hi) of the steady-gait step period [s], half the stride period of the document's
+    snapshot(s) ("snapshots" of maps and curves, "snapshot" of mfpt reports); None when absent."""
+    snaps = doc.get("snapshots") if isinstance(doc, dict) else None
+    if snaps is None and isinstance(doc, dict) and isinstance(doc.get("snapshot"), dict):
+        snaps = [doc["snapshot"]]
+    periods = [s["period"] for s in snaps or [] if isinstance(s, dict) and isinstance(s.get("period"), (int, float))
+               and not isinstance(s.get("period"), bool) and math.isfinite(s["period"]) and s["period"] > 0]
+    if not periods:
+        return None
+    return 0.5 * min(periods), 0.5 * max(periods)
+
+
+def step_period_unit(step):
+    """'step periods of 0.515 s' (or of a range) for step = (lo, hi) [s]; 'step periods' for None."""
+    if step is None:
+        return "step periods"
+    lo, hi = ("%.3g" % step[0], "%.3g" % step[1])
+    return "step periods of %s s" % (lo if lo == hi else "%s\u2013%s" % (lo, hi))
+
+
+def axis_label(axis, step=None):
+    """'name [unit]' in the figures' notation; an onset phase's unit is the step period (of
+    step = (lo, hi) s, step_period_range, when known); no unit for dimensionless axes."""
     unit = axis.get("unit") or ""
-    return "%s [%s]" % (axis["name"], unit) if unit and unit != "1" else axis["name"]
+    if is_phase_path(axis.get("path", "")):
+        unit = step_period_unit(step)
+    name = notation(axis["name"])
+    return "%s [%s]" % (name, unit) if unit and unit != "1" else name
+
+
+_FIELD_TABLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "config.md")
+_field_units = None
+
+
+def field_unit(path):
+    """The unit of a scenario field ('model.joints.k_r' -> 'N m/rad') from the field table of
+    docs/config.md (the table `reinit defaults --describe` prints; tests/field_docs_test.cpp keeps
+    the two the same), for outputs that name a field without its unit (reinit branch). None when
+    the table or the field is not there, '' for a field without a unit."""
+    global _field_units
+    if _field_units is None:
+        _field_units = {}
+        try:
+            with open(_FIELD_TABLE, "r", encoding="utf-8") as f:
+                for line in f:
+                    m = re.match(r"\|\s*`([^`]+)`\s*\|[^|]*\|([^|]*)\|", line)
+                    if m:
+                        _field_units[m.group(1)] = m.group(2).strip()
+        except OSError:
+            pass
+    return _field_units.get(re.sub(r"\[\d+\]", "[]", path))
+
+
+def fmt_number(v, digits=4):
+    """A number as the figures write it: `digits` significant digits, a true minus sign; '?' for
+    what is not a number."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return "?"
+    return ("%.*g" % (digits, v)).replace("-", "\u2212")
+
+
+_LONG_NUMBER = re.compile(r"-?\d+\.\d{5,}(?:[eE][-+]?\d+)?")
+
+
+def short_numbers(text, digits=4):
+    """Text with every number written with more than 4 decimals (as reinit's reasons carry them,
+    '|mu| = 8.77616653898698') cut to `digits` significant digits ('8.776')."""
+    return _LONG_NUMBER.sub(lambda m: "%.*g" % (digits, float(m.group(0))), str(text))
 
 
 def cell_edges(values):
@@ -647,12 +737,59 @@ def load_document(path, fmt, versions, what):
     return doc
 
 
-def provenance_footer(fig, doc):
-    """The document's reinit version, commit and config hash in small print at the figure's foot."""
-    prov = "reinit %s, commit %s, config %s" % (doc.get("reinit_version", "?"),
-                                               str(doc.get("git_commit", "?"))[:10],
-                                               str(doc.get("config_hash", "?"))[:12])
-    fig.text(0.995, 0.005, prov, ha="right", va="bottom", fontsize=6, color="#555555")
+FOOTER_FONTSIZE = 6
+
+
+def _provenance_fields(doc):
+    doc = doc if isinstance(doc, dict) else {}
+    out = []
+    for name, key, n in (("reinit", "reinit_version", None), ("commit", "git_commit", 10), ("config", "config_hash", 12)):
+        if doc.get(key) is not None:
+            out.append((name, str(doc[key])[:n] if n else str(doc[key])))
+    return out
+
+
+def provenance_text(docs, labels=None):
+    """'reinit 0.1.0, commit 830c9cd584, config 60fdf2072ef3' for one document, or for several
+    that agree; where they differ, what they share once and then each one's own, named by its
+    label ('...; config: normal 60fdf2072ef3, table 9ab1c2d3e4f5')."""
+    docs = docs if isinstance(docs, (list, tuple)) else [docs]
+    labels = list(labels) if labels is not None else ["input %d" % (i + 1) for i in range(len(docs))]
+    fields = [dict(_provenance_fields(d)) for d in docs]
+    names = [n for n in ("reinit", "commit", "config") if any(n in f for f in fields)]
+    same = [n for n in names if all(f.get(n) == fields[0].get(n) for f in fields)]
+    text = ", ".join("%s %s" % (n, fields[0][n]) for n in same if n in fields[0])
+    differ = [n for n in names if n not in same]
+    # one document's entry is kept on one line when the footer wraps (no-break spaces)
+    keep = lambda t: t.replace(" ", "\u00a0")
+    if len(differ) == 1:
+        n = differ[0]
+        text += ("; " if text else "") + "%s: %s" % (n, ", ".join(
+            keep("%s %s" % (notation(lab), f.get(n, "?"))) for lab, f in zip(labels, fields)))
+    elif differ:
+        text += ("; " if text else "") + "; ".join(
+            keep("%s: %s" % (notation(lab), ", ".join("%s %s" % (n, f.get(n, "?")) for n in differ)))
+            for lab, f in zip(labels, fields))
+    return text
+
+
+def provenance_footer(fig, docs, labels=None):
+    """The documents' reinit version, commit and config hash in small print at the figure's foot
+    (provenance_text: each document's own where they differ, named by `labels`), wrapped to the
+    figure's width; the constrained layout keeps the rest of the figure (legends below the axes
+    too) above it. Returns the Text."""
+    import textwrap
+    text = provenance_text(docs, labels)
+    width_pt = fig.get_figwidth() * 72.0
+    lines = textwrap.wrap(text, max(40, int(0.95 * width_pt / (0.6 * FOOTER_FONTSIZE))),
+                          break_on_hyphens=False) or [""]
+    t = fig.text(0.995, 0.005, "\n".join(lines), ha="right", va="bottom", fontsize=FOOTER_FONTSIZE,
+                 color="#555555", linespacing=1.2)
+    engine = fig.get_layout_engine()
+    if hasattr(engine, "set") and type(engine).__name__ == "ConstrainedLayoutEngine":
+        frac = (len(lines) * 1.2 * FOOTER_FONTSIZE + 4.0) / (fig.get_figheight() * 72.0)
+        engine.set(rect=(0.0, frac, 1.0, 1.0 - frac))
+    return t
 
 
 def save_figure(fig, args):
@@ -897,6 +1034,6 @@ def draw_critical(ax, curve, xk, critical_on_y=True, color=CRITICAL_COLOR, label
         if us:
             ax.plot(*xy(us, mids), color=color, lw=lw, ls="-" if s == 0 else "--", zorder=5, alpha=0.8)
             once("curve%d" % s, Line2D([], [], color=color, lw=2.5, ls="-" if s == 0 else "--",
-                                        label="critical %s: survived..fell%s" % (curve.critical["name"],
-                                                                                 "\n" + name if name else "")))
+                                        label=notation("critical %s: survived..fell%s" % (curve.critical["name"],
+                                                                                          "\n" + name if name else ""))))
     return handles

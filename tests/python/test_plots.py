@@ -529,7 +529,10 @@ class Heatmap(PlotTestBase):
         self.assertIn("walking (survived) (6)", labels)  # the undecided cells are not counted
         th = [t for t in labels if t.startswith("unmodulated survival threshold")]
         self.assertEqual(len(th), 1, labels)
-        self.assertTrue(th[0].endswith("= 50 N"), th[0])
+        # between the 50 N walking cell and the 150 N fall: the undecided 100 N cell says neither
+        self.assertTrue(th[0].startswith("unmodulated survival threshold \u2248 100 N"), th[0])
+        self.assertIn("last walking grid value (50 N)", th[0])
+        self.assertIn("(150 N: fell backward)", th[0])
         # the grey fills the two cells (and its legend patch); a map without it has almost none
         # (anti-aliased black text and lines pass through grey levels)
         self.assertGreater(color_fraction(png, rp.GREY, tol=0), 0.01)
