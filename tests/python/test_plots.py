@@ -144,6 +144,45 @@ def synthetic_map(outcomes, axes, extra=None):
     return m
 
 
+def figure_texts(fig):
+    """Every string a (drawn) figure shows: titles, axis and tick labels, legend entries, texts."""
+    from matplotlib.text import Text
+    fig.canvas.draw()
+    return [t.get_text() for t in fig.findobj(Text) if t.get_visible() and t.get_text()]
+
+
+def legend_texts(ax):
+    leg = ax.get_legend()
+    return [t.get_text() for t in leg.get_texts()] if leg else []
+
+
+def footer_of(fig):
+    """The provenance footer: the figure-level text naming reinit's version."""
+    found = [t for t in fig.texts if t.get_text().startswith("reinit ")]
+    assert len(found) == 1, [t.get_text() for t in fig.texts]
+    return found[0]
+
+
+def star_marks(ax):
+    """(x, y) of the star markers drawn on ax."""
+    return [(float(l.get_xdata()[0]), float(l.get_ydata()[0])) for l in ax.lines if l.get_marker() == "*"]
+
+
+def mfpt_report(path, config_hash, commit="abc1234567"):
+    """A report following the reinit-mfpt contract, enough for plot_km.py."""
+    doc = {"kind": "reinit-mfpt", "config_hash": config_hash, "reinit_version": "0.1.0", "git_commit": commit,
+           "mfpt_steps": {"estimate": 3.0, "ci95": [2.0, 4.0], "restricted": False}, "realisations_done": 4,
+           "survival": {"steps": [0, 1, 2, 3], "s": [1.0, 0.75, 0.5, 0.25], "lo": [1.0, 0.5, 0.2, 0.05],
+                        "hi": [1.0, 0.9, 0.8, 0.6]}}
+    with open(path, "w") as f:
+        json.dump(doc, f)
+    return path
+
+
+# the legend label of the plain phi_c symbol and of phi_c_normal, as every figure writes them
+PHI_C, PHI_C_NORMAL = r"$\varphi_c$", r"$\varphi_{c,\mathrm{normal}}$"
+
+
 class PlotTestBase(unittest.TestCase):
     tmp = None
 
@@ -229,6 +268,19 @@ class PlotTestBase(unittest.TestCase):
         self.assertEqual(r.returncode, expect, "%s %s: exit %d\nstdout: %s\nstderr: %s"
                          % (name, " ".join(args), r.returncode, r.stdout, r.stderr))
         return r
+
+    def assert_notation(self, fig):
+        """phi_c in one notation: no 'phi_c' or 'φc' text, only the mathtext of PHI_C."""
+        import re
+        for t in figure_texts(fig):
+            self.assertIsNone(re.search(r"(?<!\\var)phi_c|\u03c6c|\u03c6_c", t), t)
+
+    def assert_units(self, fig, unitless=()):
+        """Every axis label names its unit in brackets, but the dimensionless ones listed."""
+        for ax in fig.axes:
+            for label in (ax.get_xlabel(), ax.get_ylabel()):
+                if label and label not in unitless:
+                    self.assertRegex(label, r"\[[^\]]+\]", "no unit in the axis label %r" % label)
 
     def assert_png(self, path, min_w=400, min_h=200, max_bytes=2_000_000):
         self.assertTrue(os.path.isfile(path), "%s not written" % path)
@@ -650,6 +702,116 @@ class Heatmap(PlotTestBase):
         fig = self.drawn_figure(plot_heatmap, [self.path("map_mixed.json"), "-o", self.path("heat_title.png")])
         title = fig.axes[0].get_title(loc="left")
         self.assertIn("push 0: 0.1 s, 0.25 s after left BSP 2", title)
+
+
+    PHI_AXIS = {"name": "phi_c after the push", "path": "phi_c_schedule.values[0]", "unit": "rad"}
+
+    def test_overlay_legend_names_only_the_numbers_drawn(self):
+        import plot_heatmap
+        # 3x3: every cell large enough: a number in each, and the legend says what they are
+        fig = self.drawn_figure(plot_heatmap, [self.path("map_mixed.json"), "--overlay", "bsps",
+                                               "-o", self.path("overlay_small.png")])
+        ax = fig.axes[0]
+        m = rp.SurvivalMap(self.path("map_mixed.json"))
+        self.assertEqual(sorted(t.get_text() for t in ax.texts),
+                         sorted("%d" % v for v in m.result("bsps_survived").ravel()))
+        self.assertIn("numbers: BSPs survived after the push", legend_texts(ax))
+        # 60x60: no cell takes a number, so the legend names none
+        axes = [dict(self.PHI_AXIS, values=list(np.linspace(-0.4, 0.1, 60))),
+                {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": list(np.linspace(0, 160, 60))}]
+        out = np.where(np.linspace(0, 160, 60)[None, :] < 80, "walking", "fell_backward").repeat(60, 0).astype(object)
+        big = self.write_json("map_overlay_big.json", synthetic_map(out, axes))
+        err = io.StringIO()
+        with contextlib.redirect_stderr(err):
+            fig = self.drawn_figure(plot_heatmap, [big, "--overlay", "bsps", "-o", self.path("overlay_big.png")])
+        self.assertIn("cells too small to write numbers in", err.getvalue())
+        self.assertEqual(len(fig.axes[0].texts), 0)
+        self.assertFalse([t for t in legend_texts(fig.axes[0]) if t.startswith("numbers")], legend_texts(fig.axes[0]))
+        # uneven cells: numbers in the wide ones only, and the legend says so
+        forces = list(np.arange(0.0, 20.5, 0.5)) + [60.0, 100.0, 140.0]
+        axes = [dict(self.PHI_AXIS, values=[-0.1, 0.0]),
+                {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": forces}]
+        out = np.array([["walking" if f < 80 else "fell_backward" for f in forces]] * 2, dtype=object)
+        uneven = self.write_json("map_overlay_uneven.json", synthetic_map(out, axes))
+        with contextlib.redirect_stderr(io.StringIO()):
+            fig = self.drawn_figure(plot_heatmap, [uneven, "--overlay", "bsps", "-o", self.path("overlay_uneven.png")])
+        n = len(fig.axes[0].texts)
+        self.assertTrue(0 < n < 2 * len(forces), n)
+        self.assertIn("numbers: BSPs survived after the push\n(only in the %d of %d cells large enough)"
+                      % (n, 2 * len(forces)), legend_texts(fig.axes[0]))
+
+    def threshold_map(self, name, row):
+        """A 3x4 map: at phi_c_normal (-0.1) the outcomes `row` over 0, 40, 80, 120 N; falls elsewhere
+        but at 0 N."""
+        axes = [dict(self.PHI_AXIS, values=[-0.2, -0.1, 0.0]),
+                {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": [0.0, 40.0, 80.0, 120.0]}]
+        other = ["walking", "fell_backward", "fell_backward", "fell_backward"]
+        classes = ["walking", "fell_forward", "fell_backward", "diverged", "no_gait", "undecided"]
+        return self.write_json(name, synthetic_map(np.array([other, row, other], dtype=object), axes,
+                                                   {"outcome_classes": classes}))
+
+    def test_threshold_star_midway_between_last_walking_and_next_grid_value(self):
+        import plot_heatmap
+        path = self.threshold_map("map_threshold.json", ["walking", "walking", "fell_backward", "fell_backward"])
+        fig = self.drawn_figure(plot_heatmap, [path, "-o", self.path("threshold.png")])
+        ax = fig.axes[0]
+        self.assertEqual(star_marks(ax), [(60.0, -0.1)])  # not on the 40 N cell: between it and 80 N
+        th = [t for t in legend_texts(ax) if t.startswith("unmodulated survival threshold")]
+        self.assertEqual(len(th), 1, legend_texts(ax))
+        self.assertTrue(th[0].startswith("unmodulated survival threshold \u2248 60 N"), th[0])
+        self.assertIn("midway between the last walking grid value (40 N)", th[0])
+        self.assertIn("(80 N: fell backward)", th[0])
+        self.assertIn("at %s = \u22120.1 rad" % PHI_C, th[0])
+        # walking up to the grid's largest push: the threshold lies beyond it, and the star says "at least"
+        path = self.threshold_map("map_threshold_open.json", ["walking", "walking", "walking", "walking"])
+        fig = self.drawn_figure(plot_heatmap, [path, "-o", self.path("threshold_open.png")])
+        self.assertEqual(star_marks(fig.axes[0]), [(120.0, -0.1)])
+        th = [t for t in legend_texts(fig.axes[0]) if t.startswith("unmodulated survival threshold")]
+        self.assertTrue(th[0].startswith("unmodulated survival threshold \u2265 120 N"), th)
+
+    def test_walking_clipped_by_the_grid_edge_is_flagged(self):
+        import plot_heatmap
+        forces = [0.0, 50.0, 100.0, 150.0]
+        axes = [dict(self.PHI_AXIS, values=[-0.3, -0.2, -0.1, 0.0, 0.1]),
+                {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": forces}]
+        # walking inside the grid only (at 0 N the edge is no push, not a clipped band)
+        inner = np.full((5, 4), "fell_backward", dtype=object)
+        inner[1:4, :2] = "walking"
+        path = self.write_json("map_inner.json", synthetic_map(inner, axes))
+        fig = self.drawn_figure(plot_heatmap, [path, "-o", self.path("inner.png")])
+        self.assertFalse([t for t in figure_texts(fig) if "clipped" in t], legend_texts(fig.axes[0]))
+        # walking on the top phi_c edge and at the largest push: flagged, with the edges' values
+        edge = inner.copy()
+        edge[4, 1:] = "walking"
+        edge[2, 3] = "walking"
+        path = self.write_json("map_edge.json", synthetic_map(edge, axes))
+        fig = self.drawn_figure(plot_heatmap, [path, "-o", self.path("edge.png")])
+        flag = [t for t in legend_texts(fig.axes[0]) if t.startswith("walking band clipped by the grid edge")]
+        self.assertEqual(len(flag), 1, legend_texts(fig.axes[0]))
+        self.assertIn("%s = 0.1 rad" % PHI_C, flag[0])
+        self.assertIn("push force = 150 N", flag[0])
+        self.assertIn("it may extend further", flag[0])
+        # and the edges are marked where walking touches them: along the top over 25-175 N, and
+        # along the right over the phi_c cell of -0.1 and the top one
+        bars = sorted((tuple(np.round(l.get_xdata(), 6)), tuple(np.round(l.get_ydata(), 6)))
+                      for l in fig.axes[0].lines if l.get_linewidth() == plot_heatmap.CLIP_STYLE["lw"])
+        self.assertEqual(bars, [((25.0, 175.0), (0.15, 0.15)), ((175.0, 175.0), (-0.15, -0.05)),
+                                ((175.0, 175.0), (0.05, 0.15))])
+
+    def test_heatmap_notation_and_units(self):
+        import plot_heatmap
+        fig = self.drawn_figure(plot_heatmap, [self.path("map_mixed.json"), "-o", self.path("heat_notation.png")])
+        self.assert_notation(fig)
+        self.assert_units(fig)
+        self.assertEqual(fig.axes[0].get_ylabel(), "%s after the push [rad]" % PHI_C)
+        self.assertTrue(any(t.startswith(PHI_C_NORMAL + " = ") for t in legend_texts(fig.axes[0])))
+        # an onset-phase axis is in step periods, of the map's snapshot (half its stride period)
+        axes = [dict(self.PHI_AXIS, values=[-0.1, 0.0]),
+                {"name": "onset phase", "path": "pushes[0].onset.phase", "unit": "1", "values": [0.2, 0.5]}]
+        path = self.write_json("map_phase.json", synthetic_map(np.full((2, 2), "walking", dtype=object), axes,
+                                                               {"snapshots": [{"period": 1.0306}]}))
+        fig = self.drawn_figure(plot_heatmap, [path, "-o", self.path("heat_phase.png")])
+        self.assertEqual(fig.axes[0].get_xlabel(), "onset phase [step periods of 0.515 s]")
 
 
 # `reinit critical` on short runs: push force 20-180 N to 5 N at two onset delays (as in
