@@ -87,7 +87,7 @@ def draw_modulus(ax, x, rows, path):
     ax.yaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
     ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: "%g" % v))
     ax.yaxis.set_minor_formatter(NullFormatter())
-    ax.set_ylabel("dominant Floquet multiplier %s (log)" % rp.MU)
+    ax.set_ylabel("dominant Floquet multiplier %s [1] (log)" % rp.MU)
     ax.legend(loc="best", frameon=False)
 
 

@@ -354,6 +354,15 @@ class TrajectoryFigures(PlotTestBase):
         with open(self.path("fig5.pdf"), "rb") as f:
             self.assertEqual(f.read(5), b"%PDF-")
 
+    def test_knee_posture_notation_and_units(self):
+        import plot_knee_posture
+        fig = self.drawn_figure(plot_knee_posture, [self.path("summary.json"), self.path("traj.csv"),
+                                                    "-o", self.path("fig5_notation.png")])
+        self.assert_notation(fig)
+        self.assert_units(fig)
+        self.assertEqual(fig.axes[2].get_ylabel(), PHI_C + " [rad]")
+        self.assertTrue(any(t.startswith(PHI_C_NORMAL + " = ") for t in legend_texts(fig.axes[2])))
+
     def test_knee_torque_fig6(self):
         out = self.path("fig6.png")
         self.script("plot_knee_torque.py", self.path("summary.json"), self.path("traj.csv"), "-o", out)
@@ -830,6 +839,11 @@ BANDS = {"base": CRITICAL_BASE, "horizon": 4,
          "axes": [{"path": "pushes[0].force", "values": [0, 60]},
                   {"path": "phi_c_schedule.values[0]", "critical": True, "linspace": {"start": -0.7, "stop": 0.3},
                    "tolerance": 0.05, "probes": 4, "bands": True}]}
+# the critical force at two onset phases (step periods after the BSP instead of seconds)
+CRITICAL_PHASE = {"base": CRITICAL_BASE, "horizon": 4,
+                  "axes": [{"name": "onset phase", "path": "pushes[0].onset.phase", "values": [0.2, 0.5]},
+                           {"name": "push force", "path": "pushes[0].force", "critical": True,
+                            "linspace": {"start": 20, "stop": 180}, "tolerance": 10, "probes": 1}]}
 ADAPTIVE = {"base": CRITICAL_BASE, "horizon": 4, "adaptive": {"initial": [3, 3]},
             "axes": [{"name": "push force", "path": "pushes[0].force", "linspace": {"start": 20, "stop": 180, "count": 9}},
                      {"path": "phi_c_schedule.values[0]", "linspace": {"start": -0.4, "stop": 0.1, "count": 9}}]}
@@ -842,6 +856,7 @@ class Critical(PlotTestBase):
     def setUpClass(cls):
         super().setUpClass()
         for name, cfg, cmd in (("curve", CRITICAL, "critical"), ("bands", BANDS, "critical"),
+                               ("phase", CRITICAL_PHASE, "critical"),
                                ("lattice", CRITICAL_MAP, "sweep"), ("adaptive", ADAPTIVE, "sweep")):
             cls.write_json("cfg_%s.json" % name, cfg)
             cls.reinit(cmd, cls.path("cfg_%s.json" % name), "-o", cls.path("%s.json" % name), "-j", "2")
@@ -868,6 +883,24 @@ class Critical(PlotTestBase):
             self.assert_png(out)
         self.script("plot_critical.py", self.path("curve.json"), "-o", self.path("plot_across.png"), "--across")
         self.assert_png(self.path("plot_across.png"))
+
+    def test_onset_phase_axis_in_step_periods_of_the_snapshot(self):
+        import plot_critical
+        doc = rp.load_json(self.path("phase.json"))
+        self.assertEqual(doc["axes"][0]["unit"], "1")  # what reinit writes: no unit
+        step = 0.5 * doc["snapshots"][0]["period"]  # the step period: half the stride period
+        for across in ([], ["--across"]):
+            fig = self.drawn_figure(plot_critical, [self.path("phase.json"), "-o", self.path("phase.png")] + across)
+            ax = fig.axes[0]
+            label = ax.get_ylabel() if across else ax.get_xlabel()
+            self.assertEqual(label, "onset phase [step periods of %.3g s]" % step)
+            self.assert_units(fig)
+        # the bands figure: phi_c written as everywhere else, its axes with their units
+        fig = self.drawn_figure(plot_critical, [self.path("bands.json"), "-o", self.path("bands_notation.png")])
+        self.assert_notation(fig)
+        self.assert_units(fig)
+        self.assertTrue(fig.axes[0].get_ylabel().startswith(PHI_C + "_schedule.values[0] [rad]"),
+                        fig.axes[0].get_ylabel())
 
     def test_curve_over_a_map_with_matching_axes(self):
         out = self.path("heat_curve.png")
@@ -959,6 +992,39 @@ class Branch(PlotTestBase):
         self.script("plot_branch.py", src, "-o", out)
         self.assertTrue(os.path.isfile(out))
 
+    def test_branch_modulus_on_a_log_axis_with_short_numbers_and_units(self):
+        import re
+        import plot_branch
+        doc = synthetic_branch()
+        reason = "a Floquet multiplier leaves the unit circle (|mu| = 8.77616653898698)"
+        doc["values"].insert(4, {"index": 4, "value": 400.0, "lost": reason,
+                                 "snapshot": {"period": 1.0522}, "walking": doc["values"][3]["walking"],
+                                 "stability": {"dominant_modulus": 8.77616653898698, "period": 1.0522},
+                                 "critical": {"phase": 0.5, "survived_N": 301.0, "fell_N": 302.0}})
+        for i, r in enumerate(doc["values"][:4]):
+            r["snapshot"] = {"period": 1.0306}
+        doc["lost"] = {"value": 400.0, "reason": reason}
+        src = self.write_json("branch_lost.json", doc)
+        fig = self.drawn_figure(plot_branch, [src, "-o", self.path("branch_lost.png")])
+        a_mu, a_push = fig.axes[0], fig.axes[1]
+        self.assertEqual(a_mu.get_yscale(), "log")
+        self.assertTrue([l for l in a_mu.lines if list(l.get_ydata()) == [1.0, 1.0]], "no |mu| = 1 line")
+        self.assertIn("\u03bc| = 1: stability limit", " ".join(legend_texts(a_mu)))
+        texts = figure_texts(fig)
+        self.assertIn("(|\u03bc| = 8.776)", a_mu.get_title(loc="left"))
+        for t in texts:
+            self.assertIsNone(re.search(r"\d\.\d{5,}", t), t)
+        # units: the parameter's from the field table, the onset phase's in step periods of the snapshots
+        self.assertEqual(a_mu.get_xlabel(), "model.joints.k_r [N m/rad]")
+        self.assertEqual(a_push.get_title(loc="left"), "at onset phase 0.5 [step periods of 0.515\u20130.526 s]")
+        self.assert_units(fig)
+        self.assert_notation(fig)
+        # a parameter of phi_c in the notation of every figure
+        doc["param"] = "model.posture.phi_c_normal"
+        fig = self.drawn_figure(plot_branch, [self.write_json("branch_phi.json", doc), "-o", self.path("bp.png")])
+        self.assertEqual(fig.axes[0].get_xlabel(), PHI_C_NORMAL.join(["model.posture.", " [rad]"]))
+        self.assert_notation(fig)
+
     def test_not_a_branch_is_exit_2(self):
         src = self.write_json("not_branch.json",
                               synthetic_map(["walking"], [{"name": "f", "path": "pushes[0].force", "values": [0.0]}]))
@@ -1003,6 +1069,14 @@ class Calibration(PlotTestBase):
         self.assert_png(out)
         self.script("plot_calibration.py", src, "--y", "torques.hip", "-o", self.path("calibration_hip.svg"))
         self.assertTrue(os.path.isfile(self.path("calibration_hip.svg")))
+
+    def test_tradeoff_notation_and_units(self):
+        import plot_calibration
+        src = self.write_json("calibration_n.json", synthetic_calibration())
+        fig = self.drawn_figure(plot_calibration, [src, "-o", self.path("calibration_n.png")])
+        self.assertEqual(fig.axes[0].get_xlabel(), "critical push at %s [N]" % PHI_C_NORMAL)
+        self.assert_notation(fig)
+        self.assert_units(fig)
 
     def test_front(self):
         mod = importlib.import_module("plot_calibration")
@@ -1056,6 +1130,52 @@ class PolicyStudy(PlotTestBase):
         import plot_km
         self.assertGreater(color_fraction(png, plot_km.COLORS[1]), 0.0)
 
+    def test_km_footer_gives_each_report_its_own_provenance_clear_of_the_legend(self):
+        import plot_km
+        a, b = rp.load_json(self.path("mfpt_normal.json")), rp.load_json(self.path("mfpt_table.json"))
+        self.assertNotEqual(a["config_hash"], b["config_hash"])
+        fig = self.drawn_figure(plot_km, [self.path("mfpt_normal.json"), self.path("mfpt_table.json"),
+                                          "--labels", "phi_c_normal", "table", "-o", self.path("km_footer.png")])
+        footer = footer_of(fig)
+        text = footer.get_text().replace("\u00a0", " ")
+        self.assertIn("%s %s" % (PHI_C_NORMAL, a["config_hash"][:12]), text)
+        self.assertIn("table %s" % b["config_hash"][:12], text)
+        self.assertEqual(text.count("commit"), 1, text)  # the commit they share, once
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        ax = fig.axes[0]
+        box = footer.get_window_extent(renderer)
+        self.assertFalse(box.overlaps(ax.get_legend().get_window_extent(renderer)), "the footer overlaps the legend")
+        self.assertFalse(box.overlaps(ax.xaxis.label.get_window_extent(renderer)))
+        self.assert_notation(fig)
+        self.assert_units(fig, unitless=("steps walked k", "P(still walking after k steps)"))
+        # five reports on five configs, a long label reaching under the footer: each hash there, the
+        # footer wrapped inside the figure and below the legend
+        paths = [mfpt_report(self.path("km_%d.json" % i), "%d" % i * 16) for i in range(5)]
+        fig = self.drawn_figure(plot_km, paths + ["--labels", "phi_c_normal", "constant_-0.0875", "table_fit", "linear",
+                                                  "table_tuned on the 200 training realisations, 80 evaluations",
+                                                  "-o", self.path("km_five.png")])
+        footer = footer_of(fig)
+        for i in range(5):
+            self.assertIn("%d" % i * 12, footer.get_text())
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        box = footer.get_window_extent(renderer)
+        self.assertGreaterEqual(box.x0, 0)
+        self.assertFalse(box.overlaps(fig.axes[0].get_legend().get_window_extent(renderer)))
+
+    def test_provenance_text_names_what_differs(self):
+        one = {"reinit_version": "0.1.0", "git_commit": "830c9cd58474", "config_hash": "60fdf2072ef331c5"}
+        self.assertEqual(rp.provenance_text(one), "reinit 0.1.0, commit 830c9cd584, config 60fdf2072ef3")
+        self.assertEqual(rp.provenance_text([one, dict(one)], ["a", "b"]), rp.provenance_text(one))
+        other = dict(one, config_hash="ae077d3a65595455")
+        self.assertEqual(rp.provenance_text([one, other], ["a", "b"]).replace("\u00a0", " "),
+                         "reinit 0.1.0, commit 830c9cd584; config: a 60fdf2072ef3, b ae077d3a6559")
+        newer = dict(other, git_commit="1afdcffc8e11")
+        self.assertEqual(rp.provenance_text([one, newer], ["a", "b"]).replace("\u00a0", " "),
+                         "reinit 0.1.0; a: commit 830c9cd584, config 60fdf2072ef3; b: commit 1afdcffc8e, "
+                         "config ae077d3a6559")
+
     def test_km_bad_input_is_exit_2(self):
         r = self.script("plot_km.py", self.path("basin.json"), "-o", self.path("km_bad.png"), expect=2)
         self.assertIn("not a reinit mfpt report", r.stderr)
@@ -1076,6 +1196,18 @@ class PolicyStudy(PlotTestBase):
         self.assertIn("bars.png", r.stdout)
         self.assert_png(png)
         self.assertGreater(color_fraction(png, rp.OUTCOME_COLORS["walking"]), 0.001)
+
+    def test_basin_bars_footer_per_map(self):
+        import plot_basin_bars
+        doc = rp.load_json(self.path("basin.json"))
+        doc["config_hash"] = "0123456789abcdef"
+        other = self.write_json("basin_other.json", doc)
+        fig = self.drawn_figure(plot_basin_bars, [self.path("basin.json"), other, "--labels", "phi_c_normal", "b",
+                                                  "-o", self.path("bars_footer.png")])
+        text = footer_of(fig).get_text().replace("\u00a0", " ")
+        self.assertIn("%s %s" % (PHI_C_NORMAL, rp.load_json(self.path("basin.json"))["config_hash"][:12]), text)
+        self.assertIn("b 0123456789ab", text)
+        self.assert_notation(fig)
 
     def test_basin_bars_need_a_sampled_map(self):
         grid = self.write_json("grid_cfg.json", SWEEP_WALKING)
