@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Survival heatmap of a `reinit sweep` map: outcome class per cell, phi_c_normal and the
-unmodulated survival threshold marked, optionally the BSPs survived or the steps to recover
-written in each cell.
+unmodulated survival threshold marked, walking cut off by the grid's edge flagged, optionally the
+BSPs survived or the steps to recover written in each cell.
 
   reinit sweep SWEEP.json -o map.json
   scripts/plot_heatmap.py map.json -o heatmap.png
@@ -10,6 +10,17 @@ written in each cell.
 other maps are sliced: choose the two drawn axes with --x/--y and fix the rest with
 --slice AXIS=VALUE (nearest grid value; the first value by default). AXIS is an axis index,
 its path ("pushes[0].force") or its name ("push force"). --list prints the axes.
+
+The unmodulated survival threshold (a star and a dotted line): at the phi_c grid value nearest
+phi_c_normal, midway between the largest walking |push force| and the next grid value beyond it
+with a verdict (undecided cells are passed over), where the threshold lies; "at least" the
+largest walking push when walking goes on to the grid's edge. Where walking cells touch the edge
+of the grid across the push-force or the phi_c axis (not at zero force), a dotted bar marks them
+and the legend names the edge: the walking band may extend past the grid. --overlay numbers go in
+the cells large enough for them once the figure is laid out, and the legend names them only when
+some are drawn (with "only in the k of n cells large enough" when not all are). phi_c is written
+as the symbol, as in every figure; an onset-phase axis is labelled in step periods of the map's
+snapshot.
 
 A sampled map ("sample" in its config) or one with axis groups is a list of cells: it is drawn
 as a scatter, one dot per cell in its outcome's colour, over two of its axes (--x/--y, by
@@ -42,7 +53,7 @@ def parse_args(argv=None):
                    help="fix an axis that is not drawn at the grid value nearest VALUE "
                         "(repeatable; unfixed axes take their first value)")
     p.add_argument("--overlay", choices=sorted(OVERLAYS), default="none",
-                   help="write a number in each cell: 'bsps' = BSPs survived, "
+                   help="write a number in each cell large enough for it: 'bsps' = BSPs survived, "
                         "'recover' = steps to recover (default: none)")
     p.add_argument("--no-threshold", action="store_true",
                    help="do not mark the unmodulated survival threshold")

@@ -1,9 +1,14 @@
 """Shared helpers for reinit's plotting scripts (scripts/plot_*.py, scripts/animate_*.py).
 
 Reads only what `reinit` writes: the JSON summary and the CSV/JSON trajectory of
-`reinit simulate`, and the survival map of `reinit sweep` (format "reinit-survival-map").
-Bad input raises InputError, which `main_guard` turns into a one-line message naming the file
-and the field, and exit code 2.
+`reinit simulate`, and the survival map of `reinit sweep` (format "reinit-survival-map"); and,
+for outputs that name a scenario field without its unit (reinit branch), the field table of
+docs/config.md (field_unit). Bad input raises InputError, which `main_guard` turns into a
+one-line message naming the file and the field, and exit code 2.
+
+What the figures write is shared here too: phi_c in one notation (notation, PHI_C), an onset
+phase in step periods (axis_label), numbers to 4 significant digits (fmt_number,
+short_numbers), and the provenance footer of every input (provenance_footer).
 """
 
 import argparse
