@@ -790,8 +790,9 @@ def provenance_footer(fig, docs, labels=None):
                           break_on_hyphens=False) or [""]
     t = fig.text(0.995, 0.005, "\n".join(lines), ha="right", va="bottom", fontsize=FOOTER_FONTSIZE,
                  color="#555555", linespacing=1.2)
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
     engine = fig.get_layout_engine()
-    if hasattr(engine, "set") and type(engine).__name__ == "ConstrainedLayoutEngine":
+    if isinstance(engine, ConstrainedLayoutEngine):
         frac = (len(lines) * 1.2 * FOOTER_FONTSIZE + 4.0) / (fig.get_figheight() * 72.0)
         engine.set(rect=(0.0, frac, 1.0, 1.0 - frac))
     return t
