@@ -144,6 +144,45 @@ def synthetic_map(outcomes, axes, extra=None):
     return m
 
 
+def figure_texts(fig):
+    """Every string a (drawn) figure shows: titles, axis and tick labels, legend entries, texts."""
+    from matplotlib.text import Text
+    fig.canvas.draw()
+    return [t.get_text() for t in fig.findobj(Text) if t.get_visible() and t.get_text()]
+
+
+def legend_texts(ax):
+    leg = ax.get_legend()
+    return [t.get_text() for t in leg.get_texts()] if leg else []
+
+
+def footer_of(fig):
+    """The provenance footer: the figure-level text naming reinit's version."""
+    found = [t for t in fig.texts if t.get_text().startswith("reinit ")]
+    assert len(found) == 1, [t.get_text() for t in fig.texts]
+    return found[0]
+
+
+def star_marks(ax):
+    """(x, y) of the star markers drawn on ax."""
+    return [(float(l.get_xdata()[0]), float(l.get_ydata()[0])) for l in ax.lines if l.get_marker() == "*"]
+
+
+def mfpt_report(path, config_hash, commit="abc1234567"):
+    """A report following the reinit-mfpt contract, enough for plot_km.py."""
+    doc = {"kind": "reinit-mfpt", "config_hash": config_hash, "reinit_version": "0.1.0", "git_commit": commit,
+           "mfpt_steps": {"estimate": 3.0, "ci95": [2.0, 4.0], "restricted": False}, "realisations_done": 4,
+           "survival": {"steps": [0, 1, 2, 3], "s": [1.0, 0.75, 0.5, 0.25], "lo": [1.0, 0.5, 0.2, 0.05],
+                        "hi": [1.0, 0.9, 0.8, 0.6]}}
+    with open(path, "w") as f:
+        json.dump(doc, f)
+    return path
+
+
+# the legend label of the plain phi_c symbol and of phi_c_normal, as every figure writes them
+PHI_C, PHI_C_NORMAL = r"$\varphi_c$", r"$\varphi_{c,\mathrm{normal}}$"
+
+
 class PlotTestBase(unittest.TestCase):
     tmp = None
 
@@ -230,6 +269,19 @@ class PlotTestBase(unittest.TestCase):
                          % (name, " ".join(args), r.returncode, r.stdout, r.stderr))
         return r
 
+    def assert_notation(self, fig):
+        """phi_c in one notation: no 'phi_c' or 'φc' text, only the mathtext of PHI_C."""
+        import re
+        for t in figure_texts(fig):
+            self.assertIsNone(re.search(r"(?<!\\var)phi_c|\u03c6c|\u03c6_c", t), t)
+
+    def assert_units(self, fig, unitless=()):
+        """Every axis label names its unit in brackets, but the dimensionless ones listed."""
+        for ax in fig.axes:
+            for label in (ax.get_xlabel(), ax.get_ylabel()):
+                if label and label not in unitless:
+                    self.assertRegex(label, r"\[[^\]]+\]", "no unit in the axis label %r" % label)
+
     def assert_png(self, path, min_w=400, min_h=200, max_bytes=2_000_000):
         self.assertTrue(os.path.isfile(path), "%s not written" % path)
         size = os.path.getsize(path)
@@ -301,6 +353,15 @@ class TrajectoryFigures(PlotTestBase):
         self.assert_png(out)
         with open(self.path("fig5.pdf"), "rb") as f:
             self.assertEqual(f.read(5), b"%PDF-")
+
+    def test_knee_posture_notation_and_units(self):
+        import plot_knee_posture
+        fig = self.drawn_figure(plot_knee_posture, [self.path("summary.json"), self.path("traj.csv"),
+                                                    "-o", self.path("fig5_notation.png")])
+        self.assert_notation(fig)
+        self.assert_units(fig)
+        self.assertEqual(fig.axes[2].get_ylabel(), PHI_C + " [rad]")
+        self.assertTrue(any(t.startswith(PHI_C_NORMAL + " = ") for t in legend_texts(fig.axes[2])))
 
     def test_knee_torque_fig6(self):
         out = self.path("fig6.png")
@@ -529,7 +590,10 @@ class Heatmap(PlotTestBase):
         self.assertIn("walking (survived) (6)", labels)  # the undecided cells are not counted
         th = [t for t in labels if t.startswith("unmodulated survival threshold")]
         self.assertEqual(len(th), 1, labels)
-        self.assertTrue(th[0].endswith("= 50 N"), th[0])
+        # between the 50 N walking cell and the 150 N fall: the undecided 100 N cell says neither
+        self.assertTrue(th[0].startswith("unmodulated survival threshold \u2248 100 N"), th[0])
+        self.assertIn("last walking grid value (50 N)", th[0])
+        self.assertIn("(150 N: fell backward)", th[0])
         # the grey fills the two cells (and its legend patch); a map without it has almost none
         # (anti-aliased black text and lines pass through grey levels)
         self.assertGreater(color_fraction(png, rp.GREY, tol=0), 0.01)
@@ -649,6 +713,116 @@ class Heatmap(PlotTestBase):
         self.assertIn("push 0: 0.1 s, 0.25 s after left BSP 2", title)
 
 
+    PHI_AXIS = {"name": "phi_c after the push", "path": "phi_c_schedule.values[0]", "unit": "rad"}
+
+    def test_overlay_legend_names_only_the_numbers_drawn(self):
+        import plot_heatmap
+        # 3x3: every cell large enough: a number in each, and the legend says what they are
+        fig = self.drawn_figure(plot_heatmap, [self.path("map_mixed.json"), "--overlay", "bsps",
+                                               "-o", self.path("overlay_small.png")])
+        ax = fig.axes[0]
+        m = rp.SurvivalMap(self.path("map_mixed.json"))
+        self.assertEqual(sorted(t.get_text() for t in ax.texts),
+                         sorted("%d" % v for v in m.result("bsps_survived").ravel()))
+        self.assertIn("numbers: BSPs survived after the push", legend_texts(ax))
+        # 60x60: no cell takes a number, so the legend names none
+        axes = [dict(self.PHI_AXIS, values=list(np.linspace(-0.4, 0.1, 60))),
+                {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": list(np.linspace(0, 160, 60))}]
+        out = np.where(np.linspace(0, 160, 60)[None, :] < 80, "walking", "fell_backward").repeat(60, 0).astype(object)
+        big = self.write_json("map_overlay_big.json", synthetic_map(out, axes))
+        err = io.StringIO()
+        with contextlib.redirect_stderr(err):
+            fig = self.drawn_figure(plot_heatmap, [big, "--overlay", "bsps", "-o", self.path("overlay_big.png")])
+        self.assertIn("cells too small to write numbers in", err.getvalue())
+        self.assertEqual(len(fig.axes[0].texts), 0)
+        self.assertFalse([t for t in legend_texts(fig.axes[0]) if t.startswith("numbers")], legend_texts(fig.axes[0]))
+        # uneven cells: numbers in the wide ones only, and the legend says so
+        forces = list(np.arange(0.0, 20.5, 0.5)) + [60.0, 100.0, 140.0]
+        axes = [dict(self.PHI_AXIS, values=[-0.1, 0.0]),
+                {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": forces}]
+        out = np.array([["walking" if f < 80 else "fell_backward" for f in forces]] * 2, dtype=object)
+        uneven = self.write_json("map_overlay_uneven.json", synthetic_map(out, axes))
+        with contextlib.redirect_stderr(io.StringIO()):
+            fig = self.drawn_figure(plot_heatmap, [uneven, "--overlay", "bsps", "-o", self.path("overlay_uneven.png")])
+        n = len(fig.axes[0].texts)
+        self.assertTrue(0 < n < 2 * len(forces), n)
+        self.assertIn("numbers: BSPs survived after the push\n(only in the %d of %d cells large enough)"
+                      % (n, 2 * len(forces)), legend_texts(fig.axes[0]))
+
+    def threshold_map(self, name, row):
+        """A 3x4 map: at phi_c_normal (-0.1) the outcomes `row` over 0, 40, 80, 120 N; falls elsewhere
+        but at 0 N."""
+        axes = [dict(self.PHI_AXIS, values=[-0.2, -0.1, 0.0]),
+                {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": [0.0, 40.0, 80.0, 120.0]}]
+        other = ["walking", "fell_backward", "fell_backward", "fell_backward"]
+        classes = ["walking", "fell_forward", "fell_backward", "diverged", "no_gait", "undecided"]
+        return self.write_json(name, synthetic_map(np.array([other, row, other], dtype=object), axes,
+                                                   {"outcome_classes": classes}))
+
+    def test_threshold_star_midway_between_last_walking_and_next_grid_value(self):
+        import plot_heatmap
+        path = self.threshold_map("map_threshold.json", ["walking", "walking", "fell_backward", "fell_backward"])
+        fig = self.drawn_figure(plot_heatmap, [path, "-o", self.path("threshold.png")])
+        ax = fig.axes[0]
+        self.assertEqual(star_marks(ax), [(60.0, -0.1)])  # not on the 40 N cell: between it and 80 N
+        th = [t for t in legend_texts(ax) if t.startswith("unmodulated survival threshold")]
+        self.assertEqual(len(th), 1, legend_texts(ax))
+        self.assertTrue(th[0].startswith("unmodulated survival threshold \u2248 60 N"), th[0])
+        self.assertIn("midway between the last walking grid value (40 N)", th[0])
+        self.assertIn("(80 N: fell backward)", th[0])
+        self.assertIn("at %s = \u22120.1 rad" % PHI_C, th[0])
+        # walking up to the grid's largest push: the threshold lies beyond it, and the star says "at least"
+        path = self.threshold_map("map_threshold_open.json", ["walking", "walking", "walking", "walking"])
+        fig = self.drawn_figure(plot_heatmap, [path, "-o", self.path("threshold_open.png")])
+        self.assertEqual(star_marks(fig.axes[0]), [(120.0, -0.1)])
+        th = [t for t in legend_texts(fig.axes[0]) if t.startswith("unmodulated survival threshold")]
+        self.assertTrue(th[0].startswith("unmodulated survival threshold \u2265 120 N"), th)
+
+    def test_walking_clipped_by_the_grid_edge_is_flagged(self):
+        import plot_heatmap
+        forces = [0.0, 50.0, 100.0, 150.0]
+        axes = [dict(self.PHI_AXIS, values=[-0.3, -0.2, -0.1, 0.0, 0.1]),
+                {"name": "push force", "path": "pushes[0].force", "unit": "N", "values": forces}]
+        # walking inside the grid only (at 0 N the edge is no push, not a clipped band)
+        inner = np.full((5, 4), "fell_backward", dtype=object)
+        inner[1:4, :2] = "walking"
+        path = self.write_json("map_inner.json", synthetic_map(inner, axes))
+        fig = self.drawn_figure(plot_heatmap, [path, "-o", self.path("inner.png")])
+        self.assertFalse([t for t in figure_texts(fig) if "clipped" in t], legend_texts(fig.axes[0]))
+        # walking on the top phi_c edge and at the largest push: flagged, with the edges' values
+        edge = inner.copy()
+        edge[4, 1:] = "walking"
+        edge[2, 3] = "walking"
+        path = self.write_json("map_edge.json", synthetic_map(edge, axes))
+        fig = self.drawn_figure(plot_heatmap, [path, "-o", self.path("edge.png")])
+        flag = [t for t in legend_texts(fig.axes[0]) if t.startswith("walking band clipped by the grid edge")]
+        self.assertEqual(len(flag), 1, legend_texts(fig.axes[0]))
+        self.assertIn("%s = 0.1 rad" % PHI_C, flag[0])
+        self.assertIn("push force = 150 N", flag[0])
+        self.assertIn("it may extend further", flag[0])
+        # and the edges are marked where walking touches them: along the top over 25-175 N, and
+        # along the right over the phi_c cell of -0.1 and the top one
+        bars = sorted((tuple(np.round(l.get_xdata(), 6)), tuple(np.round(l.get_ydata(), 6)))
+                      for l in fig.axes[0].lines if l.get_linewidth() == plot_heatmap.CLIP_STYLE["lw"])
+        self.assertEqual(bars, [((25.0, 175.0), (0.15, 0.15)), ((175.0, 175.0), (-0.15, -0.05)),
+                                ((175.0, 175.0), (0.05, 0.15))])
+
+    def test_heatmap_notation_and_units(self):
+        import plot_heatmap
+        fig = self.drawn_figure(plot_heatmap, [self.path("map_mixed.json"), "-o", self.path("heat_notation.png")])
+        self.assert_notation(fig)
+        self.assert_units(fig)
+        self.assertEqual(fig.axes[0].get_ylabel(), "%s after the push [rad]" % PHI_C)
+        self.assertTrue(any(t.startswith(PHI_C_NORMAL + " = ") for t in legend_texts(fig.axes[0])))
+        # an onset-phase axis is in step periods, of the map's snapshot (half its stride period)
+        axes = [dict(self.PHI_AXIS, values=[-0.1, 0.0]),
+                {"name": "onset phase", "path": "pushes[0].onset.phase", "unit": "1", "values": [0.2, 0.5]}]
+        path = self.write_json("map_phase.json", synthetic_map(np.full((2, 2), "walking", dtype=object), axes,
+                                                               {"snapshots": [{"period": 1.0306}]}))
+        fig = self.drawn_figure(plot_heatmap, [path, "-o", self.path("heat_phase.png")])
+        self.assertEqual(fig.axes[0].get_xlabel(), "onset phase [step periods of 0.515 s]")
+
+
 # `reinit critical` on short runs: push force 20-180 N to 5 N at two onset delays (as in
 # tests/critical_test.cpp), the same lattice's survival map, phi_c bands at two forces, and a
 # small adaptive map
@@ -665,6 +839,11 @@ BANDS = {"base": CRITICAL_BASE, "horizon": 4,
          "axes": [{"path": "pushes[0].force", "values": [0, 60]},
                   {"path": "phi_c_schedule.values[0]", "critical": True, "linspace": {"start": -0.7, "stop": 0.3},
                    "tolerance": 0.05, "probes": 4, "bands": True}]}
+# the critical force at two onset phases (step periods after the BSP instead of seconds)
+CRITICAL_PHASE = {"base": CRITICAL_BASE, "horizon": 4,
+                  "axes": [{"name": "onset phase", "path": "pushes[0].onset.phase", "values": [0.2, 0.5]},
+                           {"name": "push force", "path": "pushes[0].force", "critical": True,
+                            "linspace": {"start": 20, "stop": 180}, "tolerance": 10, "probes": 1}]}
 ADAPTIVE = {"base": CRITICAL_BASE, "horizon": 4, "adaptive": {"initial": [3, 3]},
             "axes": [{"name": "push force", "path": "pushes[0].force", "linspace": {"start": 20, "stop": 180, "count": 9}},
                      {"path": "phi_c_schedule.values[0]", "linspace": {"start": -0.4, "stop": 0.1, "count": 9}}]}
@@ -677,6 +856,7 @@ class Critical(PlotTestBase):
     def setUpClass(cls):
         super().setUpClass()
         for name, cfg, cmd in (("curve", CRITICAL, "critical"), ("bands", BANDS, "critical"),
+                               ("phase", CRITICAL_PHASE, "critical"),
                                ("lattice", CRITICAL_MAP, "sweep"), ("adaptive", ADAPTIVE, "sweep")):
             cls.write_json("cfg_%s.json" % name, cfg)
             cls.reinit(cmd, cls.path("cfg_%s.json" % name), "-o", cls.path("%s.json" % name), "-j", "2")
@@ -703,6 +883,24 @@ class Critical(PlotTestBase):
             self.assert_png(out)
         self.script("plot_critical.py", self.path("curve.json"), "-o", self.path("plot_across.png"), "--across")
         self.assert_png(self.path("plot_across.png"))
+
+    def test_onset_phase_axis_in_step_periods_of_the_snapshot(self):
+        import plot_critical
+        doc = rp.load_json(self.path("phase.json"))
+        self.assertEqual(doc["axes"][0]["unit"], "1")  # what reinit writes: no unit
+        step = 0.5 * doc["snapshots"][0]["period"]  # the step period: half the stride period
+        for across in ([], ["--across"]):
+            fig = self.drawn_figure(plot_critical, [self.path("phase.json"), "-o", self.path("phase.png")] + across)
+            ax = fig.axes[0]
+            label = ax.get_ylabel() if across else ax.get_xlabel()
+            self.assertEqual(label, "onset phase [step periods of %.3g s]" % step)
+            self.assert_units(fig)
+        # the bands figure: phi_c written as everywhere else, its axes with their units
+        fig = self.drawn_figure(plot_critical, [self.path("bands.json"), "-o", self.path("bands_notation.png")])
+        self.assert_notation(fig)
+        self.assert_units(fig)
+        self.assertTrue(fig.axes[0].get_ylabel().startswith(PHI_C + "_schedule.values[0] [rad]"),
+                        fig.axes[0].get_ylabel())
 
     def test_curve_over_a_map_with_matching_axes(self):
         out = self.path("heat_curve.png")
@@ -794,6 +992,39 @@ class Branch(PlotTestBase):
         self.script("plot_branch.py", src, "-o", out)
         self.assertTrue(os.path.isfile(out))
 
+    def test_branch_modulus_on_a_log_axis_with_short_numbers_and_units(self):
+        import re
+        import plot_branch
+        doc = synthetic_branch()
+        reason = "a Floquet multiplier leaves the unit circle (|mu| = 8.77616653898698)"
+        doc["values"].insert(4, {"index": 4, "value": 400.0, "lost": reason,
+                                 "snapshot": {"period": 1.0522}, "walking": doc["values"][3]["walking"],
+                                 "stability": {"dominant_modulus": 8.77616653898698, "period": 1.0522},
+                                 "critical": {"phase": 0.5, "survived_N": 301.0, "fell_N": 302.0}})
+        for i, r in enumerate(doc["values"][:4]):
+            r["snapshot"] = {"period": 1.0306}
+        doc["lost"] = {"value": 400.0, "reason": reason}
+        src = self.write_json("branch_lost.json", doc)
+        fig = self.drawn_figure(plot_branch, [src, "-o", self.path("branch_lost.png")])
+        a_mu, a_push = fig.axes[0], fig.axes[1]
+        self.assertEqual(a_mu.get_yscale(), "log")
+        self.assertTrue([l for l in a_mu.lines if list(l.get_ydata()) == [1.0, 1.0]], "no |mu| = 1 line")
+        self.assertIn("\u03bc| = 1: stability limit", " ".join(legend_texts(a_mu)))
+        texts = figure_texts(fig)
+        self.assertIn("(|\u03bc| = 8.776)", a_mu.get_title(loc="left"))
+        for t in texts:
+            self.assertIsNone(re.search(r"\d\.\d{5,}", t), t)
+        # units: the parameter's from the field table, the onset phase's in step periods of the snapshots
+        self.assertEqual(a_mu.get_xlabel(), "model.joints.k_r [N m/rad]")
+        self.assertEqual(a_push.get_title(loc="left"), "at onset phase 0.5 [step periods of 0.515\u20130.526 s]")
+        self.assert_units(fig)
+        self.assert_notation(fig)
+        # a parameter of phi_c in the notation of every figure
+        doc["param"] = "model.posture.phi_c_normal"
+        fig = self.drawn_figure(plot_branch, [self.write_json("branch_phi.json", doc), "-o", self.path("bp.png")])
+        self.assertEqual(fig.axes[0].get_xlabel(), PHI_C_NORMAL.join(["model.posture.", " [rad]"]))
+        self.assert_notation(fig)
+
     def test_not_a_branch_is_exit_2(self):
         src = self.write_json("not_branch.json",
                               synthetic_map(["walking"], [{"name": "f", "path": "pushes[0].force", "values": [0.0]}]))
@@ -838,6 +1069,14 @@ class Calibration(PlotTestBase):
         self.assert_png(out)
         self.script("plot_calibration.py", src, "--y", "torques.hip", "-o", self.path("calibration_hip.svg"))
         self.assertTrue(os.path.isfile(self.path("calibration_hip.svg")))
+
+    def test_tradeoff_notation_and_units(self):
+        import plot_calibration
+        src = self.write_json("calibration_n.json", synthetic_calibration())
+        fig = self.drawn_figure(plot_calibration, [src, "-o", self.path("calibration_n.png")])
+        self.assertEqual(fig.axes[0].get_xlabel(), "critical push at %s [N]" % PHI_C_NORMAL)
+        self.assert_notation(fig)
+        self.assert_units(fig)
 
     def test_front(self):
         mod = importlib.import_module("plot_calibration")
@@ -891,6 +1130,52 @@ class PolicyStudy(PlotTestBase):
         import plot_km
         self.assertGreater(color_fraction(png, plot_km.COLORS[1]), 0.0)
 
+    def test_km_footer_gives_each_report_its_own_provenance_clear_of_the_legend(self):
+        import plot_km
+        a, b = rp.load_json(self.path("mfpt_normal.json")), rp.load_json(self.path("mfpt_table.json"))
+        self.assertNotEqual(a["config_hash"], b["config_hash"])
+        fig = self.drawn_figure(plot_km, [self.path("mfpt_normal.json"), self.path("mfpt_table.json"),
+                                          "--labels", "phi_c_normal", "table", "-o", self.path("km_footer.png")])
+        footer = footer_of(fig)
+        text = footer.get_text().replace("\u00a0", " ")
+        self.assertIn("%s %s" % (PHI_C_NORMAL, a["config_hash"][:12]), text)
+        self.assertIn("table %s" % b["config_hash"][:12], text)
+        self.assertEqual(text.count("commit"), 1, text)  # the commit they share, once
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        ax = fig.axes[0]
+        box = footer.get_window_extent(renderer)
+        self.assertFalse(box.overlaps(ax.get_legend().get_window_extent(renderer)), "the footer overlaps the legend")
+        self.assertFalse(box.overlaps(ax.xaxis.label.get_window_extent(renderer)))
+        self.assert_notation(fig)
+        self.assert_units(fig, unitless=("steps walked k", "P(still walking after k steps)"))
+        # five reports on five configs, a long label reaching under the footer: each hash there, the
+        # footer wrapped inside the figure and below the legend
+        paths = [mfpt_report(self.path("km_%d.json" % i), "%d" % i * 16) for i in range(5)]
+        fig = self.drawn_figure(plot_km, paths + ["--labels", "phi_c_normal", "constant_-0.0875", "table_fit", "linear",
+                                                  "table_tuned on the 200 training realisations, 80 evaluations",
+                                                  "-o", self.path("km_five.png")])
+        footer = footer_of(fig)
+        for i in range(5):
+            self.assertIn("%d" % i * 12, footer.get_text())
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        box = footer.get_window_extent(renderer)
+        self.assertGreaterEqual(box.x0, 0)
+        self.assertFalse(box.overlaps(fig.axes[0].get_legend().get_window_extent(renderer)))
+
+    def test_provenance_text_names_what_differs(self):
+        one = {"reinit_version": "0.1.0", "git_commit": "830c9cd58474", "config_hash": "60fdf2072ef331c5"}
+        self.assertEqual(rp.provenance_text(one), "reinit 0.1.0, commit 830c9cd584, config 60fdf2072ef3")
+        self.assertEqual(rp.provenance_text([one, dict(one)], ["a", "b"]), rp.provenance_text(one))
+        other = dict(one, config_hash="ae077d3a65595455")
+        self.assertEqual(rp.provenance_text([one, other], ["a", "b"]).replace("\u00a0", " "),
+                         "reinit 0.1.0, commit 830c9cd584; config: a 60fdf2072ef3, b ae077d3a6559")
+        newer = dict(other, git_commit="1afdcffc8e11")
+        self.assertEqual(rp.provenance_text([one, newer], ["a", "b"]).replace("\u00a0", " "),
+                         "reinit 0.1.0; a: commit 830c9cd584, config 60fdf2072ef3; b: commit 1afdcffc8e, "
+                         "config ae077d3a6559")
+
     def test_km_bad_input_is_exit_2(self):
         r = self.script("plot_km.py", self.path("basin.json"), "-o", self.path("km_bad.png"), expect=2)
         self.assertIn("not a reinit mfpt report", r.stderr)
@@ -911,6 +1196,18 @@ class PolicyStudy(PlotTestBase):
         self.assertIn("bars.png", r.stdout)
         self.assert_png(png)
         self.assertGreater(color_fraction(png, rp.OUTCOME_COLORS["walking"]), 0.001)
+
+    def test_basin_bars_footer_per_map(self):
+        import plot_basin_bars
+        doc = rp.load_json(self.path("basin.json"))
+        doc["config_hash"] = "0123456789abcdef"
+        other = self.write_json("basin_other.json", doc)
+        fig = self.drawn_figure(plot_basin_bars, [self.path("basin.json"), other, "--labels", "phi_c_normal", "b",
+                                                  "-o", self.path("bars_footer.png")])
+        text = footer_of(fig).get_text().replace("\u00a0", " ")
+        self.assertIn("%s %s" % (PHI_C_NORMAL, rp.load_json(self.path("basin.json"))["config_hash"][:12]), text)
+        self.assertIn("b 0123456789ab", text)
+        self.assert_notation(fig)
 
     def test_basin_bars_need_a_sampled_map(self):
         grid = self.write_json("grid_cfg.json", SWEEP_WALKING)
