@@ -352,6 +352,9 @@ class SurvivalMap:
     def __init__(self, path):
         self.path = path
         doc = load_document(path, MAP_FORMAT, MAP_VERSIONS, "a survival map of 'reinit sweep'")
+        if "cell_index" in doc:  # a shard holds its own cells only (docs/sweep.md)
+            raise InputError(path, "a shard map (field 'cell_index': one shard's cells); merge the shards "
+                                   "first: reinit merge -o map.json SHARD...")
         self.doc = doc
         axes = need(doc, "axes", path, list)
         if not axes:

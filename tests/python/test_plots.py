@@ -450,6 +450,15 @@ class Heatmap(PlotTestBase):
         self.assertEqual(out[1, 0], "walking", "no push at phi_c_normal walks\n%s" % out)
         self.assertTrue(np.isin(out[:, 2], FELL).all(), "160 N: falls at every phi_c\n%s" % out)
 
+    def test_a_shard_map_is_refused_naming_the_merge(self):
+        shard = self.path("map_mixed_shard.json")
+        self.reinit("sweep", self.path("sweep_mixed.json"), "-o", shard, "-j", "1", "--shard", "1/2")
+        with open(shard) as f:
+            self.assertIn("cell_index", json.load(f))  # its own cells only
+        r = self.script("plot_heatmap.py", shard, "-o", self.path("shard.png"), expect=2)
+        self.assertIn("a shard map", r.stderr)
+        self.assertIn("reinit merge", r.stderr)
+
     def test_sampled_map_is_a_scatter_in_the_outcome_colours_with_basin_stability(self):
         m = rp.SurvivalMap(self.path("map_sampled.json"))
         self.assertTrue(m.is_list)
