@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
-# Submit a reinit sweep to Slurm: one job array (task I runs `reinit sweep --shard I/N`) and a
-# merge job that waits for the whole array (afterok) and writes the final map.
+# Submit a reinit batch run to Slurm: a sweep (plain, sampled or adaptive), a critical curve or
+# an MFPT run. One job array (task I runs `reinit COMMAND --shard auto/N`, shard I of N) and a
+# merge job that waits for the whole array (afterok) and writes the whole result.
 # Re-running the same command after some tasks died submits only the unfinished shards (each
 # resumes from its journal) and a new merge job. See docs/cluster.md.
 set -euo pipefail
 
 usage() {
   cat <<'EOF'
-usage: scripts/slurm_submit.sh -c SWEEP.json -n N -o OUT_DIR [options] [-- SBATCH_ARGS...]
+usage: scripts/slurm_submit.sh -c CONFIG.json -n N -o OUT_DIR [options] [-- SBATCH_ARGS...]
 
-  -c, --config FILE        sweep config (copied to OUT_DIR/sweep.json at the first submission)
-  -n, --shards N           number of shards = array tasks; task I runs cells with index % N == I
+  -c, --config FILE        the config (copied to OUT_DIR/COMMAND.json at the first submission)
+      --command C          sweep, critical or mfpt (default: from the config: "realisations"
+                           makes it mfpt, an axis with "critical": true critical, else sweep)
+  -n, --shards N           number of shards = array tasks; task I runs cells (points,
+                           realisations) with index % N == I
   -o, --out DIR            output directory, on a file system the compute nodes share
   -p, --partition NAME     sbatch --partition (default: the cluster's default partition)
   -t, --time T             per-task time limit, sbatch --time format (default: partition's)
@@ -21,9 +25,9 @@ usage: scripts/slurm_submit.sh -c SWEEP.json -n N -o OUT_DIR [options] [-- SBATC
                            `reinit` on PATH, else build/release/reinit of this checkout)
   -J, --job-name NAME      job name (default: reinit-<config name>)
       --max-running K      run at most K array tasks at once (--array=...%K)
-      --csv                the merge also writes OUT_DIR/map.csv (one row per cell)
+      --csv                the merge also writes OUT_DIR/RESULT.csv (one row per cell)
       --estimate           print the cell count and the estimated wall time of one task
-                           (`reinit sweep --dry-run --shard 0/N -j C`, a few seconds here),
+                           (`reinit COMMAND --dry-run --shard 0/N -j C`, a few seconds here),
                            write and submit nothing
       --sbatch-arg ARG     one extra sbatch argument for both jobs (repeatable);
                            everything after `--` is passed the same way
@@ -31,7 +35,9 @@ usage: scripts/slurm_submit.sh -c SWEEP.json -n N -o OUT_DIR [options] [-- SBATC
                            submit nothing (OUT_DIR is neither created nor changed)
   -h, --help               this text
 
-A shard is finished when OUT_DIR/shards/shard-I-of-N.json exists and parses as a reinit map.
+The whole result is OUT_DIR/map.json (sweep), curve.json (critical) or report.json (mfpt).
+A shard is finished when OUT_DIR/shards/shard-I-of-N.json exists and parses as the command's
+output (a survival map, a critical curve, an MFPT report).
 Prints the job ids and the output paths; also writes them to OUT_DIR/jobs/last.env (not with
 --dry-run or --estimate).
 Exit status: 0 submitted (or nothing left to do), 2 bad arguments, 1 sbatch failed.
@@ -41,7 +47,7 @@ EOF
 die() { echo "slurm_submit: error: $1" >&2; exit "${2:-2}"; }
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-config="" shards="" out="" partition="" time_limit="" cpus=1 mem="" merge_time="00:30:00"
+config="" command="" shards="" out="" partition="" time_limit="" cpus=1 mem="" merge_time="00:30:00"
 reinit="${REINIT:-}" job_name="" max_running="" dry_run=0 csv=0 estimate=0
 extra=()
 need() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value"; }
@@ -49,6 +55,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     -c|--config)        need "$@"; config="$2"; shift 2 ;;
     -n|--shards)        need "$@"; shards="$2"; shift 2 ;;
+    --command)          need "$@"; command="$2"; shift 2 ;;
     -o|--out)           need "$@"; out="$2"; shift 2 ;;
     -p|--partition)     need "$@"; partition="$2"; shift 2 ;;
     -t|--time)          need "$@"; time_limit="$2"; shift 2 ;;
@@ -82,6 +89,26 @@ py=/usr/bin/python3
 [ -n "$py" ] || die "python3 is needed to check JSON files"
 "$py" -c 'import json,sys; json.load(open(sys.argv[1]))' "$config" 2>/dev/null \
   || die "config '$config' is not valid JSON"
+if [ -z "$command" ]; then
+  command="$("$py" - "$config" <<'EOF'
+import json, sys
+c = json.load(open(sys.argv[1]))
+axes = c.get("axes", []) if isinstance(c, dict) else []
+if isinstance(c, dict) and "realisations" in c:
+    print("mfpt")
+elif any(isinstance(a, dict) and a.get("critical") is True for a in axes):
+    print("critical")
+else:
+    print("sweep")
+EOF
+)"
+fi
+case "$command" in
+  sweep)    result=map;    format="reinit-survival-map" ;;
+  critical) result=curve;  format="reinit-critical-curve" ;;
+  mfpt)     result=report; format="reinit-mfpt" ;;
+  *)        die "--command must be sweep, critical or mfpt, not '$command'" ;;
+esac
 
 if [ -z "$reinit" ]; then
   if command -v reinit >/dev/null 2>&1; then reinit="$(command -v reinit)"
@@ -93,7 +120,7 @@ fi
 reinit="$(cd "$(dirname "$reinit")" && pwd)/$(basename "$reinit")"
 if [ "$estimate" = 1 ]; then
   echo "slurm_submit: one task of $shards, with $cpus thread(s):"
-  exec "$reinit" sweep "$config" --dry-run --shard "0/$shards" --threads "$cpus"
+  exec "$reinit" "$command" "$config" --dry-run --shard "0/$shards" --threads "$cpus"
 fi
 [ "$dry_run" = 1 ] || command -v sbatch >/dev/null 2>&1 || die "sbatch not found: is this a Slurm login node?"
 
@@ -118,14 +145,19 @@ else
 fi
 [ -n "$job_name" ] || job_name="reinit-$(basename "$config" .json)"
 
-# ---- the output directory belongs to one sweep and one N -------------------------------------
-if [ -f "$out/sweep.json" ]; then
-  cmp -s "$config" "$out/sweep.json" || die "$out already holds a different sweep (sweep.json);
+# ---- the output directory belongs to one config, one command and one N -----------------------
+copy="$out/$command.json"
+for other in sweep critical mfpt; do
+  [ "$other" = "$command" ] || [ ! -f "$out/$other.json" ] \
+    || die "$out already holds a $other run ($other.json); use a new --out for a $command run"
+done
+if [ -f "$copy" ]; then
+  cmp -s "$config" "$copy" || die "$out already holds a different $command config ($command.json);
   use a new --out, or remove $out to start over"
 elif [ "$dry_run" = 1 ]; then
-  echo "slurm_submit: dry run: would copy $config to $out/sweep.json" >&2
+  echo "slurm_submit: dry run: would copy $config to $copy" >&2
 else
-  cp "$config" "$out/sweep.json.tmp" && mv "$out/sweep.json.tmp" "$out/sweep.json"
+  cp "$config" "$copy.tmp" && mv "$copy.tmp" "$copy"
 fi
 if [ -f "$out/jobs/shards" ]; then
   old_n="$(cat "$out/jobs/shards")"
@@ -161,14 +193,14 @@ fi
 
 # ---- which shards are finished? -------------------------------------------------------------
 shard_file() { echo "$out/shards/shard-$1-of-$shards.json"; }
-mapfile -t todo < <("$py" - "$out/shards" "$shards" <<'EOF'
+mapfile -t todo < <("$py" - "$out/shards" "$shards" "$format" <<'EOF'
 import json, os, sys
-d, n = sys.argv[1], int(sys.argv[2])
+d, n, form = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 for i in range(n):
     try:
         with open(os.path.join(d, "shard-%d-of-%d.json" % (i, n))) as f:
             m = json.load(f)
-        if isinstance(m, dict) and m.get("format") == "reinit-survival-map":
+        if isinstance(m, dict) and form in (m.get("format"), m.get("kind")):
             continue
     except (OSError, ValueError):
         pass
@@ -187,11 +219,11 @@ ranges() {
   [ -z "$start" ] || spec+="${spec:+,}$start$([ "$start" = "$prev" ] || echo "-$prev")"
   echo "$spec"
 }
-map="$out/map.json"
+map="$out/$result.json"
 finished=$((shards - ${#todo[@]}))
-echo "slurm_submit: sweep $out/sweep.json in $shards shards: $finished finished, ${#todo[@]} to run"
+echo "slurm_submit: $command $copy in $shards shards: $finished finished, ${#todo[@]} to run"
 if [ ${#todo[@]} -eq 0 ] && [ -f "$map" ]; then
-  echo "slurm_submit: nothing to do; the map is $map"
+  echo "slurm_submit: nothing to do; the $result is $map"
   exit 0
 fi
 
@@ -202,21 +234,22 @@ if [ "$dry_run" = 1 ]; then
 else
 cat > "$out/jobs/shard.sbatch" <<EOF
 #!/bin/bash
-# written by scripts/slurm_submit.sh: array task I runs shard I of $shards
+# written by scripts/slurm_submit.sh: array task I runs shard I of $shards (--shard auto/$shards
+# reads I from SLURM_ARRAY_TASK_ID, also when a rerun submits only some tasks)
 set -euo pipefail
 i="\${SLURM_ARRAY_TASK_ID:?not run as a Slurm array task}"
 export OMP_NUM_THREADS="\${SLURM_CPUS_PER_TASK:-1}"
 echo "reinit: shard \$i/$shards, job \${SLURM_ARRAY_JOB_ID:-?}_\$i on \$(hostname -s), OMP_NUM_THREADS=\$OMP_NUM_THREADS" >&2
-exec $(q "$reinit") sweep $(q "$out/sweep.json") -o $(q "$out/shards")/shard-"\$i"-of-$shards.json --shard "\$i/$shards"
+exec $(q "$reinit") $command $(q "$copy") -o $(q "$out/shards")/shard-"\$i"-of-$shards.json --shard auto/$shards
 EOF
 cat > "$out/jobs/merge.sbatch" <<EOF
 #!/bin/bash
-# written by scripts/slurm_submit.sh: merges the $shards shards into the map
+# written by scripts/slurm_submit.sh: merges the $shards shards into the $result
 set -euo pipefail
 shards=()
 for ((i = 0; i < $shards; i++)); do shards+=($(q "$out/shards")/shard-"\$i"-of-$shards.json); done
 echo "reinit: merging $shards shards into $(q "$map")" >&2
-exec $(q "$reinit") merge -o $(q "$map")$([ "$csv" = 0 ] || echo " --csv $(q "$out/map.csv")") "\${shards[@]}"
+exec $(q "$reinit") merge -o $(q "$map")$([ "$csv" = 0 ] || echo " --csv $(q "$out/$result.csv")") "\${shards[@]}"
 EOF
 chmod +x "$out/jobs/shard.sbatch" "$out/jobs/merge.sbatch"
 fi
@@ -262,6 +295,7 @@ if [ "$dry_run" = 0 ]; then
     echo "MERGE_JOB_ID=$merge_id"
     echo "TASKS=${spec:-}"
     echo "MAP=$map"
+    echo "COMMAND=$command"
   } > "$out/jobs/last.env"
   echo "$(date -u +%FT%TZ) array=$array_id tasks=${spec:-} merge=$merge_id" >> "$out/jobs/history"
 fi
@@ -273,5 +307,5 @@ fi
 echo "merge job:  $merge_id  $([ "$array_id" = none ] && echo "(all shards finished)" || echo "after $array_id succeeds (afterok)")"
 echo "            log    $out/logs/merge.$merge_id.out"
 echo "shards:     $out/shards/shard-<I>-of-$shards.json (+ .journal while running)"
-echo "map:        $map"
+echo "$(printf '%-11s' "$result:") $map"
 [ "$dry_run" = 1 ] || echo "check:      squeue -j $([ "$array_id" = none ] || echo "$array_id,")$merge_id; resubmit the same command if a task fails"

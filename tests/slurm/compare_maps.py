@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Compare two reinit maps on everything but "run", floats bit for bit.
+"""Compare two reinit outputs (survival maps, critical curves, MFPT reports) on everything but
+"run", floats bit for bit.
 
 usage: compare_maps.py A.json B.json      exit 0 equal, 1 different, 2 unreadable
 """
@@ -56,20 +57,24 @@ def main():
     except (OSError, ValueError) as e:
         print(f"compare_maps: cannot read: {e}", file=sys.stderr)
         return 2
+    kinds = ("reinit-survival-map", "reinit-critical-curve", "reinit-mfpt")
     for p, m in zip(sys.argv[1:], maps):
-        if not isinstance(m, dict) or m.get("format") != "reinit-survival-map":
-            print(f"compare_maps: {p} is not a reinit-survival-map", file=sys.stderr)
+        kind = m.get("format", m.get("kind")) if isinstance(m, dict) else None
+        if kind not in kinds:
+            print(f"compare_maps: {p} is not one of {', '.join(kinds)}", file=sys.stderr)
             return 2
-        if "results" not in m:
-            print(f"compare_maps: {p} has no results", file=sys.stderr)
+        body = "records" if kind == "reinit-mfpt" else "results"
+        if body not in m:
+            print(f"compare_maps: {p} has no {body}", file=sys.stderr)
             return 2
     a, b = ({k: v for k, v in m.items() if k != "run"} for m in maps)
     d = diff(a, b, "$")
     if d:
         print(f"compare_maps: DIFFERENT at {d}")
         return 1
-    n = len(next(iter(a["results"].values()), [])) if isinstance(a["results"], dict) else 0
-    print(f"compare_maps: equal on everything but \"run\" ({n} cells, {len(a['results'])} result fields)")
+    body = a.get("results", a.get("records"))
+    n = len(next(iter(body.values()), [])) if isinstance(body, dict) else len(body)
+    print(f"compare_maps: equal on everything but \"run\" ({n} cells, points or records)")
     return 0
 
 

@@ -206,4 +206,29 @@ say "round 2: unsplit reference run of $(basename "$cfg2")"
   || { cat "$r2/unsplit.log"; fail "unsplit reinit sweep failed"; }
 "$py" "$here/compare_maps.py" "$MAP" "$r2/unsplit.json" || fail "round 2: merged map differs from the unsplit run"
 pass "round 2: map after kill + resubmit == unsplit map (bitwise, all but \"run\")"
+
+# ---- round 3: a critical curve and an MFPT run, each in shards + merge == unsplit --------------
+for kind in critical mfpt; do
+  r3="$work/round3-$kind"
+  mkdir -p "$r3"
+  cfg3="$here/${kind}_small.json"
+  t0=$(date +%s)
+  "${submit[@]}" -c "$cfg3" -n 3 -o "$r3/out" >"$r3/submit.log" 2>&1 || { cat "$r3/submit.log"; fail "$kind submit failed"; }
+  sed 's/^/    /' "$r3/submit.log"
+  grep -q "slurm_submit: $kind " "$r3/submit.log" || fail "$kind config not submitted as reinit $kind"
+  # shellcheck disable=SC1091
+  source "$r3/out/jobs/last.env"
+  [ "$COMMAND" = "$kind" ] && [ "$TASKS" = "0-2" ] || fail "$kind: submitted '$COMMAND' tasks '$TASKS', expected $kind 0-2"
+  wait_gone 150 "$ARRAY_JOB_ID" "$MERGE_JOB_ID"
+  say "round 3 ($kind): array $ARRAY_JOB_ID [$(states "$ARRAY_JOB_ID")] merge $MERGE_JOB_ID [$(states "$MERGE_JOB_ID")] in $(( $(date +%s) - t0 ))s"
+  [ "$(states "$ARRAY_JOB_ID")" = "COMPLETED:3" ] || { show_logs "$r3/out"; fail "$kind: not all 3 tasks COMPLETED"; }
+  [ "$(states "$MERGE_JOB_ID")" = "COMPLETED:1" ] || { show_logs "$r3/out"; fail "$kind: merge job did not complete"; }
+  [ -f "$MAP" ] || fail "$kind: no merged result at $MAP"
+  "$reinit" "$kind" "$r3/out/$kind.json" -o "$r3/unsplit.json" >"$r3/unsplit.log" 2>&1 \
+    || { cat "$r3/unsplit.log"; fail "unsplit reinit $kind failed"; }
+  "$py" "$here/compare_maps.py" "$MAP" "$r3/unsplit.json" || fail "round 3: merged $kind differs from the unsplit run"
+  "${submit[@]}" -c "$cfg3" -n 3 -o "$r3/out" >"$r3/resubmit.log" 2>&1 || { cat "$r3/resubmit.log"; fail "$kind resubmit failed"; }
+  grep -q "nothing to do" "$r3/resubmit.log" || { cat "$r3/resubmit.log"; fail "resubmitting a finished $kind run submitted jobs"; }
+  pass "round 3: $kind in 3 array tasks + merge == unsplit (bitwise, all but \"run\"); a resubmission submits nothing"
+done
 exit 0
