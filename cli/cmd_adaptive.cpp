@@ -64,7 +64,7 @@ int run_adaptive_map(const AdaptiveSweep& s, const MapPaths& paths, const SweepO
   if (r.sweep.interrupted) return stopped_exit("sweep", opt.journal_path, "cells run");
   Json map = adaptive_map_to_json(s, r);
   if (opt.sharded) map = compact_shard_map(map);  // its own cells only
-  map["run"]["config_file"] = paths.config;
+  map["run"]["config_file"] = utf8_or_escaped(paths.config);
   write_finished(map, paths.out, paths.csv, paths.csv.empty() ? "" : map_json_to_csv(map), opt.journal_path);
   print_summary(map, paths.out, s.cfg.horizon);
   return 0;

@@ -101,7 +101,7 @@ Json branch_doc(const BranchArgs& a, const BranchSpec& s, const Scenario& base, 
   doc["ended"] = nullptr;  // where no gait was reached (the last value then)
   if (!j.rows.empty() && j.snaps.back().is_null())
     doc["ended"] = {{"value", j.rows.back()["value"]}, {"reason", j.rows.back()["lost"]}};
-  doc["run"] = {{"config_file", a.config}, {"values_resumed", resumed}, {"wall_time_s", wall}};
+  doc["run"] = {{"config_file", utf8_or_escaped(a.config)}, {"values_resumed", resumed}, {"wall_time_s", wall}};
   doc["config"] = to_json(base);
   return doc;
 }

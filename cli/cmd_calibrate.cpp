@@ -119,7 +119,7 @@ int calibrate_command(const CalibrateArgs& a) {
   bar.end();
   if (r.interrupted) return stopped_exit("calibration", journal, "finished evaluations");
   Json doc = metadata();
-  doc["config_file"] = a.config;
+  doc["config_file"] = utf8_or_escaped(a.config);
   for (auto it = r.json.begin(); it != r.json.end(); ++it) doc[it.key()] = std::move(it.value());
   if (!a.scenario.empty()) write_output(a.scenario, to_json(r.preset).dump(2) + "\n");
   write_finished(doc, a.out, "", "", journal);

@@ -90,7 +90,7 @@ int run(const CriticalArgs& a) {
   const CriticalRun r = run_critical(cfg, opt);
   if (r.interrupted) return stopped_exit("search", opt.journal_path, "finished runs");
   Json curve = curve_to_json(cfg, r);
-  curve["run"]["config_file"] = a.config;
+  curve["run"]["config_file"] = utf8_or_escaped(a.config);
   write_finished(curve, a.out, a.csv, a.csv.empty() ? "" : curve_json_to_csv(curve), opt.journal_path);
   print_summary(r, a.out, cfg.lattice.horizon);
   return 0;

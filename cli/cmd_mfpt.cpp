@@ -86,7 +86,7 @@ int run(const MfptArgs& a) {
   const MfptRun r = run_mfpt(cfg, opt);
   if (r.interrupted) return stopped_exit("mfpt", opt.journal_path, "finished realisations");
   Json doc = mfpt_to_json(cfg, r);
-  doc["run"]["config_file"] = a.config;
+  doc["run"]["config_file"] = utf8_or_escaped(a.config);
   write_finished(doc, a.out, a.csv, a.csv.empty() ? "" : mfpt_csv(doc), opt.journal_path);
   print_summary(doc, a.out);
   return 0;

@@ -161,7 +161,7 @@ int tune_command(const OptimizeArgs& a, const Json& doc) {
     return run_policy_tune(c, threads, stop, !a.quiet, show);
   });
   Json j = metadata();
-  j["config_file"] = a.config;
+  j["config_file"] = utf8_or_escaped(a.config);
   j["threads"] = threads;
   for (auto it = o.json.begin(); it != o.json.end(); ++it) j[it.key()] = std::move(it.value());
   if (!a.scenario.empty()) write_output(a.scenario, o.found.dump(2) + "\n");
@@ -182,7 +182,7 @@ int optimize_command(const OptimizeArgs& a) {
     return run_optimize(c, stop, !a.quiet, show, RunEngine{engine, 0});
   });
   Json j = metadata();
-  j["config_file"] = a.config;
+  j["config_file"] = utf8_or_escaped(a.config);
   for (auto it = o.json.begin(); it != o.json.end(); ++it) j[it.key()] = std::move(it.value());
   if (!a.scenario.empty()) write_output(a.scenario, to_json(o.found).dump(2) + "\n");
   write_output(a.out, j.dump(2) + "\n");

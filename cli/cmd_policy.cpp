@@ -19,7 +19,7 @@ int fit(const PolicyArgs& a) {
   const Json map = read_json_file(a.map);
   Json p = fit_table_policy(map, a.map);
   // provenance as comments, which a scenario's reader skips
-  p["_fitted_from"] = a.map;
+  p["_fitted_from"] = utf8_or_escaped(a.map);
   p["_map_config_hash"] = map.value("config_hash", std::string("unknown"));
   p["_reinit"] = metadata();
   // the policy reads back as a scenario's phi_c_policy

@@ -50,7 +50,7 @@ int simulate_command(const SimulateArgs& a) {
   const RunResult r = simulate(m, sc, need_snap ? &snap : nullptr, want_traj ? &tr : nullptr);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Json j = metadata();
-  j["config_file"] = a.config;
+  j["config_file"] = utf8_or_escaped(a.config);
   j["result"] = result_to_json(r, !a.no_bsps);
   if (need_snap)
     j["snapshot"] = {{"strides", snap.strides}, {"residual", snap.residual}, {"period", snap.period}, {"time", snap.time}};

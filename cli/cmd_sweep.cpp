@@ -61,7 +61,7 @@ int dry_run(const Json& doc, const Shard& shard, int nthreads) {
 void write_map(const SweepConfig& cfg, const SweepArgs& a, const SweepOutcome& r, const std::string& journal) {
   Json map = map_to_json(cfg, r.map);
   if (r.map.sharded) map = compact_shard_map(map);  // its own cells only
-  map["run"]["config_file"] = a.config;
+  map["run"]["config_file"] = utf8_or_escaped(a.config);
   write_finished(map, a.out, a.csv, a.csv.empty() ? "" : map_json_to_csv(map), journal);
   size_t walking = 0, total = 0, undecided = 0;
   for (const CellResult& c : r.map.cells)

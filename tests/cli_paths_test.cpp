@@ -193,3 +193,43 @@ TEST_CASE("branch and calibrate keep a file at OUT.journal that is not their jou
   struct stat st {};
   CHECK((::stat(fifo.c_str(), &st) == 0 && S_ISFIFO(st.st_mode)));
 }
+
+TEST_CASE("a config whose file name is not UTF-8 runs to its end, the name written with \\xHH escapes", "[cli][paths]") {
+  const std::string d = fresh_dir("not_utf8");
+  const std::string bad = "x\xff";  // not UTF-8
+  const std::string mfpt = R"({"push_process": {"probability": 0.5, "force": {"uniform": [20, 60]}, "max_steps": 3},
+    "stop": {"duration": 4}, "realisations": 4, "seed": 1})";
+  struct Case {
+    const char* command;
+    std::string config;
+    const char* field;  // where the name is written: run.config_file or config_file
+  };
+  const Case cases[] = {
+      {"simulate", R"({"stop": {"duration": 0.5}})", "config_file"},
+      {"sweep", kSweep, "run"},
+      {"critical", kCritical, "run"},
+      {"mfpt", mfpt, "run"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.command);
+    const std::string cfg = write_temp("not_utf8/" + std::string(c.command) + bad + ".json", c.config);
+    const std::string out = d + "/" + c.command + "_out.json";
+    const test::Ran r = run(std::string(c.command) + " '" + cfg + "' -o " + out + (std::string(c.command) == "simulate" ? "" : " -j 1"));
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    const Json j = Json::parse(read_text(out));
+    const Json& name = std::string(c.field) == "run" ? j["run"]["config_file"] : j["config_file"];
+    CHECK(name.get<std::string>() == d + "/" + c.command + "x\\xFF.json");
+  }
+  // a map named so: policy fit names it in its output the same way
+  const std::string grid = write_temp("not_utf8/grid.json", R"({"base": {"pushes": [{"force": 40, "onset": {"after": "left_bsp",
+      "index": 1, "delay": 0.2}}], "phi_c_schedule": {"reference": "push", "values": [-0.1]}, "stop": {"duration": 4}},
+    "axes": [{"path": "pushes[0].force", "values": [0, 60]}, {"path": "phi_c_schedule.values[0]", "values": [-0.2, 0.0]}],
+    "horizon": 3})");
+  const std::string map = d + "/map" + bad + ".json", fit = d + "/fit.json";
+  REQUIRE(run("sweep " + grid + " -j 1 -o '" + map + "'").code == 0);
+  const test::Ran f = run("policy fit '" + map + "' -o " + fit);
+  INFO(f.err);
+  REQUIRE(f.code == 0);
+  CHECK(Json::parse(read_text(fit))["_fitted_from"].get<std::string>() == d + "/mapx\\xFF.json");
+}
