@@ -1,9 +1,15 @@
-// Convergence order of the fixed-step RK4 and energy conservation of the free body.
+// Convergence order of the fixed-step RK4 and energy conservation of the free body, through the
+// integrator production runs: rk4_lanes (core/physics/lanes.h), the walker's at width 1 and the
+// batch engine's at the widest width, every lane checked. The generic core/physics/rk4.h is
+// checked on the harmonic oscillator, as the reference it is for other tests.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
+#include <vector>
+
 #include "core/physics/dynamics.h"
+#include "core/physics/lanes.h"
 #include "core/physics/rk4.h"
 #include "tests/test_util.h"
 
@@ -21,13 +27,48 @@ State chain_start() {
   return x;
 }
 
-State integrate(const Model& m, State x, double dt, double T) {
-  Discrete d;
-  Rk4<State> rk;
-  auto sys = [&](const State& y, State& dy) { rhs(m, d, y, dy); };
+// the widths the production RK4 runs at: the walker's (1) and the batch engine's widest
+constexpr int kWidths[] = {1, kMaxLanes};
+
+// `width` copies of one walker stepped by rk4_lanes, the walker's and the batch engine's RK4
+class LaneStepper {
+ public:
+  LaneStepper(int width, const Model& m, const Discrete& d, const State& x0)
+      : w_(width), m_(m), x_(static_cast<size_t>(kStateSize * width)), work_(rk4_work_size(width)),
+        dt_(static_cast<size_t>(width)) {
+    for (int j = 0; j < w_; ++j) ld_.set(j, d);
+    for (int i = 0; i < kStateSize; ++i)
+      for (int j = 0; j < w_; ++j) x_[static_cast<size_t>(i * w_ + j)] = x0[i];
+  }
+  void step(double dt) {
+    for (double& h : dt_) h = dt;
+    rk4_lanes(w_, m_, ld_, x_.data(), dt_.data(), work_.data(), nullptr);
+  }
+  State lane(int j) const {
+    State x;
+    for (int i = 0; i < kStateSize; ++i) x[i] = x_[static_cast<size_t>(i * w_ + j)];
+    return x;
+  }
+  // every lane holds lane 0's bits (a walker's bits do not depend on its lane)
+  bool lanes_agree() const {
+    for (int j = 1; j < w_; ++j)
+      if (lane(j) != lane(0)) return false;
+    return true;
+  }
+
+ private:
+  int w_;
+  const Model& m_;
+  LaneDiscrete ld_;
+  std::vector<double> x_, work_, dt_;
+};
+
+State integrate(const Model& m, const State& x, double dt, double T, int width) {
+  LaneStepper s(width, m, Discrete{}, x);
   const long n = std::lround(T / dt);
-  for (long i = 0; i < n; ++i) rk.step(sys, x, dt);
-  return x;
+  for (long i = 0; i < n; ++i) s.step(dt);
+  REQUIRE(s.lanes_agree());
+  return s.lane(0);
 }
 
 }  // namespace
@@ -48,37 +89,44 @@ TEST_CASE("RK4 global error falls 16-fold when dt halves: harmonic oscillator", 
   CHECK(std::fabs(r2 - 16.0) < 2.0);
 }
 
-TEST_CASE("RK4 global error falls 16-fold when dt halves: walker body, smooth phase", "[rk4]") {
+TEST_CASE("the walker's RK4 (rk4_lanes, widths 1 and 8): global error falls 16-fold when dt halves, smooth phase",
+          "[rk4]") {
   const Model m = make_model(test::conservative_params());
   const double T = 0.5;
   // body coordinates only: with torques off the body is decoupled from the neurons
   auto body = [](const State& x) { return x.head<12>(); };
-  const State ref = integrate(m, chain_start(), 1e-4 / 8, T);
-  auto err = [&](double dt) { return (body(integrate(m, chain_start(), dt, T)) - body(ref)).norm(); };
-  const double e1 = err(4e-3), e2 = err(2e-3), e3 = err(1e-3);
-  INFO("errors " << e1 << " " << e2 << " " << e3);
-  CHECK(std::fabs(e1 / e2 - 16.0) < 2.0);
-  CHECK(std::fabs(e2 / e3 - 16.0) < 2.0);
+  for (const int width : kWidths) {
+    INFO("width " << width);
+    const State ref = integrate(m, chain_start(), 1e-4 / 8, T, width);
+    auto err = [&](double dt) { return (body(integrate(m, chain_start(), dt, T, width)) - body(ref)).norm(); };
+    const double e1 = err(4e-3), e2 = err(2e-3), e3 = err(1e-3);
+    INFO("errors " << e1 << " " << e2 << " " << e3);
+    // fourth order: a method of order p gives 2^p; 16 +- 2 tells 4 from 3 (8) and 5 (32)
+    CHECK(std::fabs(e1 / e2 - 16.0) < 2.0);
+    CHECK(std::fabs(e2 / e3 - 16.0) < 2.0);
+  }
 }
 
-TEST_CASE("energy of the free body is conserved to 1e-10 over 1 s at dt = 1e-4", "[rk4][energy]") {
+TEST_CASE("the walker's RK4 (rk4_lanes, widths 1 and 8) conserves the free body's energy to 1e-10 over 1 s at dt = 1e-4",
+          "[rk4][energy]") {
   const Model m = make_model(test::conservative_params());
   const State x0 = chain_start();
   const double E0 = mechanical_energy(m, x0);
-  Discrete d;
-  Rk4<State> rk;
-  auto sys = [&](const State& y, State& dy) { rhs(m, d, y, dy); };
-  State x = x0;
-  double worst = 0;
-  for (int i = 0; i < 10000; ++i) {
-    rk.step(sys, x, 1e-4);
-    worst = std::max(worst, std::fabs(mechanical_energy(m, x) - E0) / std::fabs(E0));
+  for (const int width : kWidths) {
+    INFO("width " << width);
+    LaneStepper s(width, m, Discrete{}, x0);
+    double worst = 0;
+    for (int i = 0; i < 10000; ++i) {
+      s.step(1e-4);
+      worst = std::max(worst, std::fabs(mechanical_energy(m, s.lane(0)) - E0) / std::fabs(E0));
+    }
+    const State x = s.lane(0);
+    INFO("E0 = " << E0 << " J, kinetic at the end " << kinetic_energy(m, x) << " J, drift " << worst);
+    CHECK(s.lanes_agree());
+    CHECK(worst <= 1e-10);
+    // the chain did move: kinetic energy changed by a lot while the total stayed put
+    CHECK(std::fabs(kinetic_energy(m, x) - kinetic_energy(m, x0)) > 10.0);
   }
-  INFO("E0 = " << E0 << " J, kinetic at the end " << kinetic_energy(m, x) << " J");
-  CHECK(worst <= 1e-10);
-  // the chain did move: kinetic energy changed by a lot while the total stayed put
-  CHECK(std::fabs(kinetic_energy(m, x) - kinetic_energy(m, x0)) > 10.0);
-  WARN("largest relative energy drift over 1 s: " << worst);
 }
 
 TEST_CASE("joint damping only removes energy", "[rk4][energy]") {
@@ -86,17 +134,16 @@ TEST_CASE("joint damping only removes energy", "[rk4][energy]") {
   ModelParams p = test::conservative_params();
   p.joints.b = 5.0;
   const Model m = make_model(p);
-  State x = chain_start();
-  Discrete d;
-  Rk4<State> rk;
-  auto sys = [&](const State& y, State& dy) { rhs(m, d, y, dy); };
-  double E = mechanical_energy(m, x);
+  LaneStepper s(1, m, Discrete{}, chain_start());  // the walker's RK4
+  double E = mechanical_energy(m, s.lane(0));
+  const double E0 = E;
   for (int i = 0; i < 2000; ++i) {
-    rk.step(sys, x, 1e-4);
-    const double En = mechanical_energy(m, x);
+    s.step(1e-4);
+    const double En = mechanical_energy(m, s.lane(0));
     REQUIRE(En <= E + 1e-9);
     E = En;
   }
+  CHECK(E < E0 - 1.0);  // and it does remove some
 }
 
 TEST_CASE("the ground only removes energy: a chain dropped on it comes to rest", "[rk4][energy][ground]") {
