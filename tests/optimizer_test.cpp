@@ -381,15 +381,20 @@ TEST_CASE("Ctrl-C (SIGINT) and SIGTERM end reinit optimize with the best so far 
   const int sig = GENERATE(SIGINT, SIGTERM);
   INFO("signal " << (sig == SIGINT ? "SIGINT" : "SIGTERM"));
   const std::string out = opt_temp_dir() + "/interrupted-" + std::to_string(sig) + ".json";
+  const std::string err = out + ".stderr";
   std::filesystem::remove(out);
+  std::filesystem::remove(err);
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
-    std::freopen("/dev/null", "w", stderr);
+    std::freopen(err.c_str(), "w", stderr);
     execl(REINIT_BINARY, REINIT_BINARY, "optimize", cfg.c_str(), "-o", out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  usleep(1500 * 1000);
+  // the signal once the search has evaluated a point (its first progress line, "optimize: 1/..."),
+  // however slow the machine (a sanitizer build under load needs seconds for the snapshot)
+  for (int k = 0; k < 1200 && test::read_text(err).find("optimize: ") == std::string::npos; ++k) usleep(50 * 1000);
+  usleep(300 * 1000);
   kill(pid, sig);
   int st = 0;
   waitpid(pid, &st, 0);
