@@ -44,7 +44,11 @@ literal). It may span lines.
                  groups as a list when there are several);
     py=EXPR      a Python expression over `j` (the JSON of `{out}` or of `file=NAME`), `stdout`,
                  `stderr`, `load(NAME)` (another JSON file of `{dir}`), `get(obj, PATH)` and the
-                 helpers below (`cells`, `walk_limit`, `count`, ...);
+                 helpers of this file: `cells(map)` (a survival map's cells as dicts),
+                 `select(map, AXIS=V)`, `walk_limit(map, AXIS_PATH, AXIS=V)` (the largest value
+                 up to which every cell walks), `first_fall`, `walking_values`, `count`,
+                 `point(curve, AXIS=V)` (a critical curve's result), `median` (AXIS: the axis
+                 path with `.` and `[]` as `_`, e.g. `phi_c_schedule_values_0`);
   expect=V     a number, a list of numbers `[a, b]`, `true`/`false`/`null`, or a string;
                `expect=table`: the Markdown table right after the marker, compared row by row
                with the rows `py` returns (header and separator rows skipped; each cell's
@@ -64,6 +68,11 @@ in a `check-cmd` on a line of its own, outside tables and paragraphs, and refer 
 
 Timings (wall times, rates) are never checked: docs state them as ratios measured in one run or
 "on this machine, idle", unmarked.
+
+`python3 scripts/check_docs.py set IN.json OUT.json PATH=JSON ...` writes IN with those fields
+set (dotted paths, `[i]` for list items), for claims about a shipped config with a field
+changed: cmd="{python} scripts/check_docs.py set configs/x.json {dir}/c.json horizon=10 &&
+reinit sweep {dir}/c.json -o {out}".
 
 Options: --binary PATH (default build/release/reinit), --all, --only REGEX (claim or command
 ids), --list, --keep DIR (keep every command's outputs in DIR/<command id>), --reuse (with
@@ -456,6 +465,16 @@ def count(m, outcome="walking", **where):
     return sum(1 for c in select(m, **where) if c["outcome"] == outcome)
 
 
+def point(curve, **where):
+    """The result of a critical curve at the other axes' values given (keys as for select)."""
+    def key(p):
+        return re.sub(r"[.\[\]]+", "_", p).strip("_")
+    for r in curve["results"]:
+        if all(abs(r[p] - where[key(p)]) < 1e-9 for p in r if key(p) in where):
+            return r
+    raise KeyError("no point at %s" % where)
+
+
 def median(xs):
     xs = sorted(xs)
     n = len(xs)
@@ -463,7 +482,7 @@ def median(xs):
 
 
 HELPERS = {"get": get, "cells": cells, "select": select, "walk_limit": walk_limit,
-           "first_fall": first_fall, "walking_values": walking_values, "count": count,
+           "first_fall": first_fall, "point": point, "walking_values": walking_values, "count": count,
            "median": median, "math": math, "abs": abs, "min": min, "max": max, "len": len,
            "sum": sum, "round": round, "sorted": sorted, "set": set, "any": any, "all": all,
            "zip": zip, "range": range, "enumerate": enumerate, "list": list, "dict": dict,
@@ -567,7 +586,36 @@ def check_claim(claim, run):
     return None if compare(claim.attrs["expect"], got, tol, rtol) else short(got)
 
 
+def set_config(argv):
+    """`check_docs.py set IN.json OUT.json PATH=JSON ...`: IN with fields set (for commands that
+    run a shipped config with a field changed)."""
+    if len(argv) < 2:
+        print("usage: check_docs.py set IN.json OUT.json PATH=JSON ...", file=sys.stderr)
+        return 2
+    with open(argv[0], encoding="utf-8") as fh:
+        doc = json.load(fh)
+    for item in argv[2:]:
+        path, _, text = item.partition("=")
+        try:
+            value = json.loads(text)
+        except ValueError:
+            value = text
+        keys = [int(i) if i else k for k, i in re.findall(r"([^.\[\]]+)|\[(\d+)\]", path)]
+        cur = doc
+        for k in keys[:-1]:
+            if isinstance(k, str) and not isinstance(cur.get(k), (dict, list)):
+                cur[k] = {}
+            cur = cur[k]
+        cur[keys[-1]] = value
+    with open(argv[1], "w", encoding="utf-8") as fh:
+        json.dump(doc, fh, indent=1)
+    return 0
+
+
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] == "set":
+        return set_config(argv[1:])
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--binary", default="build/release/reinit")
     ap.add_argument("--all", action="store_true", help="also the slow claims (set=all)")
