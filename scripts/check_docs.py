@@ -191,9 +191,13 @@ def doc_files(root):
 
 
 def load_claims(root, files=None):
-    """(claims, commands): every claim with its command resolved; MarkerError on a bad marker."""
+    """(claims, commands): every claim of `files` (default: every doc) with its command resolved,
+    the commands taken from every doc; MarkerError on a bad marker."""
     commands, claims, texts = {}, [], {}
-    for f in files if files is not None else doc_files(root):
+    chosen = None if files is None else {os.path.abspath(f) for f in files}
+    every = doc_files(root)
+    every += [f for f in sorted(chosen or ()) if f not in every]
+    for f in every:
         rel = os.path.relpath(f, root)
         with open(f, encoding="utf-8") as fh:
             text = fh.read()
@@ -211,7 +215,7 @@ def load_claims(root, files=None):
                     raise MarkerError("%s: command id %s already defined at %s"
                                       % (where, attrs["id"], commands[attrs["id"]].where))
                 commands[attrs["id"]] = make_command(attrs, where)
-            else:
+            elif chosen is None or os.path.abspath(f) in chosen:
                 c = Claim(attrs, rel, line, end, inline)
                 c.text = text
                 claims.append(c)
