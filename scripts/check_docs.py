@@ -265,7 +265,10 @@ def load_claims(root, files=None):
             if not c.table:
                 raise MarkerError("%s: expect=table but no table follows the marker" % c.where)
         else:
-            parse_expect(a["expect"])
+            try:
+                parse_written(a["expect"])
+            except ValueError:
+                raise MarkerError("%s: expect=%s is not a JSON list" % (c.where, a["expect"]))
             if a.get("text") != "skip":
                 missing = numbers_missing(a["expect"], c.text, c.end)
                 if missing:
@@ -300,23 +303,6 @@ def numbers_missing(expect, text, end):
     return [n for n in NUMBER.findall(expect) if n.lstrip("+-") not in shown]
 
 
-def parse_expect(s):
-    """expect= as a Python value: a number, a list, bool/None, or the string itself."""
-    low = s.strip().lower()
-    if low in ("true", "false"):
-        return low == "true"
-    if low in ("null", "none"):
-        return None
-    if s.strip().startswith("["):
-        try:
-            return json.loads(s)
-        except ValueError:
-            raise MarkerError("expect=%s: not a JSON list" % s)
-    if NUMBER.fullmatch(s.strip()):
-        return float(s)
-    return s
-
-
 # ---------------------------------------------------------------- comparison
 
 
@@ -349,21 +335,48 @@ def number_ok(exp_text, got, tol, rtol):
     return ok
 
 
-def compare(expect_text, got, tol=None, rtol=None):
-    """True when got agrees with the claim's expect= text."""
-    exp = parse_expect(expect_text)
-    if isinstance(exp, bool) or exp is None:
-        return got is exp or got == exp
-    if isinstance(exp, float):
-        return number_ok(expect_text.strip(), got, tol, rtol)
+class Num(str):
+    """A number of expect= as written (its text sets its tolerance)."""
+
+
+def parse_written(s):
+    """expect= with its numbers kept as Num (lists may nest and hold strings, bools, null)."""
+    low = s.strip().lower()
+    if low in ("true", "false"):
+        return low == "true"
+    if low in ("null", "none"):
+        return None
+    if s.strip().startswith("["):
+        return json.loads(s, parse_float=Num, parse_int=Num)
+    if NUMBER.fullmatch(s.strip()):
+        return Num(s.strip())
+    return s
+
+
+def plain(got):
+    """got with tuples and sets as lists (sets sorted)."""
+    if isinstance(got, (set, frozenset)):
+        return [plain(x) for x in sorted(got)]
+    if isinstance(got, (list, tuple)):
+        return [plain(x) for x in got]
+    return got
+
+
+def agree(exp, got, tol, rtol):
+    if isinstance(exp, Num):
+        return number_ok(exp, got, tol, rtol)
     if isinstance(exp, list):
-        texts = NUMBER.findall(expect_text)
-        if not isinstance(got, (list, tuple)) or len(got) != len(exp):
-            return False
-        if len(texts) != len(exp) or not all(isinstance(x, (int, float)) for x in exp):
-            return list(got) == exp
-        return all(number_ok(t, g, tol, rtol) for t, g in zip(texts, got))
+        return isinstance(got, list) and len(got) == len(exp) and \
+            all(agree(e, g, tol, rtol) for e, g in zip(exp, got))
+    if isinstance(exp, bool) or exp is None:
+        return got is exp
     return str(got) == exp
+
+
+def compare(expect_text, got, tol=None, rtol=None):
+    """True when got agrees with the claim's expect= text: numbers to the digits written (or
+    within tol/rtol), lists item by item (nested too), strings, true/false/null exactly."""
+    return agree(parse_written(expect_text), plain(got), tol, rtol)
 
 
 def compare_table(doc_rows, got_rows, tol=None, rtol=None):
@@ -562,7 +575,7 @@ def run_command(command, binary, directory, reuse):
 
 
 def short(v, n=300):
-    s = json.dumps(v) if not isinstance(v, str) else v
+    s = json.dumps(plain(v), default=repr) if not isinstance(v, str) else v
     return s if len(s) <= n else s[:n] + "..."
 
 
