@@ -43,11 +43,12 @@ literal). It may span lines.
     stdout=RE, stderr=RE   a Python regex searched in that stream; the value is group 1 (all
                  groups as a list when there are several);
     py=EXPR      a Python expression over `j` (the JSON of `{out}` or of `file=NAME`), `stdout`,
-                 `stderr`, `load(NAME)` (another JSON file of `{dir}`), `get(obj, PATH)` and the
+                 `stderr`, `load(NAME)` (another JSON file of `{dir}`), `exists(NAME)`, `text(NAME)`, `get(obj, PATH)` and the
                  helpers of this file: `cells(map)` (a survival map's cells as dicts),
                  `select(map, AXIS=V)`, `walk_limit(map, AXIS_PATH, AXIS=V)` (the largest value
                  up to which every cell walks), `first_fall`, `walking_values`, `count`,
-                 `point(curve, AXIS=V)` (a critical curve's result), `median` (AXIS: the axis
+                 `point(curve, AXIS=V)` (a critical curve's result), `median`, `paired`,
+                 `sign_test`, `mfpt_row`, `basin_row` (mfpt reports; AXIS: the axis
                  path with `.` and `[]` as `_`, e.g. `phi_c_schedule_values_0`);
   expect=V     a number, a list of numbers `[a, b]`, `true`/`false`/`null`, or a string;
                `expect=table`: the Markdown table right after the marker, compared row by row
@@ -492,6 +493,44 @@ def point(curve, **where):
     raise KeyError("no point at %s" % where)
 
 
+def sign_test(a, b):
+    """Two-sided exact binomial p-value of a successes in a + b untied pairs at 1/2."""
+    n = a + b
+    if n == 0:
+        return 1.0
+    p = sum(math.comb(n, i) for i in range(min(a, b) + 1)) / 2.0 ** n
+    return min(1.0, 2 * p)
+
+
+def paired(doc, ref):
+    """[longer, shorter, same]: realisations of mfpt report doc that walk more / fewer / as many
+    steps as in ref."""
+    ra, rb = doc["records"], ref["records"]
+    longer = sum(1 for x, y in zip(ra, rb) if x["steps"] > y["steps"])
+    shorter = sum(1 for x, y in zip(ra, rb) if x["steps"] < y["steps"])
+    return [longer, shorter, len(ra) - longer - shorter]
+
+
+def mfpt_row(doc, ref=None):
+    """A policy table row of mfpt report doc: name (not compared), [MFPT, ci lo, ci hi],
+    [walking, realisations, fraction], paired counts against ref and the sign test's p (None
+    when doc is ref or no ref)."""
+    ms = doc["mfpt_steps"]
+    walk, n = doc["fall_classes"]["walking"], len(doc["records"])
+    row = [None, [ms["estimate"]] + list(ms["ci95"]), [walk, n, walk / n]]
+    if ref is None or ref is doc:
+        return row + [None, None]
+    pr = paired(doc, ref)
+    return row + [pr, sign_test(pr[0], pr[1])]
+
+
+def basin_row(m):
+    """A basin table row of a sampled map: name (not compared), [fraction, ci lo, ci hi],
+    [walking, n]."""
+    w = m["basin_stability"]["walking"]
+    return [None, [w["fraction"]] + list(w["ci95"]), [w["count"], m["basin_stability"]["n"]]]
+
+
 def median(xs):
     xs = sorted(xs)
     n = len(xs)
@@ -499,7 +538,8 @@ def median(xs):
 
 
 HELPERS = {"get": get, "cells": cells, "select": select, "walk_limit": walk_limit,
-           "first_fall": first_fall, "point": point, "walking_values": walking_values, "count": count,
+           "first_fall": first_fall, "point": point, "sign_test": sign_test, "paired": paired,
+           "mfpt_row": mfpt_row, "basin_row": basin_row, "walking_values": walking_values, "count": count,
            "median": median, "math": math, "abs": abs, "min": min, "max": max, "len": len,
            "sum": sum, "round": round, "sorted": sorted, "set": set, "any": any, "all": all,
            "zip": zip, "range": range, "enumerate": enumerate, "list": list, "dict": dict,
@@ -533,7 +573,9 @@ def extract(claim, run):
             g = m.groups()
             return g[0] if len(g) == 1 else list(g) if g else m.group(0)
     env = dict(HELPERS)
-    env.update(stdout=run.stdout, stderr=run.stderr, load=run.load)
+    env.update(stdout=run.stdout, stderr=run.stderr, load=run.load,
+               exists=lambda n: os.path.exists(os.path.join(run.dir, n)),
+               text=lambda n: open(os.path.join(run.dir, n), encoding="utf-8").read())
     if os.path.exists(os.path.join(run.dir, name)):
         env["j"] = run.load(name)
     return eval(a["py"], env)  # noqa: S307 - the docs are the project's own
