@@ -42,15 +42,17 @@ literal). It may span lines.
                  file is `{out}` or `file=NAME` in `{dir}`;
     stdout=RE, stderr=RE   a Python regex searched in that stream; the value is group 1 (all
                  groups as a list when there are several);
-    py=EXPR      a Python expression over `j` (the JSON of `{out}` or of `file=NAME`), `stdout`,
-                 `stderr`, `load(NAME)` (another JSON file of `{dir}`), `exists(NAME)`, `text(NAME)`, `get(obj, PATH)` and the
-                 helpers of this file: `cells(map)` (a survival map's cells as dicts),
-                 `select(map, AXIS=V)`, `walk_limit(map, AXIS_PATH, AXIS=V)` (the largest value
-                 up to which every cell walks), `first_fall`, `walking_values`, `count`,
-                 `point(curve, AXIS=V)` (a critical curve's result), `median`, `paired`,
-                 `sign_test`, `mfpt_row`, `basin_row` (mfpt reports; AXIS: the axis
-                 path with `.` and `[]` as `_`, e.g. `phi_c_schedule_values_0`);
-  expect=V     a number, a list of numbers `[a, b]`, `true`/`false`/`null`, or a string;
+    py=EXPR      a Python expression over `j` (the JSON of `{out}` or of `file=NAME`),
+                 `stdout`, `stderr`, `load(NAME)` (another JSON file of `{dir}`),
+                 `exists(NAME)`, `text(NAME)`, `get(obj, PATH)` and the helpers of this file:
+                 `cells(map)` (a survival map's cells as dicts), `select(map, AXIS=V)`,
+                 `walk_limit(map, AXIS_PATH, AXIS=V)` (the largest value up to which every
+                 selected cell walks), `first_fall`, `walking_values`, `count`,
+                 `point(curve, AXIS=V)` (a critical curve's result), `median`, and for mfpt
+                 reports and sampled maps `paired`, `sign_test`, `mfpt_row`, `basin_row` (AXIS:
+                 the axis path with `.` and `[]` as `_`, e.g. `phi_c_schedule_values_0`);
+  expect=V     a number, `true`/`false`/`null`, a JSON list (of numbers, strings, bools, null
+               and lists: `"[[-0.4, 0.05, \\"fell_forward\\"]]"`), or a string;
                `expect=table`: the Markdown table right after the marker, compared row by row
                with the rows `py` returns (header and separator rows skipped; each cell's
                numbers compared as numbers, a cell of no number as a string, a got cell None
@@ -60,12 +62,14 @@ literal). It may span lines.
                `expect` to the digits `expect` is written with (0.824 takes 0.8235 to 0.8245;
                77 takes 77 exactly, 1.652e4 takes 16515 to 16525); tol=0 asks for equality.
   text=skip    do not require `expect`'s numbers in the text before the marker. By default each
-               number of `expect` (a table's excepted) must appear in the marker's line or the
+               number of `expect` (not for a table) must appear in the marker's line or the
                four lines before it, so that marker and prose cannot drift apart.
 
 A marker sharing its line with text is inline HTML: CommonMark's inline comment may not hold
 `--`, and in a table row `|` would split the cell; the checker refuses both there (put the command
-in a `check-cmd` on a line of its own, outside tables and paragraphs, and refer to it).
+in a `check-cmd` on a line of its own, outside tables and paragraphs, and refer to it). A
+marker on a line of its own is an HTML block: give it a blank line before and after (or put it
+next to another such marker), so that it does not cut a paragraph, list or table in two.
 
 Timings (wall times, rates) are never checked: docs state them as ratios measured in one run or
 "on this machine, idle", unmarked.
