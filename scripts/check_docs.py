@@ -680,7 +680,7 @@ def main(argv=None):
     if argv and argv[0] == "set":
         return set_config(argv[1:])
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--binary", default="build/release/reinit")
+    ap.add_argument("--binary", help="the reinit to check (default: build/release/reinit)")
     ap.add_argument("--all", action="store_true", help="also the slow claims (set=all)")
     ap.add_argument("--only", help="a regex on claim or command ids")
     ap.add_argument("--list", action="store_true", help="list the claims, run nothing")
@@ -706,8 +706,9 @@ def main(argv=None):
         print("%d claims: %d in the default set, %d more with --all"
               % (len(claims), n_default, len(claims) - n_default))
         return 0
-    binary = os.path.abspath(os.path.join(args.root, args.binary)) \
-        if not os.path.isabs(args.binary) else args.binary
+    # --binary relative to the working directory; the default relative to the repository
+    binary = os.path.abspath(args.binary) if args.binary else \
+        os.path.join(args.root, "build", "release", "reinit")
     if not os.access(binary, os.X_OK):
         print("check_docs: no executable at %s (--binary)" % binary, file=sys.stderr)
         return 2
