@@ -8,7 +8,7 @@
 Every numeric claim in docs/*.md and README.md that a command reproduces carries a marker, an
 HTML comment (invisible in rendered Markdown) right after the claim:
 
-    walks at 0.824 m/s <!-- check: id=steady_speed cmd=@steady json=result.mean_speed expect=0.824 -->
+    walks at 0.824 m/s <!-- check: id=speed cmd=@steady json=result.mean_speed expect=0.824 -->
 
 The checker reruns each command once (claims naming the same command share one run), takes the
 value from its output, compares it with `expect`, prints every claim that disagrees (file:line,
@@ -27,7 +27,7 @@ literal). It may span lines.
 
   id=ID        unique over all the docs;
   cmd="..."    a bash command run from the repository root; `reinit` as a word at the start of
-               the command or after `;`, `&&`, `||`, `(` (and `{reinit}` anywhere) is replaced by
+               the command or after `;`, `&&`, `||`, `|`, `(` (and `{reinit}` anywhere) is replaced by
                the binary (`--binary`); `{out}` is a file `out.json` in a scratch directory of
                its own, `{dir}` that directory; `{python}` is the running Python;
   set=all      the command is slow: its claims run only with `--all` (default `set=default`);
@@ -543,7 +543,8 @@ def median(xs):
 
 HELPERS = {"get": get, "cells": cells, "select": select, "walk_limit": walk_limit,
            "first_fall": first_fall, "point": point, "sign_test": sign_test, "paired": paired,
-           "mfpt_row": mfpt_row, "basin_row": basin_row, "walking_values": walking_values, "count": count,
+           "mfpt_row": mfpt_row, "basin_row": basin_row, "walking_values": walking_values,
+           "count": count,
            "median": median, "math": math, "abs": abs, "min": min, "max": max, "len": len,
            "sum": sum, "round": round, "sorted": sorted, "set": set, "any": any, "all": all,
            "zip": zip, "range": range, "enumerate": enumerate, "list": list, "dict": dict,
@@ -591,7 +592,8 @@ def extract(claim, run):
 def expand(cmd, binary, directory):
     b = shlex.quote(binary)
     cmd = cmd.replace("{reinit}", b)
-    cmd = re.sub(r"(^|;|&&|\|\||\(|\|)(\s*)reinit\b(?=\s)", lambda m: m.group(1) + m.group(2) + b, cmd)
+    cmd = re.sub(r"(^|;|&&|\|\||\(|\|)(\s*)reinit\b(?=\s)",
+                 lambda m: m.group(1) + m.group(2) + b, cmd)
     return (cmd.replace("{out}", shlex.quote(os.path.join(directory, "out.json")))
                .replace("{dir}", shlex.quote(directory))
                .replace("{python}", shlex.quote(sys.executable)))
