@@ -27,9 +27,9 @@ literal). It may span lines.
 
   id=ID        unique over all the docs;
   cmd="..."    a bash command run from the repository root; `reinit` as a word at the start of
-               the command or after `;`, `&&`, `||`, `|`, `(` (and `{reinit}` anywhere) is replaced by
-               the binary (`--binary`); `{out}` is a file `out.json` in a scratch directory of
-               its own, `{dir}` that directory; `{python}` is the running Python;
+               the command or after `;`, `&&`, `||`, `|`, `(` (and `{reinit}` anywhere) is
+               replaced by the binary (`--binary`); `{out}` is a file `out.json` in a scratch
+               directory of its own, `{dir}` that directory; `{python}` is the running Python;
   set=all      the command is slow: its claims run only with `--all` (default `set=default`);
   rc=N         the exit code the command must give (default 0; `rc=any`: not checked).
 
