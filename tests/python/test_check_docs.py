@@ -5,6 +5,7 @@ markers exit 2. Also the comparison rules (digits written, tol, rtol, lists, str
 
 import contextlib
 import io
+import json
 import os
 import stat
 import sys
@@ -207,6 +208,18 @@ class Compare(unittest.TestCase):
         self.assertIsNone(cd.walk_limit(m, "pushes[0].force", phi_c_schedule_values_0=0.1))
         self.assertEqual(cd.first_fall(m, "pushes[0].force", phi_c_schedule_values_0=0.1), 0)
         self.assertEqual(cd.count(m), 3)
+
+    def test_set_config(self):
+        with tempfile.TemporaryDirectory() as d:
+            src, dst = os.path.join(d, "a.json"), os.path.join(d, "b.json")
+            with open(src, "w") as fh:
+                fh.write('{"horizon": 20, "axes": [{"probes": 8}], "base": {}}')
+            self.assertEqual(cd.main(["set", src, dst, "horizon=10", "axes[0].probes=0",
+                                      "base.stop.recovery_tolerance=0.15"]), 0)
+            with open(dst) as fh:
+                got = json.load(fh)
+        self.assertEqual(got, {"horizon": 10, "axes": [{"probes": 0}],
+                               "base": {"stop": {"recovery_tolerance": 0.15}}})
 
     def test_expand(self):
         cmd = cd.expand("reinit sweep a -o {out} && reinit merge {dir}/x; echo reinit", "/b/r", "/t")
