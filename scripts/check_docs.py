@@ -71,8 +71,13 @@ in a `check-cmd` on a line of its own, outside tables and paragraphs, and refer 
 marker on a line of its own is an HTML block: give it a blank line before and after (or put it
 next to another such marker), so that it does not cut a paragraph, list or table in two.
 
-Timings (wall times, rates) are never checked: docs state them as ratios measured in one run or
-"on this machine, idle", unmarked.
+Cost: the default set is every command without `set=all`; it is meant to stay under about 5
+minutes on the project's 2-core machine (CI runs it; 2 min 42 s for 243 claims when first
+measured, the machine shared). Commands of tens of minutes (the calibration, the policy study,
+the benchmarks) carry `set=all`.
+
+Timings (wall times, rates) are never checked: leave them unmarked, stated as ratios measured in
+one run or with the machine and its load ("on this machine, idle"; "not checked").
 
 `python3 scripts/check_docs.py set IN.json OUT.json PATH=JSON ...` writes IN with those fields
 set (dotted paths, `[i]` for list items), for claims about a shipped config with a field
