@@ -47,7 +47,7 @@ int run_selected(const std::vector<Subcommand>& subs) {
 
 namespace {
 
-// "I/N" (the whole text) or "" when it is not that
+// true when s is exactly "I/N" (i and n set); false for anything else
 bool index_over_count(const std::string& s, int& i, int& n) {
   const size_t slash = s.find('/');
   i = n = -1;
