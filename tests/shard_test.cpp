@@ -201,7 +201,7 @@ TEST_CASE("a compact shard with an edited, missing, duplicated or foreign cell i
   CHECK_THAT(merge_error(compact_edited([](Json& j) { j["cell_index"][1] = 2; }, true)),
              Contains("cell 2: listed in cell_index but another shard's"));
   CHECK_THAT(merge_error(compact_edited([](Json& j) { j["cell_index"][1] = 5; })),
-             Contains("cell_index[1]: 5 does not follow 1") || Contains("cell_index[2]: 5 does not follow 5"));
+             Contains("cell_index[2]: 5 does not follow 5"));  // [1, 5, 5]: cell 5 twice
   CHECK_THAT(merge_error(compact_edited([](Json& j) { j["cell_index"] = Json::array({1, 5, 3}); })),
              Contains("cell_index[2]: 3 does not follow 5"));
   CHECK_THAT(merge_error(compact_edited([](Json& j) { j["cell_index"][2] = 99; })),
