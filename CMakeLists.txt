@@ -10,6 +10,11 @@ endif()
 
 option(REINIT_BUILD_TESTS "build the Catch2 tests" ON)
 option(REINIT_BUILD_BENCH "build the benchmarks" ON)
+option(REINIT_BUILD_PYTHON "build the Python package (python/, pybind11)" ON)
+# the Python extension links the static libraries: every object position-independent
+if(REINIT_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
@@ -80,11 +85,42 @@ target_link_libraries(reinit_sweep INTERFACE reinit_sweep_boundary reinit_sweep_
 reinit_layer(reinit_optimizer optimizer USES reinit_sweep_boundary reinit_sweep_random
              EXTERNAL NLopt::nlopt OpenMP::OpenMP_CXX)
 
-# ---- the one executable
+# ---- the one executable: its commands as a library (the Python package calls the same
+# functions, cli/api.h), and main
 file(GLOB REINIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
-add_executable(reinit ${REINIT_CLI_SOURCES})
-target_link_libraries(reinit PRIVATE reinit_sweep reinit_optimizer CLI11::CLI11)
+list(REMOVE_ITEM REINIT_CLI_SOURCES ${CMAKE_SOURCE_DIR}/cli/main.cpp)
+add_library(reinit_cli STATIC ${REINIT_CLI_SOURCES})
+target_link_libraries(reinit_cli PUBLIC reinit_sweep reinit_optimizer CLI11::CLI11)
+target_compile_options(reinit_cli PRIVATE ${REINIT_WARNINGS})
+add_executable(reinit cli/main.cpp)
+target_link_libraries(reinit PRIVATE reinit_cli)
 target_compile_options(reinit PRIVATE ${REINIT_WARNINGS})
+
+# ---- the Python package: python/reinit (pure Python) beside the extension reinit._core, in
+# BUILD/python; `PYTHONPATH=BUILD/python python3 -c "import reinit"` (README, docs/python.md)
+if(REINIT_BUILD_PYTHON)
+  # Debian's Python (its numpy, pandas, xarray), not another one first on PATH
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(reinit_python MODULE NO_EXTRAS python/module.cpp)
+  set_target_properties(reinit_python PROPERTIES OUTPUT_NAME _core
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/reinit)
+  target_link_libraries(reinit_python PRIVATE reinit_cli)
+  target_compile_options(reinit_python PRIVATE ${REINIT_WARNINGS})
+  file(GLOB REINIT_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/reinit/*.py)
+  foreach(f ${REINIT_PY_SOURCES})
+    get_filename_component(n ${f} NAME)
+    add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/reinit/${n}
+                       COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${CMAKE_BINARY_DIR}/python/reinit/${n}
+                       DEPENDS ${f})
+    list(APPEND REINIT_PY_COPIES ${CMAKE_BINARY_DIR}/python/reinit/${n})
+  endforeach()
+  add_custom_target(reinit_python_files ALL DEPENDS ${REINIT_PY_COPIES})
+  add_dependencies(reinit_python reinit_python_files)
+endif()
 
 if(REINIT_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
@@ -119,6 +155,14 @@ if(REINIT_BUILD_TESTS)
            COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_SOURCE_DIR}/tests/python -v)
   set_tests_properties(python_plots PROPERTIES TIMEOUT 600
     ENVIRONMENT "REINIT_BINARY=$<TARGET_FILE:reinit>;MPLBACKEND=Agg;REINIT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+
+  # the Python package against the executable: same bits, validation, GIL, Ctrl-C, progress
+  if(REINIT_BUILD_PYTHON)
+    add_test(NAME python_package
+             COMMAND ${Python3_EXECUTABLE} -m unittest discover -s ${CMAKE_SOURCE_DIR}/tests/python_package -v)
+    set_tests_properties(python_package PROPERTIES TIMEOUT 900
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;REINIT_BINARY=$<TARGET_FILE:reinit>;MPLBACKEND=Agg;REINIT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  endif()
 
   # no function over 80 lines in core/, sweep/, optimizer/, cli/, bench/ (issue 11)
   add_test(NAME function_length

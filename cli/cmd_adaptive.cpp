@@ -2,8 +2,8 @@
 #include <cstdio>
 
 #include "cli/adaptive_cli.h"
+#include "cli/api.h"
 #include "cli/commands.h"
-#include "sweep/boundary/adaptive_map.h"
 #include "sweep/config/refinement.h"
 #include "sweep/run/estimate.h"
 
@@ -60,11 +60,9 @@ void print_summary(const Json& map, const std::string& out, int horizon) {
 }  // namespace
 
 int run_adaptive_map(const AdaptiveSweep& s, const MapPaths& paths, const SweepOptions& opt, Progress& bar) {
-  const AdaptiveRun r = run_adaptive(s, opt, [&bar](const std::string& stage) { bar.stage(stage); });
-  if (r.sweep.interrupted) return stopped_exit("sweep", opt.journal_path, "cells run");
-  Json map = adaptive_map_to_json(s, r);
-  if (opt.sharded) map = compact_shard_map(map);  // its own cells only
-  map["run"]["config_file"] = utf8_or_escaped(paths.config);
+  const Documented r = sweep_document(s, paths.config, opt, [&bar](const std::string& stage) { bar.stage(stage); });
+  if (r.interrupted) return stopped_exit("sweep", opt.journal_path, "cells run");
+  const Json& map = r.doc;
   write_finished(map, paths.out, paths.csv, paths.csv.empty() ? "" : map_json_to_csv(map), opt.journal_path);
   print_summary(map, paths.out, s.cfg.horizon);
   return 0;

@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/api.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "core/engine/snapshot_io.h"
@@ -17,6 +18,7 @@ namespace {
 
 struct BranchArgs {
   std::string config, out, param;
+  std::vector<std::string> sets;
   double from = 0, to = 0;
   int steps = 0;
   double duration = 10.0;
@@ -36,44 +38,6 @@ BranchSpec spec_of(const BranchArgs& a) {
   return s;
 }
 
-// what a journal must match to be resumed
-Json run_key(const Scenario& base, const BranchSpec& s) {
-  Json k{{"param", s.param.text}, {"from", s.from}, {"to", s.to}, {"steps", s.steps}, {"duration", s.summary_duration},
-         {"config", to_json(base)}};
-  if (s.critical)
-    k["critical"] = {{"phase", s.critical_phase}, {"max", s.critical_max}, {"tolerance", s.critical_tolerance},
-                     {"duration", s.critical_duration}};
-  return k;
-}
-
-struct Journalled {
-  std::vector<Json> rows;
-  std::vector<Json> snaps;  // the "snapshot" block of each row (null when lost)
-};
-
-// the finished values of an interrupted run of the same branch; a torn last line is dropped
-Journalled read_journal(const std::string& path, const Json& key) {
-  Journalled j;
-  for (const std::string& line : journal_io::keyed_lines(path, "branch_journal", key, "not this branch run's journal")) {
-    try {
-      Json e = Json::parse(line);
-      if (e.at("index").get<size_t>() != j.rows.size()) break;
-      j.rows.push_back(e.at("row"));
-      j.snaps.push_back(e.at("snapshot"));
-    } catch (const Json::exception&) {
-      break;
-    }
-  }
-  return j;
-}
-
-void append_journal(const std::string& path, const Json& e) {
-  std::ofstream o(path, std::ios::app);
-  o << e.dump() << "\n";
-  o.flush();
-  if (!o) throw std::runtime_error("cannot append to the journal '" + path + "'");
-}
-
 void print_value(const BranchSpec& s, const Json& row) {
   std::fprintf(stderr, "reinit: %s = %g: ", s.param.text.c_str(), row["value"].get<double>());
   if (row.contains("walking") && row["walking"].contains("speed"))
@@ -85,30 +49,8 @@ void print_value(const BranchSpec& s, const Json& row) {
   std::fprintf(stderr, "%s\n", row.contains("lost") ? ("LOST: " + row["lost"].get<std::string>()).c_str() : "ok");
 }
 
-Json branch_doc(const BranchArgs& a, const BranchSpec& s, const Scenario& base, const Journalled& j, size_t resumed,
-                double wall) {
-  Json doc = metadata();
-  doc["format"] = "reinit-branch";
-  doc["param"] = s.param.text;
-  doc["from"] = s.from, doc["to"] = s.to, doc["steps"] = s.steps;
-  doc["values"] = j.rows;
-  doc["lost"] = nullptr;  // the first value where the period-1 gait is lost
-  for (const Json& r : j.rows)
-    if (r.contains("lost")) {
-      doc["lost"] = {{"value", r["value"]}, {"reason", r["lost"]}};
-      break;
-    }
-  doc["ended"] = nullptr;  // where no gait was reached (the last value then)
-  if (!j.rows.empty() && j.snaps.back().is_null())
-    doc["ended"] = {{"value", j.rows.back()["value"]}, {"reason", j.rows.back()["lost"]}};
-  doc["run"] = {{"config_file", utf8_or_escaped(a.config)}, {"values_resumed", resumed}, {"wall_time_s", wall}};
-  doc["config"] = to_json(base);
-  return doc;
-}
-
 int run(const BranchArgs& a) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const Scenario base = load_scenario_file(a.config);
+  const Scenario base = load_scenario_file(a.config, a.sets);
   const BranchSpec s = spec_of(a);
   check_branch_spec(base, s);
   if (a.out.empty()) throw ConfigError("--output", "a branch path is required");
@@ -116,32 +58,14 @@ int run(const BranchArgs& a) {
   check_writable(a.out, "--output");
   const std::string journal = a.out + ".journal";
   check_distinct(scenario_inputs(a.config, base), {{"--output", a.out}, {"--output (its journal)", journal}});
-  const Json key = run_key(base, s);
-  Journalled j = read_journal(journal, key);
-  const size_t resumed = j.rows.size();
   const StopSignals signals;
   Progress bar("values", "branch");
-  bar(resumed, static_cast<size_t>(s.steps) + 1);
-  Snapshot prev;
-  bool have_prev = false;
-  if (resumed > 0 && !j.snaps.back().is_null()) {
-    prev = snapshot_from_json(j.snaps.back(), base.dt);
-    have_prev = true;
-  }
-  for (int i = static_cast<int>(resumed); i <= s.steps && (i == 0 || have_prev); ++i) {
-    if (signals.flag()->load()) return stopped_exit("branch", journal, "finished values");
-    const BranchPoint p = branch_point(base, s, i, have_prev ? &prev : nullptr);
-    const Json snap = p.ended ? Json(nullptr) : snapshot_to_json(p.snap, branch_scenario(base, s, i).model);
-    append_journal(journal, Json{{"index", i}, {"row", p.row}, {"snapshot", snap}});
-    j.rows.push_back(p.row);
-    j.snaps.push_back(snap);
-    print_value(s, p.row);
-    bar(static_cast<size_t>(i) + 1, static_cast<size_t>(s.steps) + 1);
-    prev = p.snap;
-    have_prev = !p.ended;
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_finished(branch_doc(a, s, base, j, resumed, wall), a.out, "", "", journal);
+  const Documented d = branch_document(base, s, a.config, journal, signals.flag(), [&](size_t done, size_t total, const Json& row) {
+    print_value(s, row);
+    bar(done, total);
+  });
+  if (d.interrupted) return stopped_exit("branch", journal, "finished values");
+  write_finished(d.doc, a.out, "", "", journal);
   return 0;
 }
 
@@ -162,6 +86,7 @@ Subcommand add_branch(CLI::App& app) {
   sub->add_option("--critical-max", a->critical_max, "critical push searched on [0, this] N (default 400)");
   sub->add_option("--critical-tolerance", a->critical_tolerance, "critical push tolerance [N] (default 1)");
   sub->add_option("--critical-duration", a->critical_duration, "push duration [s] (default 0.1)");
+  add_set_option(sub, a->sets);
   return {sub, [a] { return run(*a); }};
 }
 

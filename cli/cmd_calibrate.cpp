@@ -9,6 +9,7 @@
 
 #include <omp.h>
 
+#include "cli/api.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "core/engine/snapshot.h"
@@ -22,6 +23,7 @@ namespace {
 
 struct CalibrateArgs {
   std::string config, out, scenario;
+  std::vector<std::string> sets;
   int threads = 0;
   bool quiet = false, dry_run = false;
 };
@@ -93,7 +95,7 @@ void print_summary(const Json& j) {
 }
 
 int calibrate_command(const CalibrateArgs& a) {
-  const CalibrateConfig c = calibrate_config_from_json(read_json_file(a.config));
+  const CalibrateConfig c = calibrate_config_from_json(read_config(a.config, a.sets));
   omp_set_num_threads(thread_count(a.threads));
   if (a.dry_run) return dry_run(c);
   if (a.out.empty()) throw ConfigError("--output", "a calibration path is required");
@@ -139,6 +141,7 @@ Subcommand add_calibrate(CLI::App& app) {
   sub->add_option("--threads", a->threads, "starts run in parallel on this many threads (0 = all cores)");
   sub->add_flag("--dry-run", a->dry_run, "print the budget and one timed evaluation of the start point, run no search");
   sub->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
+  add_set_option(sub, a->sets);
   return {sub, [a] { return calibrate_command(*a); }};
 }
 

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include "cli/api.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "sweep/boundary/critical_curve.h"
@@ -77,7 +78,7 @@ void print_summary(const CriticalRun& r, const std::string& out, int horizon) {
 }
 
 int run(const CriticalArgs& a) {
-  const Json doc = read_json_file(a.config);
+  const Json doc = read_config(a.config, a.sets);
   const Shard shard = batch_shard(a);
   const int threads = batch_threads(a);
   if (a.dry_run) return dry_run(doc, shard, threads);
@@ -87,12 +88,11 @@ int run(const CriticalArgs& a) {
   SweepOptions opt = batch_run_options(a, threads, signals);
   Progress bar("points", "critical");
   opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
-  const CriticalRun r = run_critical(cfg, opt);
+  CriticalRun run;
+  const Documented r = critical_document(cfg, a.config, opt, &run);
   if (r.interrupted) return stopped_exit("search", opt.journal_path, "finished runs");
-  Json curve = curve_to_json(cfg, r);
-  curve["run"]["config_file"] = utf8_or_escaped(a.config);
-  write_finished(curve, a.out, a.csv, a.csv.empty() ? "" : curve_json_to_csv(curve), opt.journal_path);
-  print_summary(r, a.out, cfg.lattice.horizon);
+  write_finished(r.doc, a.out, a.csv, a.csv.empty() ? "" : curve_json_to_csv(r.doc), opt.journal_path);
+  print_summary(run, a.out, cfg.lattice.horizon);
   return 0;
 }
 

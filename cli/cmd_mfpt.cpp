@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/api.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "core/engine/drive.h"
@@ -17,6 +18,7 @@ namespace {
 
 struct MfptArgs {
   std::string config, out, csv, shard, engine = "batch", simd;
+  std::vector<std::string> sets;
   int threads = 0;
   bool dry_run = false;
 };
@@ -59,7 +61,7 @@ void print_summary(const Json& doc, const std::string& out) {
 }
 
 int run(const MfptArgs& a) {
-  const MfptConfig cfg = mfpt_from_json(read_json_file(a.config));
+  const MfptConfig cfg = mfpt_from_json(read_config(a.config, a.sets));
   const bool sharded = !a.shard.empty();
   const Shard shard = sharded ? parse_shard(a.shard) : Shard{};
   const int threads = thread_count(a.threads);
@@ -83,12 +85,10 @@ int run(const MfptArgs& a) {
   opt.engine = engine;
   Progress bar("realisations", "mfpt");
   opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
-  const MfptRun r = run_mfpt(cfg, opt);
+  const Documented r = mfpt_document(cfg, a.config, opt);
   if (r.interrupted) return stopped_exit("mfpt", opt.journal_path, "finished realisations");
-  Json doc = mfpt_to_json(cfg, r);
-  doc["run"]["config_file"] = utf8_or_escaped(a.config);
-  write_finished(doc, a.out, a.csv, a.csv.empty() ? "" : mfpt_csv(doc), opt.journal_path);
-  print_summary(doc, a.out);
+  write_finished(r.doc, a.out, a.csv, a.csv.empty() ? "" : mfpt_csv(r.doc), opt.journal_path);
+  print_summary(r.doc, a.out);
   return 0;
 }
 
@@ -106,6 +106,7 @@ Subcommand add_mfpt(CLI::App& app) {
   sub->add_option("-j,--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
   sub->add_flag("--dry-run", a->dry_run, "print the realisations and an estimated wall time from a few timed runs, write nothing");
   add_engine_options(sub, a->engine, a->simd);
+  add_set_option(sub, a->sets);
   return {sub, [a] { return run(*a); }};
 }
 

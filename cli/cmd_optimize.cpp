@@ -11,6 +11,7 @@
 
 #include <omp.h>
 
+#include "cli/api.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "optimizer/optimize.h"
@@ -23,6 +24,7 @@ namespace {
 
 struct OptimizeArgs {
   std::string config;
+  std::vector<std::string> sets;
   std::string out = "-";
   std::string scenario;  // --scenario: the found schedule as a runnable scenario
   std::string engine = "batch", simd;
@@ -31,12 +33,13 @@ struct OptimizeArgs {
 };
 
 // the one-line result on stderr
-void print_summary(const OptimizeConfig& c, const OptimizeOutput& o, const Json& j) {
+void print_summary(const OptimizeConfig& c, const Json& j) {
+  const bool recovered = j["recovered"].get<bool>(), survives = j["survives"].get<bool>();
   std::fprintf(stderr, "reinit: best schedule [");
   const Json& s = j["schedule"];
   for (size_t i = 0; i < s.size(); ++i) std::fprintf(stderr, "%s%.4f", i ? ", " : "", s[i].get<double>());
   std::fprintf(stderr, "] rad: %s (objective %s); re-simulated: %s; %.0f s run: %s\n",
-               o.recovered ? "survives and recovers" : o.survives ? "survives, not recovered" : "falls",
+               recovered ? "survives and recovers" : survives ? "survives, not recovered" : "falls",
                j["objective"].dump().c_str(), j["verified"]["outcome"].get<std::string>().c_str(), c.verify.duration,
                j["long_run"]["outcome"].get<std::string>().c_str());
   if (j.contains("constant_scan"))
@@ -151,43 +154,35 @@ void print_tune_summary(const Json& j, int realisations) {
                j["paired"]["baseline_longer"].get<int>());
 }
 
-int tune_command(const OptimizeArgs& a, const Json& doc) {
-  PolicyTuneConfig c = policy_tune_from_json(doc);
-  c.engine = engine_from_options(a.engine, a.simd);
-  const int threads = thread_count(a.threads);
-  if (a.dry_run) return tune_dry_run(c, threads);
-  check_outputs(a, c.mfpt.sc);
-  PolicyTuneOutput o = with_progress(a, [&](const std::atomic<bool>* stop, const EvaluationProgress& show) {
-    return run_policy_tune(c, threads, stop, !a.quiet, show);
+// the search of a schedule or of a policy's parameters, with its outputs
+int search_command(const OptimizeArgs& a, const Json& doc, int threads, RunEngine engine,
+                   const std::function<void(const Json&)>& summary) {
+  Optimized o = with_progress(a, [&](const std::atomic<bool>* stop, const EvaluationProgress& show) {
+    return optimize_document(doc, a.config, threads, engine, stop, !a.quiet, show);
   });
-  Json j = metadata();
-  j["config_file"] = utf8_or_escaped(a.config);
-  j["threads"] = threads;
-  for (auto it = o.json.begin(); it != o.json.end(); ++it) j[it.key()] = std::move(it.value());
   if (!a.scenario.empty()) write_output(a.scenario, o.found.dump(2) + "\n");
-  write_output(a.out, j.dump(2) + "\n");
-  if (!a.quiet) print_tune_summary(j, c.mfpt.realisations);
+  write_output(a.out, o.doc.dump(2) + "\n");
+  if (!a.quiet) summary(o.doc);
   return search_exit(o.error, o.interrupted);
 }
 
 int optimize_command(const OptimizeArgs& a) {
-  const Json doc = read_json_file(a.config);
-  if (is_policy_tune(doc)) return tune_command(a, doc);
+  const Json doc = read_config(a.config, a.sets);
+  const Engine engine = engine_from_options(a.engine, a.simd);
+  if (is_policy_tune(doc)) {
+    PolicyTuneConfig c = policy_tune_from_json(doc);
+    c.engine = engine;
+    const int threads = thread_count(a.threads);
+    if (a.dry_run) return tune_dry_run(c, threads);
+    check_outputs(a, c.mfpt.sc);
+    return search_command(a, doc, threads, RunEngine{engine, 0},
+                          [&c](const Json& j) { print_tune_summary(j, c.mfpt.realisations); });
+  }
   if (a.threads > 0) omp_set_num_threads(a.threads);
   const OptimizeConfig c = optimize_config_from_json(doc);
-  const Engine engine = engine_from_options(a.engine, a.simd);
   if (a.dry_run) return dry_run(c);
   check_outputs(a, c.scenario);
-  OptimizeOutput o = with_progress(a, [&](const std::atomic<bool>* stop, const EvaluationProgress& show) {
-    return run_optimize(c, stop, !a.quiet, show, RunEngine{engine, 0});
-  });
-  Json j = metadata();
-  j["config_file"] = utf8_or_escaped(a.config);
-  for (auto it = o.json.begin(); it != o.json.end(); ++it) j[it.key()] = std::move(it.value());
-  if (!a.scenario.empty()) write_output(a.scenario, to_json(o.found).dump(2) + "\n");
-  write_output(a.out, j.dump(2) + "\n");
-  if (!a.quiet) print_summary(c, o, j);
-  return search_exit(o.error, o.interrupted);
+  return search_command(a, doc, a.threads, RunEngine{engine, 0}, [&c](const Json& j) { print_summary(c, j); });
 }
 
 }  // namespace
@@ -207,6 +202,7 @@ Subcommand add_optimize(CLI::App& app) {
   sub->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
   add_engine_options(sub, a->engine, a->simd);
   sub->add_option("-j,--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
+  add_set_option(sub, a->sets);
   return {sub, [a] { return optimize_command(*a); }};
 }
 

@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/api.h"
 #include "cli/commands.h"
-#include "sweep/random/policy_fit.h"
 
 namespace reinit::cli {
 
@@ -16,14 +16,7 @@ struct PolicyArgs {
 int fit(const PolicyArgs& a) {
   check_distinct({{"the map", a.map}}, {{"--output", a.out}});
   check_writable(a.out, "--output");
-  const Json map = read_json_file(a.map);
-  Json p = fit_table_policy(map, a.map);
-  // provenance as comments, which a scenario's reader skips
-  p["_fitted_from"] = utf8_or_escaped(a.map);
-  p["_map_config_hash"] = map.value("config_hash", std::string("unknown"));
-  p["_reinit"] = metadata();
-  // the policy reads back as a scenario's phi_c_policy
-  scenario_from_json(Json{{"phi_c_policy", p}});
+  const Json p = policy_fit_document(read_json_file(a.map), a.map);
   write_output(a.out, p.dump(2) + "\n");
   std::fprintf(stderr, "reinit: table policy over %zu impulses%s from %s\n", p["impulse"].size(),
                p.contains("phase") ? (" x " + std::to_string(p["phase"].size()) + " phases").c_str() : "", a.map.c_str());

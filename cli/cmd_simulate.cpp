@@ -1,9 +1,10 @@
 // reinit simulate / snapshot / defaults
-#include <chrono>
+#include <cmath>
 #include <complex>
 #include <cstdio>
 #include <memory>
 
+#include "cli/api.h"
 #include "cli/commands.h"
 #include "core/model/field_docs.h"
 #include "core/stability/gait_stability.h"
@@ -14,6 +15,7 @@ namespace {
 
 struct SimulateArgs {
   std::string config;
+  std::vector<std::string> sets;
   std::string out = "-";
   std::string traj;
   bool no_bsps = false;
@@ -26,36 +28,13 @@ void check_outputs(const SimulateArgs& a, const Scenario& sc) {
   check_writable(a.traj, "--trajectory");
 }
 
-// the steady gait the run starts from; runtime_error if it was not reached
-Snapshot start_snapshot(const Model& m, const Scenario& sc) {
-  Snapshot snap = make_snapshot(m, sc);
-  if (!snap.converged)
-    throw std::runtime_error(std::string("snapshot: the steady gait was not reached ") +
-                             (sc.snapshot.continuation ? "by continuation from the default gait ("
-                                                       : "from the start state (") +
-                             std::to_string(snap.strides) + " strides, residual " + format_number(snap.residual) +
-                             "): try snapshot.continuation, start \"initial\" or other parameters");
-  return snap;
-}
-
 int simulate_command(const SimulateArgs& a) {
-  const Scenario sc = load_scenario_file(a.config);
+  const Scenario sc = load_scenario_file(a.config, a.sets);
   check_outputs(a, sc);
-  const Model m = make_model(sc.model);
-  const auto t0 = std::chrono::steady_clock::now();
-  const bool need_snap = sc.start == StartKind::snapshot;
-  const Snapshot snap = need_snap ? start_snapshot(m, sc) : Snapshot{};
   Trajectory tr;
   const bool want_traj = !a.traj.empty();
-  const RunResult r = simulate(m, sc, need_snap ? &snap : nullptr, want_traj ? &tr : nullptr);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  Json j = metadata();
-  j["config_file"] = utf8_or_escaped(a.config);
-  j["result"] = result_to_json(r, !a.no_bsps);
-  if (need_snap)
-    j["snapshot"] = {{"strides", snap.strides}, {"residual", snap.residual}, {"period", snap.period}, {"time", snap.time}};
-  j["wall_time_s"] = wall;
-  j["config"] = to_json(sc);
+  RunResult r;
+  const Json j = simulate_document(sc, a.config, !a.no_bsps, want_traj ? &tr : nullptr, nullptr, &r);
   // the trajectory first: a failure then leaves no summary that claims a finished run
   if (want_traj) {
     const bool traj_json = a.traj.size() > 5 && a.traj.substr(a.traj.size() - 5) == ".json";
@@ -72,14 +51,13 @@ int simulate_command(const SimulateArgs& a) {
 
 struct SnapshotArgs {
   std::string config;
+  std::vector<std::string> sets;
   std::string out = "-";
   bool stability = false;
 };
 
-// the located gait's Floquet multipliers and sensitivity norm beside the snapshot
-void add_stability(Json& j, const Model& m, const Scenario& sc, const Snapshot& s) {
-  const GaitStability g = gait_stability(m, s, sc.dt);
-  j["stability"] = gait_stability_to_json(g);
+// the located gait's Floquet multipliers and sensitivity norm, on stderr
+void print_stability(const GaitStability& g) {
   if (!g.ok) {
     std::fprintf(stderr, "reinit: stability: %s\n", g.failure.c_str());
     return;
@@ -92,17 +70,19 @@ void add_stability(Json& j, const Model& m, const Scenario& sc, const Snapshot& 
 }
 
 int snapshot_command(const SnapshotArgs& a) {
-  const Scenario sc = load_scenario_file(a.config);
+  const Scenario sc = load_scenario_file(a.config, a.sets);
   check_distinct(scenario_inputs(a.config, sc), {{"--output", a.out}});
-  const Model m = make_model(sc.model);
-  const Snapshot s = make_snapshot(m, sc);
-  Json j = metadata();
-  j["snapshot"] = snapshot_to_json(s, sc.model);
-  if (a.stability && s.converged) add_stability(j, m, sc, s);
+  bool converged = false;
+  GaitStability g;
+  const Json j = snapshot_document(sc, a.stability, &converged, &g);
   write_output(a.out, j.dump(2) + "\n");
+  if (a.stability && converged) print_stability(g);
+  const Json& s = j["snapshot"];
   std::fprintf(stderr, "reinit: snapshot %s after %d strides (%.2f s), residual %.3g, period %.5f s\n",
-               s.converged ? "converged" : "NOT converged", s.strides, s.time, s.residual, s.period);
-  return s.converged ? 0 : 1;
+               converged ? "converged" : "NOT converged", s["strides"].get<int>(), s["time"].get<double>(),
+               s["residual"].is_number() ? s["residual"].get<double>() : NAN,
+               s["period"].is_number() ? s["period"].get<double>() : NAN);
+  return converged ? 0 : 1;
 }
 
 }  // namespace
@@ -115,6 +95,7 @@ Subcommand add_simulate(CLI::App& app) {
   sub->add_option("-t,--trajectory", a->traj, "write a decimated trajectory here (.csv or .json; "
                                               "output.every sets the decimation)");
   sub->add_flag("--no-bsps", a->no_bsps, "leave the per-BSP list out of the summary");
+  add_set_option(sub, a->sets);
   return {sub, [a] { return simulate_command(*a); }};
 }
 
@@ -125,6 +106,7 @@ Subcommand add_snapshot(CLI::App& app) {
   sub->add_option("-o,--output", a->out, "snapshot JSON path ('-' = stdout)");
   sub->add_flag("--stability", a->stability,
                 "also the Floquet multipliers and gait sensitivity norm of the located stride map (docs/stability.md)");
+  add_set_option(sub, a->sets);
   return {sub, [a] { return snapshot_command(*a); }};
 }
 

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "cli/adaptive_cli.h"
+#include "cli/api.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "sweep/boundary/critical_curve.h"
@@ -26,13 +27,71 @@ struct SweepArgs : BatchArgs {
   bool no_adaptive = false;
 };
 
-// --cell K: the cell's scenario JSON on stdout
+// "name=value,name=value": each axis (by name or path) at the grid value nearest the value;
+// an axis left out must have one value. ConfigError naming --cell and the axis otherwise
+size_t cell_of_values(const SweepConfig& cfg, const std::string& spec) {
+  if (cfg.sampled) throw ConfigError("--cell", "a sampled sweep's cells are draws, not a grid: give a cell index");
+  std::vector<long> at(cfg.dims.size(), -1);
+  size_t from = 0;
+  while (from < spec.size()) {
+    size_t end = spec.find(',', from);
+    // a name may hold a comma: the item ends at a comma followed by another name=value
+    while (end != std::string::npos && spec.find('=', end) == std::string::npos) end = spec.find(',', end + 1);
+    const std::string item = spec.substr(from, end == std::string::npos ? std::string::npos : end - from);
+    from = end == std::string::npos ? spec.size() : end + 1;
+    const size_t eq = item.rfind('=');
+    if (eq == std::string::npos) throw ConfigError("--cell", "expected NAME=VALUE, got '" + item + "'");
+    const std::string name = item.substr(0, eq), text = item.substr(eq + 1);
+    const Axis* ax = nullptr;
+    for (const Axis& a : cfg.axes)
+      if (a.name == name || a.path == name) ax = &a;
+    if (!ax) {
+      std::string names;
+      for (const Axis& a : cfg.axes) names += (names.empty() ? "'" : ", '") + a.name + "' (" + a.path + ")";
+      throw ConfigError("--cell", "no axis named '" + name + "'; the axes are " + names);
+    }
+    char* stop = nullptr;
+    const double v = std::strtod(text.c_str(), &stop);
+    if (text.empty() || *stop != '\0' || !std::isfinite(v))
+      throw ConfigError("--cell", "axis '" + name + "': expected a number, got '" + text + "'");
+    const std::vector<double>& vals = ax->values;
+    size_t best = 0;
+    for (size_t i = 1; i < vals.size(); ++i)
+      if (std::fabs(vals[i] - v) < std::fabs(vals[best] - v)) best = i;
+    const auto [lo, hi] = std::minmax_element(vals.begin(), vals.end());
+    const double half = vals.size() > 1 ? 0.5 * (*hi - *lo) / static_cast<double>(vals.size() - 1) : 0.0;
+    if (v < *lo - half || v > *hi + half)
+      throw ConfigError("--cell", "axis '" + name + "': " + text + " " + ax->unit + " lies outside its values [" +
+                                      format_number(*lo) + ", " + format_number(*hi) + "]");
+    long& d = at[ax->dim];
+    if (d >= 0 && d != static_cast<long>(best))
+      throw ConfigError("--cell", "axis '" + name + "': its nearest value is point " + std::to_string(best) +
+                                      " of its group, another axis of the group gives point " + std::to_string(d));
+    d = static_cast<long>(best);
+  }
+  std::vector<size_t> coords(at.size());
+  for (size_t k = 0; k < at.size(); ++k) {
+    if (at[k] < 0 && cfg.dims[k] > 1) {
+      const Axis* ax = nullptr;
+      for (const Axis& a : cfg.axes)
+        if (a.dim == k && !ax) ax = &a;
+      throw ConfigError("--cell", "axis '" + ax->name + "' (" + std::to_string(cfg.dims[k]) + " values) is not given");
+    }
+    coords[k] = at[k] < 0 ? 0 : static_cast<size_t>(at[k]);
+  }
+  return cfg.grid().index(coords);
+}
+
+// --cell K (or NAME=VALUE,...): the cell's scenario JSON on stdout
 int print_cell(const SweepConfig& cfg, const std::string& cell) {
   const bool digits = !cell.empty() && cell.size() <= 18 && cell.find_first_not_of("0123456789") == std::string::npos;
-  if (!digits) throw ConfigError("--cell", "expected a cell index (0, 1, ...), got '" + cell + "'");
-  const size_t k = std::stoul(cell);
+  if (!digits && cell.find('=') == std::string::npos)
+    throw ConfigError("--cell", "expected a cell index (0, 1, ...) or axis values (\"push force=120,phi_c=0.22\"), got '" +
+                                    cell + "'");
+  const size_t k = digits ? std::stoul(cell) : cell_of_values(cfg, cell);
   if (k >= cfg.cells())
     throw ConfigError("--cell", "cell " + cell + " out of range (sweep has " + std::to_string(cfg.cells()) + " cells)");
+  if (!digits) std::fprintf(stderr, "reinit: --cell %s is cell %zu\n", cell.c_str(), k);
   write_output("-", cfg.cell_json(k).dump(2) + "\n");
   return 0;
 }
@@ -58,17 +117,15 @@ int dry_run(const Json& doc, const Shard& shard, int nthreads) {
 }
 
 // the map (and CSV) of a finished sweep; the journal is removed once the map holds every cell
-void write_map(const SweepConfig& cfg, const SweepArgs& a, const SweepOutcome& r, const std::string& journal) {
-  Json map = map_to_json(cfg, r.map);
-  if (r.map.sharded) map = compact_shard_map(map);  // its own cells only
-  map["run"]["config_file"] = utf8_or_escaped(a.config);
+void write_map(const SweepConfig& cfg, const SweepArgs& a, const Json& map, const std::string& journal) {
   write_finished(map, a.out, a.csv, a.csv.empty() ? "" : map_json_to_csv(map), journal);
   size_t walking = 0, total = 0, undecided = 0;
-  for (const CellResult& c : r.map.cells)
-    if (c.done) ++total, walking += c.outcome == CellOutcome::walking, undecided += c.outcome == CellOutcome::undecided;
+  for (const Json& o : map["results"]["outcome"])
+    if (!o.is_null()) ++total, walking += o == "walking", undecided += o == "undecided";
+  const Json& run = map["run"];
   std::fprintf(stderr, "reinit: %zu cells (%zu resumed) in %.1f s with %d thread(s): %zu walking, %zu not; map %s\n",
-               total, r.map.run.cells_resumed, r.map.run.wall_time_s, r.map.run.threads, walking, total - walking,
-               a.out.c_str());
+               total, run["cells_resumed"].get<size_t>(), run["wall_time_s"].get<double>(), run["threads"].get<int>(), walking,
+               total - walking, a.out.c_str());
   warn_if_all_undecided(walking, undecided, cfg.horizon, "sweep");
   if (cfg.sampled) {
     const Json& w = map["basin_stability"]["walking"];
@@ -86,14 +143,14 @@ int run_map(const AdaptiveSweep& s, const SweepArgs& a, int nthreads) {
   Progress bar;
   opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
   if (s.adaptive) return run_adaptive_map(s, MapPaths{a.config, a.out, a.csv}, opt, bar);
-  const SweepOutcome r = run_sweep(cfg, opt);
+  const Documented r = sweep_document(s, a.config, opt);
   if (r.interrupted) return stopped_exit("sweep", opt.journal_path, "finished cells");
-  write_map(cfg, a, r, opt.journal_path);
+  write_map(cfg, a, r.doc, opt.journal_path);
   return 0;
 }
 
 int sweep_command(const SweepArgs& a) {
-  const Json doc = read_json_file(a.config);
+  const Json doc = read_config(a.config, a.sets);
   const Shard shard = batch_shard(a);
   const int nthreads = batch_threads(a);
   const bool adaptive = !a.no_adaptive && doc.is_object() && doc.contains("adaptive");
@@ -141,7 +198,8 @@ Subcommand add_sweep(CLI::App& app) {
   add_batch_options(sub, *a, "sweep JSON: {base, axes, horizon, early_exit} (docs/sweep.md)", "survival map", "cells",
                     "print the cell count and an estimated wall time");
   sub->add_flag("--no-adaptive", a->no_adaptive, "run every cell of a config with \"adaptive\" (the full grid, as a plain sweep)");
-  sub->add_option("--cell", a->cell, "print the scenario JSON of cell K (replay it with 'reinit simulate')");
+  sub->add_option("--cell", a->cell, "print the scenario JSON of cell K, or of the cell nearest axis values given as "
+                                     "\"NAME=VALUE,...\" by axis name or path (replay it with 'reinit simulate')");
   return {sub, [a] { return sweep_command(*a); }};
 }
 

@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "cli/api.h"
 #include "core/physics/lanes.h"
 
 namespace reinit::cli {
@@ -38,6 +39,8 @@ StopSignals::~StopSignals() {
 }
 
 const std::atomic<bool>* StopSignals::flag() const { return &g_stop; }
+
+void StopSignals::request_stop() { g_stop.store(true); }
 
 int run_selected(const std::vector<Subcommand>& subs) {
   for (const Subcommand& s : subs)
@@ -142,6 +145,7 @@ void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& config, c
                 "walk every run from its start instead of resuming the run prefix runs share up to the first "
                 "push (same results; for benchmarks)");
   add_engine_options(sub, a.engine, a.simd);
+  add_set_option(sub, a.sets);
 }
 
 void add_engine_options(CLI::App* sub, std::string& engine, std::string& simd) {
@@ -190,8 +194,15 @@ int stopped_exit(const std::string& what, const std::string& journal, const std:
   return 130;
 }
 
-Scenario load_scenario_file(const std::string& path) {
-  return scenario_from_json(read_json_file(path));
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& sets) {
+  return scenario_from_json(read_config(path, sets));
+}
+
+void add_set_option(CLI::App* sub, std::vector<std::string>& sets) {
+  sub->add_option("--set", sets, "override a field of the config: PATH=VALUE (repeatable), e.g. --set pushes[0].force=120 "
+                                 "--set stop.duration=8; VALUE is JSON or a bare word; in a sweep config a scenario field "
+                                 "may omit \"base.\" (docs/cli.md)")
+      ->allow_extra_args(false);
 }
 
 void write_output(const std::string& path, const std::string& text) {

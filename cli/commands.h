@@ -46,6 +46,8 @@ class StopSignals {
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
   const std::atomic<bool>* flag() const;
+  // sets flag() as a signal would (the Python package: a progress callback that raised)
+  static void request_stop();
 
  private:
   void (*previous_int_)(int);
@@ -56,6 +58,7 @@ class StopSignals {
 // shard, the threads, --dry-run and --no-prefix
 struct BatchArgs {
   std::string config, out, csv, shard, engine = "batch", simd;
+  std::vector<std::string> sets;  // --set
   int threads = 0;
   bool dry_run = false, no_prefix = false;
 };
@@ -85,7 +88,10 @@ int stopped_exit(const std::string& what, const std::string& journal, const std:
 // shared helpers
 // "I/N", or "auto" / "auto/N" from the array engine's environment (--shard); ConfigError naming --shard
 Shard parse_shard(const std::string& s);
-Scenario load_scenario_file(const std::string& path);
+// the config file with its --set overrides (read_config), read as a scenario
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& sets = {});
+// --set PATH=VALUE, repeatable: a field of the config overridden (core/model/overrides.h)
+void add_set_option(CLI::App* sub, std::vector<std::string>& sets);
 void write_output(const std::string& path, const std::string& text);  // "-" = stdout
 // before a long run: a file can be created beside `path` (ConfigError naming the option if
 // not), so that a bad output path fails at once instead of after the work; "" and "-" pass

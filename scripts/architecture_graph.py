@@ -2,7 +2,8 @@
 """The dependency picture of docs/architecture.md, made from the build.
 
 Configures the project in a scratch directory with `cmake --graphviz` (configure only, no
-build), keeps the project's own targets (the layer libraries and the reinit executable) and
+build), keeps the project's own targets (the layer libraries, the commands' library and the
+Python extension) and
 the links between them, and writes them as docs/figures/architecture.dot, one node per folder
 (its library target beside it), grouped into core/ and sweep/. With Graphviz's `dot`
 installed it renders docs/figures/architecture.svg from it.
@@ -31,7 +32,8 @@ LAYER = re.compile(r"reinit_layer\(\s*(\w+)\s+(\S+)")
 def folders_of_targets():
     text = re.sub(r"#[^\n]*", "", open(os.path.join(ROOT, "CMakeLists.txt"), encoding="utf-8").read())
     out = {t: f for t, f in LAYER.findall(text) if t != "target"}
-    out["reinit"] = "cli"
+    out["reinit_cli"] = "cli"         # the commands (the reinit executable is cli/main.cpp on it)
+    out["reinit_python"] = "python"   # the Python package's extension, reinit._core
     return out
 
 

@@ -93,7 +93,7 @@ def check_includes(root, rows):
             for inc in INCLUDE.findall(text):
                 target = folder_of(inc, folders)
                 if target is None:
-                    if inc.split("/")[0] in ("core", "sweep", "optimizer", "cli") and inc not in GENERATED:
+                    if inc.split("/")[0] in ("core", "sweep", "optimizer", "cli", "python") and inc not in GENERATED:
                         errors.append(f"{path}: includes {inc}, which is in no folder of the table")
                     continue
                 arrows.append((path, inc, folder, target))
@@ -146,7 +146,7 @@ def check_cmake(root, rows):
         return out
 
     for folder, uses in rows:
-        if folder in ("cli", "tests", "bench"):  # executables, not layer libraries
+        if folder in ("cli", "python", "tests", "bench"):  # executables and the extension, not layer libraries
             continue
         t = target_of.get(folder)
         if t is None:
