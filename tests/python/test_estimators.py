@@ -328,6 +328,44 @@ class MfptWithoutCensoring(MfptCase, unittest.TestCase):
             self.assertFalse(self.doc[key]["restricted"])
 
 
+# mild pushes, a short run: at stop.duration 5 s no walker has walked more than 9 or 10 BSPs, far
+# below max_steps 30, and most are still walking
+MFPT_SHORT_FOLLOW_UP = push_process_config(0.15, [20, 80], 30, 5.0, 60, 1)
+
+
+class MfptFollowUpShorterThanMaxSteps(ReinitCase, unittest.TestCase):
+    """The restricted mean is the area under the Kaplan-Meier curve up to tau, and the curve is
+    an estimate only up to the longest time observed: past it nobody is at risk (Klein &
+    Moeschberger section 4.5 take tau at most the largest observation). reinit restricts to
+    max_steps whenever a run is censored (docs/random_pushes.md), so when stop.duration censors
+    every walker below max_steps the area past the longest observation is the last S held flat
+    for the remaining steps: here about 17 of the 26 steps reported."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.doc = cls.run_json("mfpt", "short", MFPT_SHORT_FOLLOW_UP)
+        cls.steps = [r["steps"] for r in cls.doc["records"]]
+        cls.fell = [not r["censored"] for r in cls.doc["records"]]
+
+    def test_case_is_censored_below_max_steps(self):
+        cens = [t for t, f in zip(self.steps, self.fell) if not f]
+        self.assertGreater(len(cens), len(self.steps) // 2)
+        self.assertLess(max(self.steps), MFPT_SHORT_FOLLOW_UP["push_process"]["max_steps"] // 2)
+
+    # DEFECT (estimator): mfpt_steps.restricted_to is max_steps (30) although no realisation was
+    # observed beyond 9 steps, and the estimate integrates S over the 21 unobserved steps
+    # (sweep/random/mfpt_report.cpp mfpt_estimates: tau_k = max_steps when any run is censored)
+    @unittest.expectedFailure
+    def test_restricted_to_the_observed_times(self):
+        longest = max(self.steps)
+        est, _, _ = restricted_mean(kaplan_meier(self.steps, self.fell), longest)
+        got = self.doc["mfpt_steps"]
+        self.assertLessEqual(got["restricted_to"], longest,
+                             "MFPT %.2f steps restricted to %r, but nobody was observed past %d steps (the restricted "
+                             "mean to %d is %.2f)" % (got["estimate"], got["restricted_to"], longest, longest, est))
+
+
 # ---------------------------------------------------------------- Wilson, basin stability
 
 # cells that cost little: a 0.1 s backward push 0.1 s after the first left BSP, 3 BSPs after it
