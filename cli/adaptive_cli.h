@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "cli/commands.h"
 #include "cli/progress.h"
 #include "sweep/config/adaptive.h"
 #include "sweep/run/runner.h"
@@ -16,7 +17,7 @@ struct MapPaths {
 
 // the level-0 cells and an upper bound on the cells run (every cell of the grid), with times;
 // counted from the axes' sizes, only the calibration cells' values made
-int adaptive_dry_run(const Json& doc, const Shard& shard, bool sharded, int threads);
+int adaptive_dry_run(const Json& doc, const Shard& shard, bool sharded, int threads, const BatchArgs& args);
 // output paths checked by the caller; exit 130 when stopped (the journal keeps the cells run)
 int run_adaptive_map(const AdaptiveSweep& s, const MapPaths& paths, const SweepOptions& opt, Progress& bar);
 

@@ -1,4 +1,6 @@
 // reinit sweep, adaptive: the levels of a boundary-adaptive map
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "cli/adaptive_cli.h"
@@ -9,7 +11,49 @@
 
 namespace reinit::cli {
 
-int adaptive_dry_run(const Json& doc, const Shard& shard, bool sharded, int threads) {
+namespace {
+
+// the cells an adaptive run of the whole grid runs, level by level, on an oracle map: each
+// cell's outcome is its nearest probe cell's (a map at the probe's resolution), the levels
+// decided by the refinement's own rule (corners that differ). 0 when the grid is too large to
+// walk here (the bound alone then)
+std::vector<double> oracle_levels(const Refinement& ref, const ProductionProbe& p, const std::vector<std::vector<size_t>>& keep) {
+  const size_t n = ref.cells();
+  if (n > 20000000) return {};
+  const Grid full{ref.shape()}, probe{p.shape};
+  std::vector<signed char> out(n, -1);
+  const auto oracle = [&](size_t cell) {
+    std::vector<size_t> c = full.coords(cell);
+    for (size_t k = 0; k < c.size(); ++k) {  // the nearest kept value
+      const std::vector<size_t>& kk = keep[k];
+      const auto it = std::lower_bound(kk.begin(), kk.end(), c[k]);
+      size_t j = static_cast<size_t>(it - kk.begin());
+      if (j == kk.size() || (j > 0 && c[k] - kk[j - 1] <= kk[j] - c[k])) --j;
+      c[k] = j;
+    }
+    return static_cast<signed char>(p.results[probe.index(c)].outcome);
+  };
+  std::vector<double> runs;
+  std::vector<size_t> corners;
+  for (int level = 0; level <= ref.levels(); ++level) {
+    double run = 0;
+    for (size_t cell : ref.cells_at(level)) {
+      bool differ = level == 0;
+      if (!differ) {
+        ref.corners(cell, corners);
+        for (size_t c : corners) differ = differ || out[c] != out[corners[0]];
+      }
+      out[cell] = differ ? oracle(cell) : out[corners[0]];
+      run += differ ? 1 : 0;
+    }
+    runs.push_back(run);
+  }
+  return runs;
+}
+
+}  // namespace
+
+int adaptive_dry_run(const Json& doc, const Shard& shard, bool sharded, int threads, const BatchArgs& args) {
   Json plain = doc;
   plain.erase("adaptive");
   const SweepProbe d = sweep_probe(plain);
@@ -32,7 +76,27 @@ int adaptive_dry_run(const Json& doc, const Shard& shard, bool sharded, int thre
   std::printf("calibration: %.1f ms per cell over %zu cells, snapshots %.2f s\n", e.per_cell_s * 1e3, e.calibration_cells,
               e.snapshot_s);
   const auto wall = [&](size_t n) { return fmt_duration(e.snapshot_s + e.per_cell_s * static_cast<double>(n) / threads); };
-  std::printf("estimated wall time with %d thread(s): level 0 %s, at most %s in all\n", threads, wall(first).c_str(),
+  // central: the levels run on an oracle map at the probe's resolution (whole grid, scaled to
+  // the shard's share), each level a batch of runs priced by the probe
+  const CentralEstimate central = central_estimate(plain, d, e, threads, args);
+  std::printf("estimated wall time with %d thread(s): ", threads);
+  const std::vector<double> levels = central.timed ? oracle_levels(ref, central.probe, central.probe.keep) : std::vector<double>{};
+  if (!levels.empty()) {
+    const double share = static_cast<double>(covered) / static_cast<double>(d.cells);
+    double run = 0, seconds = e.snapshot_s;
+    for (size_t l = 0; l < levels.size(); ++l) {
+      run += levels[l] * share;
+      seconds += central.seconds(levels[l] * share, 0);
+    }
+    const double verify = std::ceil(spec.verify * (static_cast<double>(covered) - run));
+    seconds += central.seconds(verify, 0);
+    std::printf("in all %s (%.3g s; about %.0f cells run over %zu levels and %.0f verified, on a map at the resolution of "
+                "%zu probe cells run as the sweep runs them)",
+                fmt_duration(seconds).c_str(), seconds, run, levels.size(), verify, central.probe.cells);
+  } else {
+    std::printf("in all %s", central.timed ? "not estimated (a grid too large to walk here)" : central.text(0, 0).c_str());
+  }
+  std::printf("; at most: level 0 %s, %s in all (every covered cell, alone, scalar)\n", wall(first).c_str(),
               wall(covered).c_str());
   print_dry_run_warnings(d.probe, e);
   return 0;

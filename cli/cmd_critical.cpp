@@ -1,5 +1,6 @@
 // reinit critical: the boundary along one axis at every point of the others (docs/critical.md)
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -9,6 +10,7 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "sweep/boundary/critical_curve.h"
+#include "core/physics/lanes.h"
 #include "sweep/run/estimate.h"
 
 namespace reinit::cli {
@@ -23,11 +25,51 @@ int ceil_log2(size_t n) {
   return k;
 }
 
+// a bands search's brackets per point: the probe's changes between walking and not along the
+// critical axis (at the probe's spacing, so a lower count), one at least
+double probe_brackets(const ProductionProbe& p, size_t axis) {
+  const Grid g{p.shape};
+  double changes = 0, lines = 0;
+  for (size_t cell = 0; cell < p.results.size(); ++cell) {
+    const std::vector<size_t> c = g.coords(cell);
+    if (c[axis] != 0) continue;
+    ++lines;
+    std::vector<size_t> at = c;
+    for (size_t i = 1; i < p.shape[axis]; ++i) {
+      const size_t prev = g.index(at);
+      at[axis] = i;
+      const size_t next = g.index(at);
+      changes += (p.results[prev].outcome == CellOutcome::walking) != (p.results[next].outcome == CellOutcome::walking);
+    }
+  }
+  return lines > 0 ? std::max(1.0, changes / lines) : 1.0;
+}
+
+// the search in rounds (the scan, then one bisection level of every bracket per round), each
+// round's runs at once in the lanes: a round of fewer runs than lanes takes a full batch's time.
+// Each point's runs share one prefix (walked once); the probe prices a run's own steps: a scan
+// run as the probe's mean cell, a bisection run, next to the boundary, as its walking cells
+// (which run to the horizon; the falls next to the boundary fall late)
+double rounds_estimate(const CentralEstimate& c, double points, double scan, double brackets, int per_bracket, int threads,
+                       const CriticalArgs& a) {
+  const bool batch = engine_from_options(a.engine, a.simd) == Engine::batch;
+  const double slots = static_cast<double>(threads) * (batch ? std::max(1, simd_lanes()) : 1);
+  const double prefix = c.share_prefixes ? c.prefix_steps : 0.0;
+  const double scan_s = std::max(0.0, c.probe.mean_steps - prefix) * c.probe.step_s;
+  const double bisect_s = std::max(0.0, c.probe.walking_steps - prefix) * c.probe.step_s;
+  double s = std::min(c.groups, points) * prefix * c.probe.step_s;
+  const auto batches = [slots](double runs) { return std::ceil(runs / slots) * slots; };  // whole batches of lanes
+  s += batches(points * scan) * scan_s;
+  s += per_bracket * batches(points * brackets) * bisect_s;
+  return s;
+}
+
 // the scan and the bisections bound a point's runs; the cost per run is measured. The lattice is
 // counted from the axes' sizes; only the calibration cells' values are made
-int dry_run(const Json& doc, const Shard& shard, int threads) {
+int dry_run(const Json& doc, const Shard& shard, int threads, const CriticalArgs& a) {
   CriticalSpec s;
-  const SweepProbe d = sweep_probe(critical_lattice_doc(doc, s));
+  const Json lattice = critical_lattice_doc(doc, s);
+  const SweepProbe d = sweep_probe(lattice);
   check_lattice(d.probe, s, d.cells);
   const size_t points = d.cells / (s.intervals + 1), mine = shard_share(points, shard);
   const Axis& ca = d.probe.axes[s.axis];
@@ -46,8 +88,22 @@ int dry_run(const Json& doc, const Shard& shard, int threads) {
   e.snapshot_s /= threads;
   std::printf("calibration: %.1f ms per run over %zu runs, snapshots (%zu) %.2f s\n", e.per_cell_s * 1e3, e.calibration_cells,
               e.snapshots, e.snapshot_s);
-  const double est = e.snapshot_s + e.per_cell_s * static_cast<double>(mine * most) / threads;
-  std::printf("estimated wall time with %d thread(s): at most %s\n", threads, fmt_duration(est).c_str());
+  const double bound = e.snapshot_s + e.per_cell_s * static_cast<double>(mine * most) / threads;
+  // central: the runs a point's search makes, its brackets counted from the probe's outcomes
+  const CentralEstimate central = central_estimate(lattice, d, e, threads, a);
+  const double brackets_central = s.bands && central.timed ? probe_brackets(central.probe, s.axis) : 1.0;
+  std::printf("estimated wall time with %d thread(s): ", threads);
+  if (central.timed) {
+    const double est = rounds_estimate(central, static_cast<double>(mine), static_cast<double>(scan.size()),
+                                       brackets_central, per_bracket, threads, a) + e.snapshot_s;
+    std::printf("%s (%.3g s; %.1f runs per point in %d rounds, priced by %zu cells run as the sweep runs them, %.3g s)",
+                fmt_duration(est).c_str(), est, static_cast<double>(scan.size()) + brackets_central * per_bracket,
+                1 + per_bracket, central.probe.cells, central.probe.wall_s);
+  } else {
+    std::printf("%s", central.text(0, 0).c_str());
+  }
+  std::printf("; at most %s (%.3g s: every bracket bisected, each run alone, scalar, from its start)\n",
+              fmt_duration(bound).c_str(), bound);
   print_dry_run_warnings(d.probe, e);
   return 0;
 }
@@ -81,7 +137,7 @@ int run(const CriticalArgs& a) {
   const Json doc = read_config(a.config, a.sets);
   const Shard shard = batch_shard(a);
   const int threads = batch_threads(a);
-  if (a.dry_run) return dry_run(doc, shard, threads);
+  if (a.dry_run) return dry_run(doc, shard, threads, a);
   const CriticalConfig cfg = critical_from_json(doc);
   check_batch_outputs(a, cfg.lattice.base, "curve", "--dry-run");
   const StopSignals signals;

@@ -9,6 +9,7 @@
 #include "core/engine/drive.h"
 #include "core/engine/snapshot.h"
 #include "core/model/model.h"
+#include "core/physics/lanes.h"
 #include "sweep/random/mfpt.h"
 #include "sweep/run/batch.h"
 
@@ -27,27 +28,45 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// the snapshot, then a few realisations timed on all threads: an estimate of the whole run
+// the snapshot, then realisations timed on all threads as the run runs them (the batch engine's
+// lanes full: 4 batches per thread, when a first small batch says they fit in a few seconds): an
+// estimate of the whole run
 int dry_run(const MfptConfig& cfg, size_t mine, int threads, RunEngine e) {
   const auto t0 = std::chrono::steady_clock::now();
   const Model m = make_model(cfg.sc.model);
   const Snapshot snap = make_snapshot(m, cfg.sc);
   const double snap_s = seconds_since(t0);
   if (!snap.converged) throw std::runtime_error("no steady gait: the walk to the snapshot did not converge");
-  std::vector<Scenario> list;
-  for (int i = 0; i < std::min(cfg.realisations, 2 * threads); ++i) list.push_back(realisation_scenario(cfg, i));
   Scenario prepared = cfg.sc;
   prepare_policy(prepared.phi_c_policy, m, snap, prepared.dt);
-  for (Scenario& s : list) s.phi_c_policy = prepared.phi_c_policy;
-  const auto t1 = std::chrono::steady_clock::now();
-  const std::vector<RunResult> res = run_scenarios(m, list, &snap, threads, e);
-  const double per_batch = seconds_since(t1);
-  const double rate = static_cast<double>(list.size()) / per_batch;
+  double simulated = 0;  // seconds the calibration's realisations walked
+  const auto timed = [&](int n, double& wall) {
+    std::vector<Scenario> list;
+    for (int i = 0; i < n; ++i) list.push_back(realisation_scenario(cfg, i));
+    for (Scenario& s : list) s.phi_c_policy = prepared.phi_c_policy;
+    const auto t1 = std::chrono::steady_clock::now();
+    const std::vector<RunResult> runs = run_scenarios(m, list, &snap, threads, e);
+    wall = seconds_since(t1);
+    simulated = 0;
+    for (const RunResult& r : runs) simulated += r.t_end;
+    return n;
+  };
+  double wall = 0;
+  int n = timed(std::min(cfg.realisations, 2 * threads), wall);
+  const int full = std::min(cfg.realisations, 4 * threads * (e.engine == Engine::batch ? std::max(1, simd_lanes()) : 1));
+  if (full > n && wall / n * full / 4 < 3.0) n = timed(full, wall);  // the lanes several times faster than alone
+  const double rate = static_cast<double>(n) / wall;
+  const double est = snap_s + static_cast<double>(mine) / rate;
+  // the bound: every realisation walking its longest (max_steps steps of the steady gait, or
+  // stop.duration), at the calibration's wall time per simulated second
+  const double longest = std::min(cfg.sc.stop.duration, (cfg.sc.push_process.max_steps + 1) * snap.period / 2);
+  const double bound = snap_s + static_cast<double>(mine) * longest * (simulated > 0 ? wall / simulated : 0.0);
   std::printf("realisations: %d (this shard: %zu), up to %d steps each, seed %d\n", cfg.realisations, mine,
               cfg.sc.push_process.max_steps, cfg.seed);
-  std::printf("calibration: %zu realisations in %.2f s on %d thread(s) (%.1f per s), snapshot %.2f s\n", list.size(),
-              per_batch, threads, rate, snap_s);
-  std::printf("estimated wall time: %s\n", fmt_duration(snap_s + static_cast<double>(mine) / rate).c_str());
+  std::printf("calibration: %d realisations in %.2f s on %d thread(s) (%.1f per s), snapshot %.2f s\n", n, wall, threads,
+              rate, snap_s);
+  std::printf("estimated wall time: %s (%.3g s); at most %s (%.3g s: every realisation walking %.3g s)\n",
+              fmt_duration(est).c_str(), est, fmt_duration(bound).c_str(), bound, longest);
   return 0;
 }
 

@@ -96,14 +96,16 @@ int print_cell(const SweepConfig& cfg, const std::string& cell) {
   return 0;
 }
 
-// --dry-run: counts from the axes' sizes (no axis made whole) and an estimated wall time,
-// calibrated on a few cells spread over the grid, one thread, under a wall-time cap
-int dry_run(const Json& doc, const Shard& shard, int nthreads) {
+// --dry-run: counts from the axes' sizes (no axis made whole) and the estimated wall time: the
+// central estimate from a sub-grid run as the sweep runs (estimate.h, production_probe), the
+// bound from a few cells run alone on one thread (scalar, from their start)
+int dry_run(const Json& doc, const Shard& shard, int nthreads, const SweepArgs& a) {
   const SweepProbe d = sweep_probe(doc);
   const size_t mine = shard_share(d.cells, shard);
   const CostEstimate e = estimate_cost(d);
-  const double snaps = e.snapshot_s / nthreads * static_cast<double>(mine) / static_cast<double>(d.cells);
-  const double est = snaps + e.per_cell_s * static_cast<double>(mine) / nthreads;
+  const double share = static_cast<double>(mine) / static_cast<double>(d.cells);
+  const double snaps = e.snapshot_s / nthreads * share;
+  const double bound = snaps + e.per_cell_s * static_cast<double>(mine) / nthreads;
   std::printf("cells: %zu (this shard: %zu), axes: %zu, snapshots: %zu\n", d.cells, mine, d.probe.axes.size(), e.snapshots);
   if (d.probe.sampled)
     std::printf("sample: %d cells drawn (%s, seed %d)\n", d.probe.sample.n,
@@ -111,7 +113,10 @@ int dry_run(const Json& doc, const Shard& shard, int nthreads) {
   std::printf("calibration: %.1f ms per cell over %zu cells (%zu cut at the wall-time cap, their time extrapolated), "
               "snapshots %.2f s; took %.2f s\n",
               e.per_cell_s * 1e3, e.calibration_cells, e.capped, e.snapshot_s, e.calibration_s);
-  std::printf("estimated wall time with %d thread(s): %s%s\n", nthreads, e.capped ? "at most " : "", fmt_duration(est).c_str());
+  const CentralEstimate central = central_estimate(doc, d, e, nthreads, a);
+  std::printf("estimated wall time with %d thread(s): %s; at most %s%s (%.3g s: those cells alone, scalar, from their start)\n",
+              nthreads, central.text(static_cast<double>(mine), snaps).c_str(), e.capped ? "about " : "",
+              fmt_duration(bound).c_str(), bound);
   print_dry_run_warnings(d.probe, e);
   return 0;
 }
@@ -150,12 +155,13 @@ int run_map(const AdaptiveSweep& s, const SweepArgs& a, int nthreads) {
 }
 
 int sweep_command(const SweepArgs& a) {
-  const Json doc = read_config(a.config, a.sets);
+  Json doc = read_config(a.config, a.sets);
+  if (a.no_adaptive && doc.is_object()) doc.erase("adaptive");  // the full grid, as a plain sweep
   const Shard shard = batch_shard(a);
   const int nthreads = batch_threads(a);
   const bool adaptive = !a.no_adaptive && doc.is_object() && doc.contains("adaptive");
   if (a.dry_run && a.cell.empty())
-    return adaptive ? adaptive_dry_run(doc, shard, !a.shard.empty(), nthreads) : dry_run(doc, shard, nthreads);
+    return adaptive ? adaptive_dry_run(doc, shard, !a.shard.empty(), nthreads, a) : dry_run(doc, shard, nthreads, a);
   const AdaptiveSweep s = adaptive_sweep_from_json(doc, a.no_adaptive);
   if (!a.cell.empty()) return print_cell(s.cfg, a.cell);
   return run_map(s, a, nthreads);

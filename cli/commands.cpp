@@ -13,6 +13,8 @@
 
 #include "cli/api.h"
 #include "core/physics/lanes.h"
+#include "cli/progress.h"
+#include "sweep/run/prefix_cache.h"
 
 namespace reinit::cli {
 
@@ -257,6 +259,39 @@ int thread_count(int requested) {
 
 Json metadata() {
   return Json{{"reinit_version", version()}, {"git_commit", git_commit()}, {"simd", simd_target()}};
+}
+
+CentralEstimate central_estimate(const Json& doc, const SweepProbe& d, const CostEstimate& e, int threads,
+                                 const BatchArgs& a) {
+  CentralEstimate c;
+  if (e.capped > 0) {
+    c.why_not = "calibration cells ran past the cap";
+    return c;
+  }
+  const Engine engine = engine_from_options(a.engine, a.simd);
+  c.probe = production_probe(doc, probe_target(e, d.cells, threads), threads, engine);
+  if (c.probe.cells == 0) {
+    c.why_not = "the probe ran past its budget";
+    return c;
+  }
+  c.groups = static_cast<double>(SubGrid(Grid{d.shape}, d.probe.dims_of(prefix_axes(d.probe))).grid.cells());
+  c.prefix_steps = mean_prefix_steps(e, d.probe.base.dt);
+  c.share_prefixes = !a.no_prefix;
+  c.timed = true;
+  return c;
+}
+
+double CentralEstimate::seconds(double runs, double snaps) const {
+  return snaps + production_cells_s(probe, runs, groups, prefix_steps, share_prefixes);
+}
+
+std::string CentralEstimate::text(double runs, double snaps) const {
+  if (!timed) return "not timed (" + why_not + ": the bound alone)";
+  const double s = seconds(runs, snaps);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s (%.3g s; timed on %zu cells run as the sweep runs them, %.3g s, %.0f RK4 steps each)",
+                fmt_duration(s).c_str(), s, probe.cells, probe.wall_s, probe.mean_steps);
+  return buf;
 }
 
 void print_dry_run_warnings(const SweepConfig& probe, const CostEstimate& e) {

@@ -109,6 +109,22 @@ int thread_count(int requested);
 void write_finished(const Json& doc, const std::string& out, const std::string& csv_path, const std::string& csv,
                     const std::string& journal);
 
+// --dry-run's central estimate for the sweep-shaped doc (a sweep, a critical lattice), from its
+// probe d and calibration e: a sub-grid timed through the production path (estimate.h,
+// production_probe) with the run's threads, engine and prefixes
+struct CentralEstimate {
+  bool timed = false;
+  std::string why_not;    // when not timed
+  ProductionProbe probe;  // the sub-grid's cells, run
+  double groups = 0, prefix_steps = 0;
+  bool share_prefixes = true;
+  double seconds(double runs, double snaps) const;  // snaps + `runs` cell runs [s]
+  // "12s (12.3 s; timed on 60 cells ...)" or "not timed (...)"
+  std::string text(double runs, double snaps) const;
+};
+CentralEstimate central_estimate(const Json& doc, const SweepProbe& d, const CostEstimate& e, int threads,
+                                 const BatchArgs& a);
+
 // --dry-run's warnings (dry_run_warnings) on standard output: sweep, adaptive map, critical
 void print_dry_run_warnings(const SweepConfig& probe, const CostEstimate& e);
 // the end message of a run none of whose cells walks while `undecided` ended undecided

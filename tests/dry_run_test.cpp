@@ -172,3 +172,54 @@ TEST_CASE("critical and adaptive runs warn of a stop.duration short of the horiz
   ad["adaptive"] = {{"initial", {2}}};
   check_short_duration("sweep", test::write_temp("dry_short_adaptive.json", ad.dump()), "dry_short_adaptive_map.json");
 }
+
+TEST_CASE("the probe's sub-grid spreads over every axis, its ends included, within its target", "[estimate]") {
+  const std::vector<std::vector<size_t>> k = spread_subgrid({41, 26}, 64);
+  REQUIRE(k.size() == 2);
+  CHECK(k[0].size() * k[1].size() <= 64);
+  CHECK(k[0].size() * k[1].size() >= 48);  // not far below the target
+  for (size_t a = 0; a < 2; ++a) {
+    INFO(a);
+    CHECK(k[a].front() == 0);
+    CHECK(k[a].back() == (a == 0 ? 40u : 25u));
+    for (size_t i = 1; i < k[a].size(); ++i) CHECK(k[a][i] > k[a][i - 1]);
+  }
+  // an axis of one value keeps it; a 10^7-value axis is sampled, not made
+  const std::vector<std::vector<size_t>> h = spread_subgrid({1, 10000000, 3}, 60);
+  CHECK(h[0] == std::vector<size_t>{0});
+  CHECK(h[1].size() * h[2].size() <= 60);
+  CHECK(h[2].size() == 3);
+  CHECK(h[1].back() == 9999999u);
+  CHECK(spread_subgrid({5, 5}, 1000) == std::vector<std::vector<size_t>>{{0, 1, 2, 3, 4}, {0, 1, 2, 3, 4}});
+}
+
+TEST_CASE("a prefix shared by a group is priced once, the cells' own steps each time", "[estimate]") {
+  ProductionProbe p;
+  p.cells = 10, p.mean_steps = 1000, p.step_s = 1e-6;
+  CHECK(production_cells_s(p, 100, 1, 400, false) == Approx(100 * 1000 * 1e-6));
+  CHECK(production_cells_s(p, 100, 1, 400, true) == Approx((100 * 600 + 400) * 1e-6));
+  CHECK(production_cells_s(p, 100, 100, 400, true) == Approx(100 * 1000 * 1e-6));  // groups of one share nothing
+}
+
+TEST_CASE("an adaptive dry run on a grid its probe covers counts the cells the run runs", "[estimate][cli]") {
+  // 9 x 7 = 63 cells, fewer than the probe's target: the probe is the whole grid, so the dry
+  // run's map is the run's own and its count of cells per level must be the run's exactly
+  const std::string dir = test::temp_dir();
+  const std::string cfg = test::write_temp("adaptive_small.json", R"({
+    "base": {"pushes": [{"force": 80, "duration": 0.1, "onset": {"after": "left_bsp", "index": 0, "delay": 0.25}}],
+             "phi_c_schedule": {"values": [-0.1]}, "stop": {"duration": 30}},
+    "axes": [{"name": "force", "path": "pushes[0].force", "linspace": {"start": 0, "stop": 160, "count": 9}},
+             {"name": "phi", "path": "phi_c_schedule.values[0]", "linspace": {"start": -0.4, "stop": 0.1, "count": 7}}],
+    "horizon": 20, "adaptive": {"initial": [3, 4]}})");
+  const test::Ran dry = test::run_reinit("sweep " + cfg + " --dry-run -j 1");
+  REQUIRE(dry.code == 0);
+  const std::string out = dir + "/adaptive_small_map.json";
+  const test::Ran run = test::run_reinit("sweep " + cfg + " -o " + out + " -j 1");
+  REQUIRE(run.code == 0);
+  const Json map = Json::parse(test::read_text(out));
+  const long simulated = map["adaptive"]["simulated"].get<long>();
+  INFO(dry.out);
+  CHECK_THAT(dry.out, Contains("timed on") || Contains("probe cells"));
+  CHECK_THAT(dry.out, Contains("about " + std::to_string(simulated) + " cells run over"));
+  CHECK(simulated < 63);  // the test means something only if the refinement skipped cells
+}

@@ -78,6 +78,7 @@ void CellLoop::record(size_t cell, const CellResult& c, long steps, const std::s
   }
   map.cells[cell] = c;
   cell_steps += steps;
+  if (opt.cell_steps) (*opt.cell_steps)[cell] = steps;
   try {  // nothing may leave the parallel region
     if (journal) journal->append(cell, c);
     ++done;

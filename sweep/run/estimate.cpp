@@ -5,8 +5,10 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "core/io/config_io.h"
+#include "core/physics/lanes.h"
 #include "sweep/config/cell_combos.h"
 #include "sweep/run/runner.h"
 
@@ -131,6 +133,102 @@ SweepProbe sweep_probe(const Json& doc) {
 }
 
 CostEstimate estimate_cost(const SweepProbe& s, double cap_s) { return estimate_cost(s.probe, s.p, s.shape, cap_s); }
+
+std::vector<std::vector<size_t>> spread_subgrid(const std::vector<size_t>& shape, size_t target) {
+  std::vector<size_t> m(shape.size(), 1);
+  // grow the axis with the fewest kept values (the longer one first) while the sub-grid stays
+  // within target: every axis gets about the same number of values, up to its own
+  for (;;) {
+    size_t best = shape.size(), cells = 1;
+    for (size_t k = 0; k < shape.size(); ++k) cells *= m[k];
+    for (size_t k = 0; k < shape.size(); ++k) {
+      if (m[k] >= shape[k] || cells / m[k] * (m[k] + 1) > target) continue;
+      if (best == shape.size() || m[k] < m[best] || (m[k] == m[best] && shape[k] > shape[best])) best = k;
+    }
+    if (best == shape.size()) break;
+    ++m[best];
+  }
+  std::vector<std::vector<size_t>> keep(shape.size());
+  for (size_t k = 0; k < shape.size(); ++k) {
+    std::set<size_t> idx;
+    for (size_t i = 0; i < m[k]; ++i)
+      idx.insert(m[k] == 1 ? (shape[k] - 1) / 2
+                           : static_cast<size_t>(std::llround(static_cast<double>(i) * static_cast<double>(shape[k] - 1) /
+                                                              static_cast<double>(m[k] - 1))));
+    keep[k].assign(idx.begin(), idx.end());
+  }
+  return keep;
+}
+
+ProductionProbe production_probe(const Json& doc, size_t target, int threads, Engine engine, double budget_s, int width) {
+  ProductionProbe p;
+  const std::vector<std::vector<size_t>> keep = spread_subgrid(sweep_shape(doc), target);
+  const SweepConfig probe = sweep_from_json(doc, &keep);
+  SweepOptions opt;
+  opt.threads = threads;
+  opt.engine = engine;
+  opt.width = width;
+  opt.share_prefixes = false;  // each cell's steps are its own: the prefixes are counted apart
+  std::vector<long> steps_of(probe.cells(), 0);
+  opt.cell_steps = &steps_of;
+  // a watchdog: a probe that overruns its budget many times over is stopped and reports nothing
+  std::atomic<bool> stop{false}, finished{false};
+  opt.stop = &stop;
+  std::thread watchdog([&] {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(budget_s);
+    while (!finished.load() && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    stop.store(true);
+  });
+  SweepOutcome r;
+  try {
+    r = run_sweep(probe, opt);
+  } catch (...) {
+    finished.store(true);
+    watchdog.join();
+    throw;
+  }
+  finished.store(true);
+  watchdog.join();
+  if (r.interrupted) return p;  // cells 0: not timed
+  p.cells = probe.cells();
+  p.shape = probe.shape();
+  p.keep = keep;
+  p.snapshot_s = r.map.run.snapshot_wall_s;
+  p.wall_s = std::max(0.0, r.map.run.wall_time_s - p.snapshot_s);
+  const long steps = r.map.run.cell_rk4_steps;
+  p.step_s = steps > 0 ? p.wall_s / static_cast<double>(steps) : 0.0;
+  p.mean_steps = p.cells ? static_cast<double>(steps) / static_cast<double>(p.cells) : 0.0;
+  p.results = r.map.cells;
+  double walk = 0;
+  size_t walkers = 0;
+  for (size_t i = 0; i < p.results.size(); ++i)
+    if (p.results[i].outcome == CellOutcome::walking) walk += static_cast<double>(steps_of[i]), ++walkers;
+  p.walking_steps = walkers ? walk / static_cast<double>(walkers) : p.mean_steps;
+  return p;
+}
+
+double production_cells_s(const ProductionProbe& p, double cells, double groups, double prefix_steps, bool share_prefixes) {
+  const double own = std::max(0.0, p.mean_steps - (share_prefixes ? prefix_steps : 0.0));
+  const double shared = share_prefixes ? std::min(groups, cells) * prefix_steps : 0.0;
+  return (cells * own + shared) * p.step_s;
+}
+
+size_t probe_target(const CostEstimate& e, size_t cells, int threads, double budget_s) {
+  // the batch engine runs a cell several times faster than the scalar calibration: 4x assumed
+  const double per_cell = std::max(1e-6, e.per_cell_s / 4.0);
+  const auto fits = static_cast<size_t>(budget_s * threads / per_cell);
+  const size_t full = static_cast<size_t>(4 * std::max(1, simd_lanes()) * std::max(1, threads));
+  return std::min(cells, std::max<size_t>(8, std::min(fits, std::max<size_t>(full, 64))));
+}
+
+double mean_prefix_steps(const CostEstimate& e, double dt) {
+  double sum = 0;
+  size_t n = 0;
+  for (const RunResult& r : e.runs)
+    if (std::isfinite(r.first_push_time) && r.first_push_time > 0) sum += r.first_push_time / dt, ++n;
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
 
 size_t shard_share(size_t total, const Shard& shard) {
   const auto n = static_cast<size_t>(shard.count), i = static_cast<size_t>(shard.index);

@@ -73,12 +73,16 @@ struct PrefixCache::Group {
   std::atomic<size_t> left{0};  // cells not done yet
 };
 
-PrefixCache::PrefixCache(const SweepConfig& cfg, const std::vector<size_t>& cells) : cfg_(&cfg) {
+std::vector<int> prefix_axes(const SweepConfig& cfg) {
   const bool push_schedule = cfg.base.phi_c_schedule.reference == ScheduleRef::push;
   std::vector<int> before_onset;
   for (size_t a = 0; a < cfg.axes.size(); ++a)
     if (!acts_from_onset(cfg.axes[a].path, push_schedule)) before_onset.push_back(static_cast<int>(a));
-  groups_ = CellCombos(cfg, before_onset);
+  return before_onset;
+}
+
+PrefixCache::PrefixCache(const SweepConfig& cfg, const std::vector<size_t>& cells) : cfg_(&cfg) {
+  groups_ = CellCombos(cfg, prefix_axes(cfg));
   for (size_t cell : cells) {
     std::unique_ptr<Group>& g = by_combo_[group_of(cell)];
     if (!g) {

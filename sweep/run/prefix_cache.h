@@ -17,6 +17,9 @@
 
 namespace reinit {
 
+// the axes whose values decide a cell's prefix group (those acting before the first push's onset)
+std::vector<int> prefix_axes(const SweepConfig& cfg);
+
 class PrefixCache {
  public:
   // groups for these cells (the ones this run will integrate): cells with equal values on

@@ -105,7 +105,9 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
   if (!opt.journal_path.empty())
     journal = std::make_unique<Journal>(opt.journal_path, cfg, opt.shard, opt.sharded, map.cells, loaded);
   Plan p = plan(opt.shard, map.cells);
+  const auto ts = std::chrono::steady_clock::now();
   const SnapshotSet snaps = make_snapshots(cfg, threads, opt.shard, opt.stop);
+  map.run.snapshot_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
   for (size_t k = 0; k < snaps.snaps.size(); ++k)
     map.snapshots.push_back(snaps.computed[k] ? snapshot_summary(snaps.snaps[k]) : Json(nullptr));
   const std::unique_ptr<PrefixCache> prefixes = opt.share_prefixes ? plan_prefixes(cfg, p.todo) : nullptr;
@@ -124,7 +126,8 @@ SweepOutcome run_sweep(const SweepConfig& cfg, const SweepOptions& opt) {
   map.run.cells_run = loop.done - resumed;
   map.run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   map.run.peak_rss_mb = peak_rss_mb();
-  map.run.rk4_steps = loop.cell_steps + (prefixes ? prefixes->steps() : 0) + snapshot_steps(snaps);
+  map.run.cell_rk4_steps = loop.cell_steps + (prefixes ? prefixes->steps() : 0);
+  map.run.rk4_steps = map.run.cell_rk4_steps + snapshot_steps(snaps);
   if (!out.interrupted && journal) journal.reset();
   return out;
 }

@@ -25,6 +25,9 @@ struct SweepOptions {
   // called (serialised) after each finished cell with done/total counts
   std::function<void(size_t done, size_t total)> progress;
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT/SIGTERM) to stop early
+  // when given (sized to the cells): each run cell's RK4 steps beyond its shared prefix, for
+  // --dry-run's timed probe (sweep/run/estimate.h)
+  std::vector<long>* cell_steps = nullptr;
 };
 
 struct SweepOutcome {

@@ -57,6 +57,9 @@ struct RunInfo {
   long rk4_steps = 0;
   std::string engine = "scalar";  // the engine that ran the cells (core/engine/batch.h) and its
   std::string simd;               // instruction set (core/physics/lanes.h)
+  // not written: what --dry-run's timed probe needs to price cells apart from snapshots
+  double snapshot_wall_s = 0;  // wall time of the snapshots
+  long cell_rk4_steps = 0;     // RK4 steps of the cells and prefixes (rk4_steps less the snapshots')
 };
 
 struct SurvivalMap {
