@@ -155,13 +155,18 @@ int run_map(const AdaptiveSweep& s, const SweepArgs& a, int nthreads) {
 }
 
 int sweep_command(const SweepArgs& a) {
-  Json doc = read_config(a.config, a.sets);
-  if (a.no_adaptive && doc.is_object()) doc.erase("adaptive");  // the full grid, as a plain sweep
+  const Json doc = read_config(a.config, a.sets);
   const Shard shard = batch_shard(a);
   const int nthreads = batch_threads(a);
   const bool adaptive = !a.no_adaptive && doc.is_object() && doc.contains("adaptive");
-  if (a.dry_run && a.cell.empty())
-    return adaptive ? adaptive_dry_run(doc, shard, !a.shard.empty(), nthreads, a) : dry_run(doc, shard, nthreads, a);
+  if (a.dry_run && a.cell.empty()) {
+    if (adaptive) return adaptive_dry_run(doc, shard, !a.shard.empty(), nthreads, a);
+    if (!a.no_adaptive || !doc.is_object() || !doc.contains("adaptive")) return dry_run(doc, shard, nthreads, a);
+    adaptive_spec_from_json(doc["adaptive"], sweep_shape(doc));  // --no-adaptive: the block is still checked
+    Json plain = doc;
+    plain.erase("adaptive");  // the full grid, as a plain sweep
+    return dry_run(plain, shard, nthreads, a);
+  }
   const AdaptiveSweep s = adaptive_sweep_from_json(doc, a.no_adaptive);
   if (!a.cell.empty()) return print_cell(s.cfg, a.cell);
   return run_map(s, a, nthreads);
