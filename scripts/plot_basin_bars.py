@@ -54,16 +54,21 @@ def draw(ax, rows, labels, outcome):
     ax.set_ylabel("basin stability: fraction %s (95 %% Wilson)" % rp.OUTCOME_LABELS[outcome])
 
 
-def main(argv=None):
-    args = parse_args(argv)
-    rp.output_paths(args)
+def make_figure(args):
+    """The figure of the maps args.maps."""
     labels = rp.input_labels(args.labels, args.maps, "maps")
     rows = [load_basin(p, args.outcome) for p in args.maps]
     fig, ax = rp.subplots(args)
     draw(ax, rows, labels, args.outcome)
     ax.set_title(args.title or "Basin stability over the sampled pushes")
     rp.provenance_footer(fig, [r[0] for r in rows], labels)
-    rp.save_figure(fig, args)
+    return fig
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    rp.output_paths(args)
+    rp.save_figure(make_figure(args), args)
     return 0
 
 

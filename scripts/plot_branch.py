@@ -131,14 +131,19 @@ def draw(axes, doc, rows, path):
         a_mu.set_title(rp.notation(rp.short_numbers("\n".join(notes))), loc="left", fontsize=7, color="#d62728")
 
 
-def main(argv=None):
-    args = parse_args(argv)
-    rp.output_paths(args)
+def make_figure(args):
+    """The figure of the branch at args.branch."""
     doc, rows = load_branch(args.branch)
     fig, axs = rp.subplots(args, 2, 2)
     draw([axs[0][0], axs[0][1], axs[1][0], axs[1][1]], doc, rows, args.branch)
     fig.suptitle(args.title or rp.notation("Gait branch along %s" % doc.get("param", "?")))
-    rp.save_figure(fig, args)
+    return fig
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    rp.output_paths(args)
+    rp.save_figure(make_figure(args), args)
     return 0
 
 

@@ -115,14 +115,19 @@ def draw(ax, doc, pts, xname, yname, path):
     ax.legend(loc="best", frameon=False, fontsize=7)
 
 
-def main(argv=None):
-    args = parse_args(argv)
-    rp.output_paths(args)
+def make_figure(args):
+    """The figure of the calibration at args.calibration."""
     doc, pts, lost = load_calibration(args.calibration, args.x, args.y)
     fig, ax = rp.subplots(args)
     draw(ax, doc, pts, args.x, args.y, args.calibration)
     fig.suptitle(args.title or "Calibration: %d candidates with values, %d lost" % (len(pts), lost), fontsize=10)
-    rp.save_figure(fig, args)
+    return fig
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    rp.output_paths(args)
+    rp.save_figure(make_figure(args), args)
     return 0
 
 

@@ -46,10 +46,9 @@ def summary(curve):
     return text
 
 
-def main(argv=None):
-    args = parse_args(argv)
-    curve = rp.CriticalCurve(args.curve)
-    rp.output_paths(args)  # fail on a bad extension before the work
+def make_figure(args, curve=None):
+    """The figure of the curve (curve, or the one at args.curve)."""
+    curve = curve or rp.CriticalCurve(args.curve)
     xk = curve.find_axis(args.xaxis)
     fig, ax = rp.subplots(args)
     handles = rp.draw_critical(ax, curve, xk, critical_on_y=not args.across)
@@ -65,7 +64,14 @@ def main(argv=None):
     if handles:
         ax.legend(handles=handles, loc="best", frameon=True, framealpha=0.85)
     rp.provenance_footer(fig, curve.doc)
-    rp.save_figure(fig, args)
+    return fig
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    curve = rp.CriticalCurve(args.curve)
+    rp.output_paths(args)  # fail on a bad extension before the work
+    rp.save_figure(make_figure(args, curve), args)
     return 0
 
 

@@ -179,7 +179,7 @@ def threshold_bracket(m, idx, j):
     else:
         step = 1 if abs(vals[-1]) >= abs(vals[0]) else -1
     k = j + step
-    while 0 <= k < len(vals) and line[k] == "undecided":
+    while 0 <= k < len(vals) and line[k] in ("undecided", rp.NOT_IN_SHARD):
         k += step
     if not 0 <= k < len(vals):
         return None, None
@@ -286,8 +286,9 @@ def class_label(m, c, count):
     return label
 
 
-def draw_scatter(m, args, paths):
-    """A list map: one dot per cell in its outcome's colour over two axes."""
+def draw_scatter(m, args):
+    """A list map: one dot per cell in its outcome's colour over two axes. (figure, where the
+    points are: draw_map)"""
     if args.slice:
         raise rp.InputError(m.path, "--slice applies to grids; a sampled map's cells are drawn together")
     if args.overlay != "none":
@@ -300,10 +301,13 @@ def draw_scatter(m, args, paths):
     x = m.cell_values[xk]
     y = m.cell_values[yk] if yk is not None else np.zeros(len(x))
     size = float(np.clip(3000.0 / max(len(x), 1), 4.0, 40.0))
-    for c in present:
+    for i, c in enumerate(present):
         sel = outcome == c
         ax.scatter(x[sel], y[sel], s=size, c=colors[c], edgecolors="none", label=class_label(m, c, int(sel.sum())),
-                   zorder=3)
+                   zorder=3).set_gid("outcome-points-%d" % i)
+    if (outcome == rp.NOT_IN_SHARD).any():  # a shard's map: the other shards' cells are not drawn
+        ax.scatter([], [], s=size, facecolors="none", edgecolors=rp.GREY,
+                   label=not_in_shard_label(int((outcome == rp.NOT_IN_SHARD).sum())))
     step = rp.step_period_range(m.doc)
     ax.set_xlabel(rp.axis_label(m.axes[xk], step))
     if yk is not None:
@@ -311,15 +315,15 @@ def draw_scatter(m, args, paths):
     else:
         ax.set_yticks([])
     sample = m.doc.get("sample") if isinstance(m.doc.get("sample"), dict) else None
-    what = ("%d sampled cells (%s, seed %s)" % (len(x), sample.get("method", "?"), sample.get("seed", "?"))
-            if sample else "%d cells" % len(x))
+    n = int((outcome != rp.NOT_IN_SHARD).sum())  # a shard's map: its own cells
+    what = ("%d sampled cells (%s, seed %s)" % (n, sample.get("method", "?"), sample.get("seed", "?"))
+            if sample else "%d cells" % n)
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0, frameon=False, alignment="left",
               title="outcome: cells" + (" (basin stability)" if sample else ""), markerscale=max(1.0, 6.0 / np.sqrt(size)))
     settings = push_settings(m)
     ax.set_title((args.title or "Survival map: " + what) + "".join("\n" + line for line in settings), loc="left")
     rp.provenance_footer(fig, m.doc)
-    rp.save_figure(fig, args)
-    return 0
+    return fig, {"kind": "scatter", "ax": ax, "xk": xk, "yk": yk, "x": x, "y": y, "size": size}
 
 
 def draw_phi_c_normal(ax, m, xk, yk, xe, ye, normal):
@@ -489,14 +493,15 @@ def draw_grid(ax, m, outcome, present, colors, xk, yk, xe, ye):
     """The cells in their outcome's colour and the axes' labels and ticks."""
     from matplotlib.colors import BoundaryNorm, ListedColormap
     code = {c: i for i, c in enumerate(present)}
-    codes = np.vectorize(lambda o: code[o])(outcome).astype(float)
+    # a shard's map holds only its own cells: the others (rp.NOT_IN_SHARD) are left blank
+    codes = np.ma.masked_invalid(np.vectorize(lambda o: code.get(o, np.nan), otypes=[float])(outcome))
     cmap = ListedColormap([colors[c] for c in present])
     norm = BoundaryNorm(np.arange(len(present) + 1) - 0.5, len(present))
     ny, nx = codes.shape
     ax.grid(False)
     small = nx <= 40 and ny <= 40
     ax.pcolormesh(xe, ye, codes, cmap=cmap, norm=norm, shading="flat", antialiased=False,
-                  edgecolors="white" if small else "none", linewidth=0.4 if small else 0)
+                  edgecolors="white" if small else "none", linewidth=0.4 if small else 0).set_gid("outcome-cells")
     ax.set_xlim(min(xe), max(xe))
     ax.set_ylim(min(ye), max(ye))
     step = rp.step_period_range(m.doc)
@@ -516,7 +521,8 @@ def draw_grid(ax, m, outcome, present, colors, xk, yk, xe, ye):
 
 
 def set_title(ax, m, idx, args):
-    fixed = ["%s = %s %s" % (m.axes[k]["name"], fmt_num(m.axes[k]["values"][i]), m.axes[k]["unit"])
+    fixed = [("%s = %s %s" % (m.axes[k]["name"], fmt_num(m.axes[k]["values"][i]),
+                              m.axes[k]["unit"] if m.axes[k]["unit"] != "1" else "")).rstrip()
              for k, i in enumerate(idx) if i is not None]
     horizon = m.markers.get("horizon")
     cfg = m.doc.get("config") if isinstance(m.doc.get("config"), dict) else {}
@@ -533,18 +539,19 @@ def set_title(ax, m, idx, args):
                  loc="left")
 
 
-def main(argv=None):
-    args = parse_args(argv)
-    m = rp.SurvivalMap(args.map)
-    if args.list:
-        for k, a in enumerate(m.axes):
-            v = m.cell_values[k] if m.is_list else a["values"]
-            print("%d: %s  path=%s  unit=%s  %d values %g..%g" % (
-                k, a["name"], a["path"], a["unit"] or "-", len(a["values"]), np.min(v), np.max(v)))
-        return 0
-    paths = rp.output_paths(args)  # fail on a bad extension before the work
+def not_in_shard_label(n):
+    """The legend's entry for the cells a shard's map does not hold."""
+    return "not in this shard (%d cells: run by the other shards)" % n
+
+
+def draw_map(args, m=None):
+    """The figure of a map (m, or the map at args.map) and where its cells are drawn: (figure,
+    {"kind": "grid", "ax", "xk", "yk", "idx", "xe", "ye"}) for a grid, whose drawn cell [iy, ix]
+    spans xe[ix]..xe[ix + 1] x ye[iy]..ye[iy + 1] in data coordinates of ax at the slice idx;
+    (figure, {"kind": "scatter", "ax", "xk", "yk", "x", "y", "size"}) for a list map."""
+    m = m or rp.SurvivalMap(args.map)
     if m.is_list:
-        return draw_scatter(m, args, paths)
+        return draw_scatter(m, args)
     xk, yk = choose_axes(m, args)
     drawn = [k for k in (xk, yk) if k is not None]
     idx = slice_indices(m, args, drawn)
@@ -567,6 +574,9 @@ def main(argv=None):
     handles = [Patch(facecolor=colors[c], edgecolor="none",
                      label="%s (%d)" % (rp.OUTCOME_LABELS.get(c, c), int((outcome == c).sum())))
                for c in present]
+    if (outcome == rp.NOT_IN_SHARD).any():
+        handles.append(Patch(facecolor="white", edgecolor=rp.GREY,
+                             label=not_in_shard_label(int((outcome == rp.NOT_IN_SHARD).sum()))))
     handles += draw_phi_c_normal(ax, m, xk, yk, xe, ye, normal)
     if not args.no_threshold:
         handles += draw_threshold(ax, m, idx, xk, yk)
@@ -589,6 +599,20 @@ def main(argv=None):
         legend([h] if h is not None else [])
     else:
         legend([])
+    return fig, {"kind": "grid", "ax": ax, "xk": xk, "yk": yk, "idx": idx, "xe": xe, "ye": ye}
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    m = rp.SurvivalMap(args.map)
+    if args.list:
+        for k, a in enumerate(m.axes):
+            v = m.cell_values[k] if m.is_list else a["values"]
+            print("%d: %s  path=%s  unit=%s  %d values %g..%g" % (
+                k, a["name"], a["path"], a["unit"] or "-", len(a["values"]), np.min(v), np.max(v)))
+        return 0
+    rp.output_paths(args)  # fail on a bad extension before the work
+    fig, _ = draw_map(args, m)
     rp.save_figure(fig, args)
     return 0
 

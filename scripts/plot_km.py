@@ -28,8 +28,9 @@ def parse_args(argv=None):
     return p.parse_args(argv)
 
 
-def load_report(path):
-    doc = rp.load_json(path)
+def load_report(path, doc=None):
+    """(report, its survival table's columns) of the report at path (or doc, read from there)."""
+    doc = rp.load_json(path) if doc is None else doc
     if not isinstance(doc, dict) or doc.get("kind") != KIND:
         raise rp.InputError(path, "not a reinit mfpt report (field 'kind' is not '%s')" % KIND)
     surv = rp.need(doc, "survival", path, dict)
@@ -66,16 +67,21 @@ def draw(ax, docs, labels):
     ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.14), frameon=False, fontsize=7)
 
 
-def main(argv=None):
-    args = parse_args(argv)
-    rp.output_paths(args)
+def make_figure(args, docs=None):
+    """The figure of the reports (docs: load_report's of args.reports, read there when None)."""
     labels = rp.input_labels(args.labels, args.reports, "reports")
-    docs = [load_report(p) for p in args.reports]
+    docs = docs or [load_report(p) for p in args.reports]
     fig, ax = rp.subplots(args)
     draw(ax, docs, labels)
     ax.set_title(args.title or "Kaplan-Meier survival under the push process (95 % bands)")
     rp.provenance_footer(fig, [doc for doc, _ in docs], labels)
-    rp.save_figure(fig, args)
+    return fig
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    rp.output_paths(args)
+    rp.save_figure(make_figure(args), args)
     return 0
 
 

@@ -343,18 +343,51 @@ def leg_points(traj, body, i=None):
 # survival maps
 
 
+# the outcome of a cell that a shard's map does not hold (SurvivalMap with shard=True): no class
+NOT_IN_SHARD = "not_in_shard"
+
+
+def expand_shard(doc, path):
+    """A shard's map (its cells' results and their `cell_index`) as the whole map's: every
+    results list over all cells, the other shards' cells NOT_IN_SHARD (outcome) and null."""
+    index = need(doc, "cell_index", path, list)
+    cells = need(doc, "cells", path, "number")
+    if not all(isinstance(i, int) and not isinstance(i, bool) and 0 <= i < cells for i in index) \
+            or len(set(index)) != len(index):
+        raise InputError(path, "field 'cell_index' should list distinct cell numbers below 'cells' (%d)" % cells)
+    out = dict(doc)
+    out["results"] = {}
+    for f, vals in need(doc, "results", path, dict).items():
+        if not isinstance(vals, list) or len(vals) != len(index):
+            raise InputError(path, "field 'results.%s' should hold one entry per 'cell_index' (%d)" % (f, len(index)))
+        full = [NOT_IN_SHARD if f == "outcome" else None] * int(cells)
+        for i, v in zip(index, vals):
+            full[i] = v
+        out["results"][f] = full
+    del out["cell_index"]
+    return out
+
+
 class SurvivalMap:
-    """A `reinit sweep` survival map; results reshaped to the grid (C order)."""
+    """A `reinit sweep` survival map; results reshaped to the grid (C order). A shard's map is
+    refused unless shard=True, which reads it as the whole map with the other shards' cells
+    NOT_IN_SHARD (expand_shard); `missing` marks those (None for a whole map). doc: the map
+    already read from path."""
 
     RESULT_FIELDS = ("outcome", "bsps_survived", "time_to_fall", "distance", "min_hip_height",
                      "steps_to_recover")
 
-    def __init__(self, path):
+    def __init__(self, path, doc=None, shard=False):
         self.path = path
-        doc = load_document(path, MAP_FORMAT, MAP_VERSIONS, "a survival map of 'reinit sweep'")
+        if doc is None:
+            doc = load_document(path, MAP_FORMAT, MAP_VERSIONS, "a survival map of 'reinit sweep'")
+        self.shard = None
         if "cell_index" in doc:  # a shard holds its own cells only (docs/sweep.md)
-            raise InputError(path, "a shard map (field 'cell_index': one shard's cells); merge the shards "
-                                   "first: reinit merge -o map.json SHARD...")
+            if not shard:
+                raise InputError(path, "a shard map (field 'cell_index': one shard's cells); merge the shards "
+                                       "first: reinit merge -o map.json SHARD...")
+            self.shard = doc
+            doc = expand_shard(doc, path)
         self.doc = doc
         axes = need(doc, "axes", path, list)
         if not axes:
@@ -420,7 +453,9 @@ class SurvivalMap:
                 except (TypeError, ValueError):
                     raise InputError(path, "field 'results.%s' holds a non-numeric value" % f)
             self.results[f] = arr.reshape(self.shape)
-        unknown = sorted(set(self.results["outcome"].ravel()) - set(self.classes))
+        unknown = sorted(set(self.results["outcome"].ravel()) - set(self.classes) -
+                         ({NOT_IN_SHARD} if self.shard is not None else set()))
+        self.missing = self.results["outcome"] == NOT_IN_SHARD if self.shard is not None else None
         if unknown:
             raise InputError(path, "field 'results.outcome' holds %s, not in 'outcome_classes'"
                              % ", ".join(repr(u) for u in unknown))
