@@ -92,6 +92,8 @@ list(REMOVE_ITEM REINIT_CLI_SOURCES ${CMAKE_SOURCE_DIR}/cli/main.cpp)
 add_library(reinit_cli STATIC ${REINIT_CLI_SOURCES})
 target_link_libraries(reinit_cli PUBLIC reinit_sweep reinit_optimizer CLI11::CLI11)
 target_compile_options(reinit_cli PRIVATE ${REINIT_WARNINGS})
+# reinit report runs scripts/report.py of this checkout (or $REINIT_SCRIPTS)
+target_compile_definitions(reinit_cli PRIVATE REINIT_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
 add_executable(reinit cli/main.cpp)
 target_link_libraries(reinit PRIVATE reinit_cli)
 target_compile_options(reinit PRIVATE ${REINIT_WARNINGS})
@@ -154,7 +156,7 @@ if(REINIT_BUILD_TESTS)
   add_test(NAME python_plots
            COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_SOURCE_DIR}/tests/python -v)
   set_tests_properties(python_plots PROPERTIES TIMEOUT 600
-    ENVIRONMENT "REINIT_BINARY=$<TARGET_FILE:reinit>;MPLBACKEND=Agg;REINIT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+    ENVIRONMENT "REINIT_BINARY=$<TARGET_FILE:reinit>;MPLBACKEND=Agg;REINIT_SOURCE_DIR=${CMAKE_SOURCE_DIR};REINIT_TEST_OUTPUT=${CMAKE_BINARY_DIR}/test_output")
 
   # the Python package against the executable: same bits, validation, GIL, Ctrl-C, progress
   if(REINIT_BUILD_PYTHON)

@@ -35,6 +35,7 @@ Subcommand add_branch(CLI::App& app);    // cli/cmd_branch.cpp
 Subcommand add_mfpt(CLI::App& app);      // cli/cmd_mfpt.cpp
 Subcommand add_policy(CLI::App& app);    // cli/cmd_policy.cpp
 Subcommand add_calibrate(CLI::App& app);  // cli/cmd_calibrate.cpp
+Subcommand add_report(CLI::App& app);     // cli/cmd_report.cpp
 
 // while alive, SIGINT and SIGTERM (Ctrl-C, scancel, Slurm preemption) set flag() so a long
 // command can stop cleanly with what it has; a second signal ends the process. The previous

@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
   const std::vector<cli::Subcommand> subs = {cli::add_simulate(app), cli::add_snapshot(app), cli::add_defaults(app),
                                              cli::add_sweep(app),    cli::add_merge(app),    cli::add_critical(app),
                                              cli::add_optimize(app), cli::add_branch(app),   cli::add_mfpt(app),
-                                             cli::add_policy(app),   cli::add_calibrate(app)};
+                                             cli::add_policy(app),   cli::add_calibrate(app),
+                                             cli::add_report(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

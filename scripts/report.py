@@ -171,11 +171,15 @@ def parse_estimate(path):
         raise rp.InputError(path, "no line 'estimated wall time ...': not what a --dry-run prints")
     threads = re.search(r"with (\d+) thread", line)
     rest = line.split(":", 1)[1]
+    # the central estimate, in seconds: "12s (12.3 s; ...)" (an adaptive map's "in all 2s (1.51 s; ...)")
+    central = re.match(r"\s*(?:in all )?\S+(?: days)? \(([\d.]+(?:e[-+]?\d+)?) s[;)]", rest)
     tokens = re.findall(r"\d+h\d+m|\d+m\d+s|[\d.]+(?:e[-+]?\d+)? days|\d+s\b", rest)
-    if "search" in rest and "final stage" in rest and len(tokens) >= 2:
+    if central:
+        secs = float(central.group(1))
+    elif "search" in rest and "final stage" in rest and len(tokens) >= 2:
         secs = duration_s(tokens[0]) + duration_s(tokens[1])
-    elif "in all" in rest:
-        m = re.search(r"at most (\S+(?: days)?) in all", rest)
+    elif "in all" in rest:  # no central estimate: the bound
+        m = re.search(r"(\S+(?: days)?) in all", rest)
         secs = duration_s(m.group(1)) if m else None
     else:
         secs = duration_s(tokens[0]) if tokens else None
