@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "core/engine/report.h"
+#include "sweep/config/axis_values.h"
 #include "sweep/store/shard_merge.h"
 
 namespace reinit {
@@ -58,6 +59,95 @@ std::string csv_field(const Json& v) {
 
 }  // namespace
 
+// the checksum a curve keeps of point p's result
+std::string point_checksum(size_t p, const Json& r) { return fnv1a_hex(Json::array({p, r}).dump()); }
+
+Json point_checksums(const Json& results) {
+  Json sums = Json::array();
+  for (size_t p = 0; p < results.size(); ++p) sums.push_back(results[p].is_null() ? Json(nullptr) : Json(point_checksum(p, results[p])));
+  return sums;
+}
+
+// "" or why point r cannot come from a search on this curve's critical axis: a status, an
+// outcome or a count a search does not give, or a value off the axis's lattice
+class PointCheck {
+ public:
+  explicit PointCheck(const Json& ca)
+      : values_(AxisValues::linspace(ca.at("start").get<double>(), ca.at("stop").get<double>(), ca.at("values").get<size_t>())),
+        n_(ca.at("values").get<size_t>()), bands_(ca.at("bands").get<bool>()) {}
+
+  std::string problem(const Json& r) const {
+    if (!r.is_object()) return "not an object";
+    const Json& st = r.value("status", Json());
+    if (!st.is_string()) return "status missing";
+    const std::string s = st.get<std::string>();
+    if (bands_ != (s == "bands")) return "status '" + s + "' in a " + (bands_ ? "bands" : "boundary") + " search";
+    if (s != "bands" && s != "boundary" && s != "all_walk" && s != "fails_at_start") return "unknown status '" + s + "'";
+    long long runs = 0, probes = 0;
+    if (!integer_in(r.value("runs", Json()), 1, static_cast<long long>(n_), runs)) return "runs not a count of lattice values";
+    if (!integer_in(r.value("probe_runs", Json()), 0, runs, probes)) return "probe_runs not within runs";
+    if (s == "bands") return bands_problem(r.value("bands", Json()));
+    long k_s = -1, k_f = -1;
+    std::string bad = lattice(r.value("survived", Json()), k_s, "survived");
+    if (bad.empty()) bad = lattice(r.value("fell", Json()), k_f, "fell");
+    if (!bad.empty()) return bad;
+    const bool need_s = s != "fails_at_start", need_f = s != "all_walk";
+    if ((k_s >= 0) != need_s || (k_f >= 0) != need_f) return "survived/fell do not fit status '" + s + "'";
+    if (k_s >= 0 && k_f >= 0 && k_f <= k_s) return "fell not above survived";
+    if (!fall_class(r.value("outcome", Json()), need_f)) return "outcome not a fall's class";
+    const Json& isl = r.value("islands", Json());
+    if (!isl.is_array()) return "islands missing";
+    for (const Json& v : isl) {
+      long k = -1;
+      if (!lattice(v, k, "islands").empty() || k <= k_f) return "an island off the lattice or not above fell";
+    }
+    return "";
+  }
+
+ private:
+  // v null (k = -1) or a lattice value (its index k)
+  std::string lattice(const Json& v, long& k, const char* what) const {
+    k = -1;
+    if (v.is_null()) return "";
+    if (!v.is_number()) return std::string(what) + " not a number";
+    const double x = v.get<double>(), lo = values_.at(0), hi = values_.at(n_ - 1);
+    const double step = n_ > 1 ? (hi - lo) / static_cast<double>(n_ - 1) : 1.0;
+    const long i = std::lround((x - lo) / step);
+    if (i < 0 || i >= static_cast<long>(n_) || values_.at(static_cast<size_t>(i)) != x)
+      return std::string(what) + " " + format_number(x) + " is not a value of the critical axis's lattice";
+    k = i;
+    return "";
+  }
+  static bool fall_class(const Json& o, bool present) {
+    if (!present) return o.is_null();
+    if (!o.is_string()) return false;
+    for (const Json& c : outcome_classes_json())
+      if (c == o && o != "walking") return true;
+    return false;
+  }
+  std::string bands_problem(const Json& bands) const {
+    if (!bands.is_array()) return "bands missing";
+    long prev_to = -1;
+    for (const Json& b : bands) {
+      if (!b.is_object()) return "a band is not an object";
+      long f = -1, t = -1, lo = -1, hi = -1;
+      std::string bad = lattice(b.value("from", Json()), f, "from");
+      if (bad.empty()) bad = lattice(b.value("to", Json()), t, "to");
+      if (bad.empty()) bad = lattice(b.value("below", Json()), lo, "below");
+      if (bad.empty()) bad = lattice(b.value("above", Json()), hi, "above");
+      if (!bad.empty()) return bad;
+      if (f < 0 || t < f || f <= prev_to || (lo >= 0 && lo >= f) || (hi >= 0 && hi <= t)) return "a band's ends out of order";
+      if (!fall_class(b.value("outcome_below", Json()), lo >= 0) || !fall_class(b.value("outcome_above", Json()), hi >= 0))
+        return "a band's outcomes not a fall's class";
+      prev_to = t;
+    }
+    return "";
+  }
+  AxisValues values_;
+  size_t n_;
+  bool bands_;
+};
+
 bool is_curve(const Json& doc) { return doc.is_object() && doc.contains("format") && doc["format"] == kFormat; }
 
 Json curve_to_json(const CriticalConfig& cfg, const CriticalRun& r) {
@@ -85,6 +175,7 @@ Json curve_to_json(const CriticalConfig& cfg, const CriticalRun& r) {
   j["results"] = Json::array();
   for (size_t p = 0; p < r.points.size(); ++p)
     j["results"].push_back(r.points[p].done ? point_json(cfg, p, r.points[p]) : Json(nullptr));
+  j["point_checksums"] = point_checksums(j["results"]);
   set_closing_blocks(j, lat, r.snapshots, r.run, r.sharded ? &r.shard : nullptr, cfg.echo);
   return j;
 }
@@ -139,12 +230,26 @@ Json merge_curves(const std::vector<Json>& shards, const std::vector<std::string
   const ShardSet set = check_shard_set(shards, names, "points", mixed_builds);
   Json out = shards[0];
   const size_t n = out["points"].get<size_t>();
+  for (size_t s = 0; s < shards.size(); ++s) {
+    const Json& j = shards[s];
+    if (!j.contains("config") || fnv1a_hex(j["config"].dump()) != j["config_hash"].get<std::string>())
+      throw ConfigError(names[s], "config: missing or does not match config_hash (the curve was edited)");
+    if (!j.contains("point_checksums") || !j["point_checksums"].is_array() || j["point_checksums"].size() != n)
+      throw ConfigError(names[s], "point_checksums: missing, or not one per point");
+  }
+  const PointCheck check(out.at("critical_axis"));
   for (size_t p = 0; p < n; ++p) {
     const size_t d = set.doc_of[p % static_cast<size_t>(set.count)];
     const Json& r = shards[d]["results"][p];
-    if (!r.is_object()) throw ConfigError(names[d], "point " + std::to_string(p) + " has no result: the shard did not finish");
+    const std::string at = "point " + std::to_string(p) + ": ";
+    if (!r.is_object()) throw ConfigError(names[d], at + "no result: the shard did not finish");
+    if (shards[d]["point_checksums"][p] != Json(point_checksum(p, r)))
+      throw ConfigError(names[d], at + "does not match its checksum (the point was edited)");
+    const std::string bad = check.problem(r);
+    if (!bad.empty()) throw ConfigError(names[d], at + "a result no search gives (" + bad + ")");
     out["results"][p] = r;
   }
+  out["point_checksums"] = point_checksums(out["results"]);
   merge_snapshots(out, shards);
   out["run"] = merged_run(shards, set.count);
   return out;

@@ -86,6 +86,28 @@ Json record_to_json(const MfptRecord& r) {
               {"censored", r.censored()}, {"pushes", pushes}, {"phi_c", r.phi_c}};
 }
 
+std::string record_problem(const MfptRecord& r, const MfptConfig& cfg) {
+  const int max_steps = cfg.sc.push_process.max_steps;
+  const double end = cfg.sc.stop.duration + cfg.sc.dt;
+  const auto num = [](double v) { return format_number(v); };
+  if (r.index >= cfg.realisations)
+    return "realisation " + std::to_string(r.index) + " of " + std::to_string(cfg.realisations);
+  if (r.steps > max_steps) return "steps " + std::to_string(r.steps) + " past max_steps " + std::to_string(max_steps);
+  if (!(r.seconds >= 0) || r.seconds > end) return "seconds " + num(r.seconds) + " outside [0, stop.duration " + num(cfg.sc.stop.duration) + "]";
+  if (r.phi_c.size() > static_cast<size_t>(r.steps) + 1)
+    return std::to_string(r.phi_c.size()) + " phi_c values for " + std::to_string(r.steps) + " steps";
+  for (double v : r.phi_c)
+    if (!(std::fabs(v) <= kPi / 2)) return "phi_c " + num(v) + " outside [-pi/2, pi/2]";
+  for (const ProcessPush& p : r.pushes) {
+    if (p.bsp < 0 || p.bsp > r.steps) return "a push after BSP " + std::to_string(p.bsp) + " of " + std::to_string(r.steps) + " steps";
+    if (!(p.onset >= 0) || p.onset > r.seconds + cfg.sc.dt) return "a push at " + num(p.onset) + " s, after the record's end";
+    if (!(p.duration > 0) || !std::isfinite(p.force)) return "a push of duration " + num(p.duration) + " s, force " + num(p.force);
+  }
+  return "";
+}
+
+std::string record_checksum(const Json& record) { return fnv1a_hex(record.dump()); }
+
 MfptRecord record_from_json(const Json& j) {
   MfptRecord r;
   r.done = true;

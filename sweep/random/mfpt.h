@@ -42,6 +42,12 @@ struct MfptRecord {
 MfptRecord mfpt_record(int index, const RunResult& r);
 Json record_to_json(const MfptRecord& r);
 MfptRecord record_from_json(const Json& j);  // std::runtime_error if it is not one
+// "" or why a record cannot come from a run of cfg (steps past max_steps, a time past
+// stop.duration, a push after the record's end, a phi_c no knee can take, ...): a journal line
+// or a shard's record with values no run gives is refused even when its checksum matches
+std::string record_problem(const MfptRecord& r, const MfptConfig& cfg);
+// the checksum a report keeps of each record (FNV-1a of its JSON, 16 hex digits)
+std::string record_checksum(const Json& record);
 
 struct MfptRun {
   std::vector<MfptRecord> records;  // by index; done for those this run (or its journal) holds

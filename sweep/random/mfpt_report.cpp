@@ -78,7 +78,10 @@ Json mfpt_to_json(const MfptConfig& cfg, const MfptRun& r) {
                     {"rk4_steps", r.rk4_steps},
                     {"engine", r.engine},
                     {"simd", simd_target()}};
+  Json sums = Json::array();
+  for (const Json& j : recs) sums.push_back(record_checksum(j));
   doc["records"] = recs;
+  doc["record_checksums"] = sums;
   return doc;
 }
 
@@ -103,6 +106,29 @@ std::string mfpt_csv(const Json& doc) {
 
 bool is_mfpt(const Json& doc) { return doc.is_object() && doc.contains("kind") && doc["kind"] == "reinit-mfpt"; }
 
+namespace {
+
+// a shard's config: its config against config_hash, read back as an mfpt config
+MfptConfig shard_config(const Json& doc, const std::string& path) {
+  if (!doc.contains("config") || !doc["config"].is_object() || !doc.contains("config_hash") || !doc["config_hash"].is_string())
+    throw ConfigError(path, "config, config_hash: missing");
+  if (fnv1a_hex(doc["config"].dump()) != doc["config_hash"].get<std::string>())
+    throw ConfigError(path, "config: does not match config_hash " + doc["config_hash"].get<std::string>() + " (the report was edited)");
+  const Json& c = doc["config"];
+  try {
+    Json flat = c.at("scenario");
+    flat["realisations"] = c.at("realisations");
+    flat["seed"] = c.at("seed");
+    if (flat.contains("push_process") && flat["push_process"].is_object())  // both set by reinit mfpt
+      for (const char* k : {"seed", "realisation"}) flat["push_process"].erase(k);
+    return mfpt_from_json(flat);
+  } catch (const std::exception& e) {
+    throw ConfigError(path, std::string("config: not an mfpt config (") + e.what() + ")");
+  }
+}
+
+}  // namespace
+
 Json merge_mfpt(const std::vector<Json>& docs, const std::vector<std::string>& paths, bool allow_mixed) {
   const ShardSet set = check_shard_set(docs, paths, "realisations", allow_mixed);
   const size_t R = docs[0]["realisations"].get<size_t>();
@@ -110,28 +136,47 @@ Json merge_mfpt(const std::vector<Json>& docs, const std::vector<std::string>& p
   for (size_t s = 0; s < docs.size(); ++s) {
     if (!is_mfpt(docs[s]) || !docs[s].contains("records") || !docs[s]["records"].is_array())
       throw ConfigError(paths[s], "not a reinit mfpt document (kind, records)");
+    const MfptConfig cfg = shard_config(docs[s], paths[s]);
+    const Json& records = docs[s]["records"];
+    const Json* sums = docs[s].contains("record_checksums") ? &docs[s]["record_checksums"] : nullptr;
+    if (!sums || !sums->is_array() || sums->size() != records.size())
+      throw ConfigError(paths[s], "record_checksums: missing, or not one per record");
     const int idx = docs[s]["run"]["shard"]["index"].get<int>();
-    for (const Json& j : docs[s]["records"]) {
+    for (size_t k = 0; k < records.size(); ++k) {
+      const Json& j = records[k];
+      const Json& ix = j.is_object() ? j.value("index", Json()) : Json();
+      const std::string at = "records[" + std::to_string(k) + "]" + (ix.is_number_integer() ? " (realisation " + ix.dump() + ")" : "") + ": ";
+      if ((*sums)[k] != Json(record_checksum(j)))
+        throw ConfigError(paths[s], at + "does not match its checksum (the record was edited)");
       MfptRecord r;
       try {
         r = record_from_json(j);
       } catch (const std::exception& e) {
-        throw ConfigError(paths[s], std::string("records: ") + e.what());
+        throw ConfigError(paths[s], at + e.what());
       }
       if (r.index < 0 || static_cast<size_t>(r.index) >= R || r.index % set.count != idx || recs[static_cast<size_t>(r.index)].done)
-        throw ConfigError(paths[s], "records: realisation " + std::to_string(r.index) + " is not one of shard " +
+        throw ConfigError(paths[s], at + "realisation " + std::to_string(r.index) + " is not one of shard " +
                                         std::to_string(idx) + "/" + std::to_string(set.count) + " (or is given twice)");
+      const std::string bad = record_problem(r, cfg);
+      if (!bad.empty()) throw ConfigError(paths[s], at + "a value no run of its config gives (" + bad + ")");
       recs[static_cast<size_t>(r.index)] = r;
     }
   }
   std::vector<MfptRecord> done;
-  Json out = docs[0], all = Json::array();
-  for (const MfptRecord& r : recs)
-    if (r.done) done.push_back(r), all.push_back(record_to_json(r));
+  Json out = docs[0], all = Json::array(), sums = Json::array();
+  for (size_t i = 0; i < R; ++i) {
+    const MfptRecord& r = recs[i];
+    if (!r.done)
+      throw ConfigError(paths[set.doc_of[i % static_cast<size_t>(set.count)]],
+                        "records: realisation " + std::to_string(i) + " is missing (every realisation 0.." +
+                            std::to_string(R - 1) + " must be in its shard exactly once; did the shard finish?)");
+    done.push_back(r), all.push_back(record_to_json(r)), sums.push_back(record_checksum(all.back()));
+  }
   const int max_steps = out["config"]["scenario"]["push_process"]["max_steps"].get<int>();
   out.update(mfpt_estimates(done, max_steps));
   out["run"] = merged_run(docs, set.count);
   out["records"] = all;
+  out["record_checksums"] = sums;
   return out;
 }
 

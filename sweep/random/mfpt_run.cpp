@@ -43,7 +43,7 @@ class MfptJournal {
   void sync() { ::fdatasync(fd_); }
 
  private:
-  void load(const Json& want, const Shard& shard, std::vector<MfptRecord>& recs, size_t& loaded);
+  void load(const Json& want, const MfptConfig& cfg, const Shard& shard, std::vector<MfptRecord>& recs, size_t& loaded);
   std::string path_;
   int fd_ = -1;
 };
@@ -62,14 +62,15 @@ MfptJournal::MfptJournal(const std::string& path, const MfptConfig& cfg, const S
     throw ConfigError(path, "another reinit mfpt is writing this journal (same output path); wait for it or use another -o");
   }
   try {
-    load(want, shard, recs, loaded);
+    load(want, cfg, shard, recs, loaded);
   } catch (...) {
     ::close(fd_);
     throw;
   }
 }
 
-void MfptJournal::load(const Json& want, const Shard& shard, std::vector<MfptRecord>& recs, size_t& loaded) {
+void MfptJournal::load(const Json& want, const MfptConfig& cfg, const Shard& shard, std::vector<MfptRecord>& recs,
+                       size_t& loaded) {
   const std::string text = journal_io::read_all(fd_, path_);
   const size_t nl = text.find('\n');
   const Json h = Json::parse(nl == std::string::npos ? std::string() : text.substr(0, nl), nullptr, false);
@@ -97,6 +98,8 @@ void MfptJournal::load(const Json& want, const Shard& shard, std::vector<MfptRec
     }
     if (r.index >= static_cast<int>(recs.size()) || !shard.owns(static_cast<size_t>(r.index)))
       throw ConfigError(path_, where + ": realisation " + std::to_string(r.index) + " is not one of this run" + kRemedy);
+    const std::string bad = record_problem(r, cfg);
+    if (!bad.empty()) throw ConfigError(path_, where + ": a value no run of this config gives (" + bad + ")" + kRemedy);
     if (!recs[static_cast<size_t>(r.index)].done) ++loaded;
     recs[static_cast<size_t>(r.index)] = r;
     pos = good_end = e + 1;

@@ -16,8 +16,7 @@ test cannot pass because of the harness (a journal this build does not accept, a
 does not merge): only the one edited value differs between the two.
 
 Known defects are tests written as they should be and marked @unittest.expectedFailure with the
-defect named beside them: the branch and calibrate journals have no checksum, and merge checks
-no checksum of a critical shard curve's points or of an mfpt shard report's records.
+defect named beside them: the branch and calibrate journals have no checksum.
 
 Run with
   REINIT_BINARY=build/release/reinit REINIT_SOURCE_DIR=. \
@@ -487,9 +486,7 @@ class CriticalShardCurve(ShardCase, unittest.TestCase):
         r = merged["results"][self.edited_point]
         return " (the merged curve has survived %r, fell %r at point %d)" % (r["survived"], r["fell"], self.edited_point)
 
-    # DEFECT: a critical curve has no checksum of its points; merge (merge_curves in
-    # sweep/boundary/critical_curve.cpp) copies each shard's points as they are
-    @unittest.expectedFailure
+    # a critical curve keeps a checksum per point (point_checksums), which merge checks
     def test_edited_shard_is_refused(self):
         self.check_edit_refused()
 
@@ -510,10 +507,8 @@ class MfptShardReport(ShardCase, unittest.TestCase):
             true = json.load(f)["mfpt_steps"]["estimate"]
         return " (the merged MFPT is %r steps; from the unedited shards %r)" % (merged["mfpt_steps"]["estimate"], true)
 
-    # DEFECT: an mfpt report has no checksum of its records; merge (merge_mfpt in
-    # sweep/random/mfpt_report.cpp) checks their types and indices only, and the merged MFPT
-    # is computed from the edited steps
-    @unittest.expectedFailure
+    # an mfpt report keeps a checksum per record (record_checksums), which merge checks, with the
+    # record's values against its config and every realisation present once
     def test_edited_shard_is_refused(self):
         self.check_edit_refused()
 
