@@ -160,25 +160,45 @@ struct BranchJournal {
   std::vector<Json> snaps;  // the "snapshot" block of each row (null when lost)
 };
 
-// the finished values of an interrupted run of the same branch; a torn last line is dropped
-BranchJournal read_branch_journal(const std::string& path, const Json& key) {
+// "" or why a journalled row cannot be value i of this branch: another value, or numbers no
+// walk of the gait gives
+std::string branch_row_problem(const BranchSpec& s, int i, const Json& row) {
+  if (!row.is_object() || row.value("index", Json()) != Json(i)) return "not the row of value " + std::to_string(i);
+  if (row.value("value", Json()) != Json(s.value(i))) return "its value is not " + format_number(s.value(i));
+  const auto in = [](const Json& v, double lo, double hi) { return v.is_number() && v.get<double>() >= lo && v.get<double>() <= hi; };
+  if (row.contains("walking") && row["walking"].contains("speed") && !in(row["walking"]["speed"], 0.0, 10.0))
+    return "a walking speed no gait has";
+  if (row.contains("stability") && row["stability"].contains("dominant_modulus") &&
+      !row["stability"]["dominant_modulus"].is_null() && !in(row["stability"]["dominant_modulus"], 0.0, 1e6))
+    return "a multiplier modulus no map gives";
+  if (row.contains("critical") && row["critical"].contains("survived_N") && !row["critical"]["survived_N"].is_null() &&
+      !in(row["critical"]["survived_N"], 0.0, s.critical_max))
+    return "a critical push outside [0, " + format_number(s.critical_max) + "] N";
+  return "";
+}
+
+// the finished values of an interrupted run of the same branch, each line against its
+// checksum and its row against the branch; a torn last line is dropped
+BranchJournal read_branch_journal(const std::string& path, const Json& key, const BranchSpec& s) {
   BranchJournal j;
-  for (const std::string& line : journal_io::keyed_lines(path, "branch_journal", key, "not this branch run's journal")) {
-    try {
-      Json e = Json::parse(line);
-      if (e.at("index").get<size_t>() != j.rows.size()) break;
-      j.rows.push_back(e.at("row"));
-      j.snaps.push_back(e.at("snapshot"));
-    } catch (const Json::exception&) {
-      break;
-    }
+  const std::vector<Json> entries = journal_io::checked_entries(path, "branch_journal", key, "not this branch run's journal");
+  for (size_t k = 0; k < entries.size(); ++k) {
+    const Json& e = entries[k];
+    const int i = static_cast<int>(j.rows.size());
+    const std::string bad = e.is_object() && e.value("index", Json()) == Json(i) && e.contains("row") && e.contains("snapshot")
+                                ? branch_row_problem(s, i, e["row"])
+                                : "not value " + std::to_string(i) + "'s entry";
+    if (!bad.empty())
+      throw ConfigError(path, "line " + std::to_string(k + 2) + ": " + bad + ": remove that line (and those after it) to redo it");
+    j.rows.push_back(e["row"]);
+    j.snaps.push_back(e["snapshot"]);
   }
   return j;
 }
 
 void append_branch_journal(const std::string& path, const Json& e) {
   std::ofstream o(path, std::ios::app);
-  o << e.dump() << "\n";
+  o << journal_io::checked_line(e);
   o.flush();
   if (!o) throw std::runtime_error("cannot append to the journal '" + path + "'");
 }
@@ -210,7 +230,8 @@ Documented branch_document(const Scenario& base, const BranchSpec& s, const std:
                            const std::string& journal, const std::atomic<bool>* stop,
                            const std::function<void(size_t, size_t, const Json& row)>& on_value) {
   const auto t0 = std::chrono::steady_clock::now();
-  BranchJournal j = read_branch_journal(journal, branch_key(base, s));
+  BranchJournal j = read_branch_journal(journal, branch_key(base, s), s);
+  const journal_io::Lock lock(journal, "branch");
   const size_t resumed = j.rows.size(), total = static_cast<size_t>(s.steps) + 1;
   Snapshot prev;
   bool have_prev = false;

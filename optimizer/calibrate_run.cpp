@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <map>
+#include <memory>
 #include <mutex>
 
 #include "core/engine/report.h"
@@ -53,19 +54,64 @@ std::string bits_key(const std::vector<double>& u) {
   return k;
 }
 
+// the point whose bits_key is k; false when k is not one
+bool from_bits_key(const std::string& k, size_t n, std::vector<double>& u) {
+  u.clear();
+  std::istringstream in(k);
+  std::string word;
+  while (in >> word) {
+    if (word.size() != 16 || word.find_first_not_of("0123456789abcdef") != std::string::npos) return false;
+    const uint64_t b = std::stoull(word, nullptr, 16);
+    double v;
+    std::memcpy(&v, &b, sizeof v);
+    u.push_back(v);
+  }
+  return u.size() == n && bits_key(u) == k;
+}
+
+// "" or why a journal entry cannot be an evaluation of this calibration: another stage, a point
+// outside the unit box or whose parameters are not its own, an objective no evaluation gives
+std::string entry_problem(const CalibrateConfig& c, const Json& e) {
+  if (!e.is_object() || !e.contains("stage") || !e.contains("u_bits") || !e.contains("x") || !e.contains("eval"))
+    return "not an evaluation (stage, u_bits, x, eval)";
+  if (e["stage"] != "search" && e["stage"] != "final") return "unknown stage " + e["stage"].dump();
+  std::vector<double> u;
+  if (!e["u_bits"].is_string() || !from_bits_key(e["u_bits"].get<std::string>(), c.parameters.size(), u))
+    return "u_bits is not a point of " + std::to_string(c.parameters.size()) + " parameters";
+  for (double v : u)
+    if (!(v >= 0.0 && v <= 1.0)) return "a point outside the search box";
+  if (e["x"] != Json(to_x(c, u))) return "x is not the parameters of its point";
+  const Json& ev = e["eval"];
+  if (!ev.is_object() || !ev.contains("objective") || !ev["objective"].is_number()) return "eval has no objective";
+  const double f = ev["objective"].get<double>();
+  if (!(f >= 0.0) || !std::isfinite(f)) return "objective " + format_number(f) + " below 0 (a sum of penalties)";
+  // the objective is the sum of its terms' penalties (summed in the terms' order), or the
+  // infeasible value of a lost candidate
+  double sum = 0;
+  if (ev.contains("terms") && ev["terms"].is_object())
+    for (const auto& kv : ev["terms"].items())
+      if (kv.value().is_object() && kv.value().contains("penalty") && kv.value()["penalty"].is_number())
+        sum += kv.value()["penalty"].get<double>();
+  if (f != sum && f != c.evaluation.infeasible)
+    return "objective " + format_number(f) + " is neither its terms' sum " + format_number(sum) + " nor the infeasible value";
+  return "";
+}
+
 // the evaluations of this config: read back from the journal, appended as they finish
 class EvaluationJournal {
  public:
-  EvaluationJournal(const std::string& path, const Json& key) : path_(path) {
+  EvaluationJournal(const std::string& path, const Json& key, const CalibrateConfig& c) : path_(path) {
     if (path_.empty()) return;
-    for (const std::string& line : journal_io::keyed_lines(path_, "calibrate_journal", key, "not this calibration's journal")) {
-      try {
-        const Json e = Json::parse(line);
-        done_[e.at("stage").get<std::string>() + e.at("u_bits").get<std::string>()] = e.at("eval");
-      } catch (const Json::exception&) {
-        break;  // a torn last line: evaluated again
-      }
+    const std::vector<Json> entries =
+        journal_io::checked_entries(path_, "calibrate_journal", key, "not this calibration's journal");
+    for (size_t k = 0; k < entries.size(); ++k) {
+      const std::string bad = entry_problem(c, entries[k]);
+      if (!bad.empty())
+        throw ConfigError(path_, "line " + std::to_string(k + 2) + ": " + bad + ": remove that line to evaluate it again");
+      const Json& e = entries[k];
+      done_[e["stage"].get<std::string>() + e["u_bits"].get<std::string>()] = e["eval"];
     }
+    lock_ = std::make_unique<journal_io::Lock>(path_, "calibrate");
   }
   // the journalled evaluation of u at this stage, or null
   Json find(const std::string& stage, const std::vector<double>& u) {
@@ -80,7 +126,7 @@ class EvaluationJournal {
     done_[stage + bits_key(u)] = eval;
     if (path_.empty()) return;
     std::ofstream o(path_, std::ios::app);
-    o << Json{{"stage", stage}, {"u_bits", bits_key(u)}, {"x", x}, {"eval", eval}}.dump() << "\n";
+    o << journal_io::checked_line(Json{{"stage", stage}, {"u_bits", bits_key(u)}, {"x", x}, {"eval", eval}});
     o.flush();
     if (!o) throw std::runtime_error("cannot append to the journal '" + path_ + "'");
   }
@@ -96,6 +142,7 @@ class EvaluationJournal {
 
  private:
   std::string path_;
+  std::unique_ptr<journal_io::Lock> lock_;  // held while the run appends
   std::mutex mu_;
   std::map<std::string, Json> done_;
   size_t replayed_ = 0;
@@ -209,7 +256,7 @@ size_t calibrate_budget(const CalibrateConfig& c) {
 
 CalibrateOutput run_calibrate(const CalibrateConfig& c, const CalibrateOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  EvaluationJournal jr(o.journal, calibrate_config_to_json(c));
+  EvaluationJournal jr(o.journal, calibrate_config_to_json(c), c);
   CalibrateOutput out;
   const auto log = [&](const std::string& s) {
     if (o.log) o.log(s);

@@ -4,9 +4,16 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include "core/io/config_io.h"
+#include "sweep/config/grid.h"
+#include "sweep/store/journal.h"
 #include "tests/test_util.h"
 
 using namespace reinit;
@@ -90,4 +97,54 @@ TEST_CASE("branch: where the gait is lost, and why", "[cli][branch]") {
   CHECK(b["lost"]["reason"].get<std::string>().find("no gait") != std::string::npos);
   REQUIRE(b["ended"].is_object());
   CHECK(b["ended"]["value"].get<double>() == 200.0);
+}
+
+TEST_CASE("branch: a journal line edited is refused, re-checksummed or not, and two runs cannot share one",
+          "[cli][branch][journal]") {
+  using Catch::Matchers::Contains;
+  const std::string out = test::temp_dir() + "/branch_edit.json", journal = out + ".journal";
+  std::filesystem::remove(journal);
+  REQUIRE(test::kill_when_journalled({"branch", short_config(), "--param", "model.joints.k_r", "--from", "2000", "--to",
+                                      "1800", "--steps", "2", "--duration", "3", "-o", out},
+                                     journal, 2));
+  const std::string text = test::read_text(journal);
+  const size_t nl = text.find('\n');
+  const std::string head = text.substr(0, nl + 1);
+  Json e = Json::parse(text.substr(nl + 1, text.find('\n', nl + 1) - nl - 1));
+  e.erase("c");
+  REQUIRE(e["row"]["walking"]["speed"].is_number());
+  const auto resume_with = [&](const std::string& line) {
+    std::ofstream(journal, std::ios::trunc) << head << line;
+    return test::run_reinit(branch_args(out));
+  };
+  // an in-range edit under the old checksum
+  Json edited = e;
+  edited["row"]["walking"]["speed"] = e["row"]["walking"]["speed"].get<double>() + 0.01;
+  Json with_old = edited;
+  with_old["c"] = fnv1a_hex(e.dump());
+  const Ran a = resume_with(with_old.dump() + "\n");
+  CHECK(a.code == 2);
+  CHECK_THAT(a.err, Contains("line 2: checksum mismatch"));
+  // values no gait gives, re-checksummed
+  Json fast = e, other = e;
+  fast["row"]["walking"]["speed"] = 99.0;
+  other["row"]["value"] = 1234.0;
+  for (const Json& bad : {fast, other}) {
+    const Ran b = resume_with(journal_io::checked_line(bad));
+    CHECK(b.code == 2);
+    CHECK_THAT(b.err, Contains("line 2:"));
+  }
+  // a journal another run holds
+  std::ofstream(journal, std::ios::trunc) << head << journal_io::checked_line(e);
+  const int fd = ::open(journal.c_str(), O_RDONLY);
+  REQUIRE(fd >= 0);
+  REQUIRE(::flock(fd, LOCK_EX) == 0);
+  const Ran held = test::run_reinit(branch_args(out));
+  ::close(fd);
+  CHECK(held.code == 2);
+  CHECK_THAT(held.err, Contains("another reinit branch is writing this journal"));
+  // the line as written resumes
+  const Ran ok = resume_with(journal_io::checked_line(e));
+  CHECK(ok.code == 0);
+  CHECK(read_json_file(out)["run"]["values_resumed"] == 1);
 }

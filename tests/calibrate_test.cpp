@@ -5,11 +5,14 @@
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <omp.h>
 
 #include "optimizer/calibrate.h"
+#include "sweep/config/grid.h"
+#include "sweep/store/journal.h"
 #include "tests/test_util.h"
 
 using namespace reinit;
@@ -197,4 +200,45 @@ TEST_CASE("the example calibrate configs load", "[calibrate][configs]") {
     CHECK_NOTHROW(calibrate_config_from_json(read_json_file(path)));
   }
   CHECK(configs.size() >= 1);
+}
+
+TEST_CASE("calibrate: an edited journal line is refused, re-checksummed or not", "[calibrate][journal]") {
+  using Catch::Matchers::Contains;
+  const CalibrateConfig c = tiny();
+  const std::string journal = temp_dir() + "/calibrate_edit.journal";
+  std::filesystem::remove(journal);
+  std::atomic<bool> stop{false};
+  CalibrateOptions first;
+  first.journal = journal;
+  first.interrupt = &stop;
+  first.on_evaluation = [&stop](size_t done, size_t) {
+    if (done >= 2) stop = true;
+  };
+  REQUIRE(run_calibrate(c, first).interrupted);
+  const std::string text = test::read_text(journal);
+  const size_t nl = text.find('\n');
+  const std::string head = text.substr(0, nl + 1);
+  Json e = Json::parse(text.substr(nl + 1, text.find('\n', nl + 1) - nl - 1));
+  e.erase("c");
+  const auto resume_with = [&](const std::string& line) {
+    std::ofstream(journal, std::ios::trunc) << head << line;
+    CalibrateOptions again;
+    again.journal = journal;
+    return run_calibrate(c, again);
+  };
+  const double f = e["eval"]["objective"].get<double>();
+  Json edited = e;
+  edited["eval"]["objective"] = f + 0.01;
+  Json with_old = edited;
+  with_old["c"] = fnv1a_hex(e.dump());
+  CHECK_THROWS_WITH(resume_with(with_old.dump() + "\n"), Contains("checksum mismatch"));
+  // values no evaluation gives, re-checksummed: an objective off its terms' sum, a negative one,
+  // parameters that are not the point's
+  Json neg = e, off = e, moved = e;
+  neg["eval"]["objective"] = -100.0;
+  off["eval"]["objective"] = f + 0.01;
+  moved["x"][0] = moved["x"][0].get<double>() + 0.01;
+  for (const Json& bad : {neg, off, moved}) CHECK_THROWS_WITH(resume_with(journal_io::checked_line(bad)), Contains("line 2:"));
+  // the line as written resumes
+  CHECK(resume_with(journal_io::checked_line(e)).replayed >= 1);
 }

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "core/engine/report.h"
+#include "sweep/config/grid.h"
 #include "sweep/store/cell_check.h"
 
 namespace reinit {
@@ -92,6 +93,47 @@ std::vector<std::string> keyed_lines(const std::string& path, const std::string&
   std::vector<std::string> lines;
   while (std::getline(in, line)) lines.push_back(line);
   return lines;
+}
+
+std::string checked_line(const Json& entry) {
+  Json e = entry;
+  e["c"] = fnv1a_hex(entry.dump());
+  return e.dump() + "\n";
+}
+
+std::vector<Json> checked_entries(const std::string& path, const std::string& tag, const Json& key,
+                                  const std::string& other) {
+  const std::vector<std::string> lines = keyed_lines(path, tag, key, other);
+  std::vector<Json> out;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const std::string where = "line " + std::to_string(i + 2) + ": ";
+    Json e = Json::parse(lines[i], nullptr, false);
+    if (e.is_discarded()) {
+      if (i + 1 == lines.size()) break;  // torn by a kill: its work is done again
+      throw ConfigError(path, where + "not a journal entry (the journal was damaged): remove that line to redo its work");
+    }
+    if (!e.is_object() || !e.contains("c") || !e["c"].is_string())
+      throw ConfigError(path, where + "no checksum: not written by this version of reinit; remove the journal to start over");
+    const std::string sum = e["c"].get<std::string>();
+    e.erase("c");
+    if (fnv1a_hex(e.dump()) != sum)
+      throw ConfigError(path, where + "checksum mismatch (the line was edited or damaged): remove that line to redo its work");
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+Lock::Lock(const std::string& path, const std::string& command) {
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd_ < 0) throw IoError(path, std::string("cannot open the journal to lock it: ") + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    throw ConfigError(path, "another reinit " + command + " is writing this journal (same output path); wait for it or use another -o");
+  }
+}
+
+Lock::~Lock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 }  // namespace journal_io

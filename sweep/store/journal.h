@@ -51,6 +51,24 @@ int open_or_create(const std::string& path, const std::string& head);
 // empty file, a note) is refused with ConfigError naming --output and `other`, the file kept
 std::vector<std::string> keyed_lines(const std::string& path, const std::string& tag, const Json& key,
                                      const std::string& other);
+// an entry as a journal line: its JSON with "c", the FNV-1a checksum of the rest (newline ended)
+std::string checked_line(const Json& entry);
+// keyed_lines' entries, each against its checksum ("c" removed): a last line that does not parse
+// (torn by a kill) is dropped; any other line that does not parse or whose checksum does not
+// match (an edit) is ConfigError naming the journal and the line
+std::vector<Json> checked_entries(const std::string& path, const std::string& tag, const Json& key,
+                                  const std::string& other);
+// an exclusive lock on the journal for the life of a run: ConfigError when another run holds it
+class Lock {
+ public:
+  Lock(const std::string& path, const std::string& command);
+  ~Lock();
+  Lock(const Lock&) = delete;
+  Lock& operator=(const Lock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 }  // namespace journal_io
 
 // path begins with a sweep journal's header (an output must not replace one, live or not)

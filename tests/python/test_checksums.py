@@ -15,8 +15,7 @@ re-serialised by the same code but not edited is resumed (or merged) with exit 0
 test cannot pass because of the harness (a journal this build does not accept, a shard set that
 does not merge): only the one edited value differs between the two.
 
-Known defects are tests written as they should be and marked @unittest.expectedFailure with the
-defect named beside them: the branch and calibrate journals have no checksum.
+Every kind of journal and shard refuses such an edit (none is a known defect any more).
 
 Run with
   REINIT_BINARY=build/release/reinit REINIT_SOURCE_DIR=. \
@@ -352,9 +351,7 @@ class BranchJournal(JournalCase, unittest.TestCase):
     def shown(self, doc):
         return " (the branch written has values[0].walking.speed %r)" % doc["values"][0]["walking"]["speed"]
 
-    # DEFECT: the branch journal has no checksum (cli/cmd_branch.cpp read_journal takes any
-    # parseable line), so an edited value is resumed into the branch document
-    @unittest.expectedFailure
+    # each branch journal line carries its checksum, which a resume checks
     def test_edited_journal_is_refused(self):
         self.check_edit_refused()
 
@@ -379,9 +376,7 @@ class CalibrateJournal(JournalCase, unittest.TestCase):
     def shown(self, doc):
         return " (the calibration written has start_point.eval.objective %r)" % doc["start_point"]["eval"]["objective"]
 
-    # DEFECT: the calibrate journal has no checksum (optimizer/calibrate_run.cpp
-    # EvaluationJournal takes any parseable line), so an edited evaluation is replayed
-    @unittest.expectedFailure
+    # each calibrate journal line carries its checksum, which a resume checks
     def test_edited_journal_is_refused(self):
         self.check_edit_refused()
 
