@@ -6,6 +6,7 @@
 #include "cli/adaptive_cli.h"
 #include "cli/api.h"
 #include "cli/commands.h"
+#include "core/physics/lanes.h"
 #include "sweep/config/refinement.h"
 #include "sweep/run/estimate.h"
 
@@ -83,13 +84,17 @@ int adaptive_dry_run(const Json& doc, const Shard& shard, bool sharded, int thre
   const std::vector<double> levels = central.timed ? oracle_levels(ref, central.probe, central.probe.keep) : std::vector<double>{};
   if (!levels.empty()) {
     const double share = static_cast<double>(covered) / static_cast<double>(d.cells);
+    // each level (and the verification) a run of its own: whole batches of the lanes
+    const bool batch = engine_from_options(args.engine, args.simd) == Engine::batch;
+    const double slots = static_cast<double>(threads) * (batch ? std::max(1, simd_lanes()) : 1);
+    const auto stage_s = [&](double n) { return n > 0 ? central.seconds(std::ceil(n / slots) * slots, 0) : 0.0; };
     double run = 0, seconds = e.snapshot_s;
     for (size_t l = 0; l < levels.size(); ++l) {
       run += levels[l] * share;
-      seconds += central.seconds(levels[l] * share, 0);
+      seconds += stage_s(levels[l] * share);
     }
     const double verify = std::ceil(spec.verify * (static_cast<double>(covered) - run));
-    seconds += central.seconds(verify, 0);
+    seconds += stage_s(verify);
     std::printf("in all %s (%.3g s; about %.0f cells run over %zu levels and %.0f verified, on a map at the resolution of "
                 "%zu probe cells run as the sweep runs them)",
                 fmt_duration(seconds).c_str(), seconds, run, levels.size(), verify, central.probe.cells);

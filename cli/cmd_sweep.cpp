@@ -162,9 +162,9 @@ int sweep_command(const SweepArgs& a) {
   if (a.dry_run && a.cell.empty()) {
     if (adaptive) return adaptive_dry_run(doc, shard, !a.shard.empty(), nthreads, a);
     if (!a.no_adaptive || !doc.is_object() || !doc.contains("adaptive")) return dry_run(doc, shard, nthreads, a);
-    adaptive_spec_from_json(doc["adaptive"], sweep_shape(doc));  // --no-adaptive: the block is still checked
     Json plain = doc;
     plain.erase("adaptive");  // the full grid, as a plain sweep
+    adaptive_spec_from_json(doc["adaptive"], sweep_shape(plain));  // --no-adaptive: the block is still checked
     return dry_run(plain, shard, nthreads, a);
   }
   const AdaptiveSweep s = adaptive_sweep_from_json(doc, a.no_adaptive);

@@ -310,9 +310,15 @@ TEST_CASE("bad adaptive configs exit 2 naming the field", "[adaptive][config]") 
     CHECK(!fs::exists(out));
     CHECK(!fs::exists(out + ".journal"));
     // --no-adaptive checks the block too
-    CHECK(test::run_reinit("sweep " + test::temp_dir() + "/ad_" + c.name + ".json --no-adaptive --dry-run").code == 2);
+    const test::Ran nd = test::run_reinit("sweep " + test::temp_dir() + "/ad_" + c.name + ".json --no-adaptive --dry-run");
+    CHECK(nd.code == 2);
+    CHECK_THAT(nd.err, Contains(c.field));
   }
   const test::Ran dry = test::run_reinit("sweep " + put("ad_ok.json", small_adaptive(17, 17, 5, 5)) + " --dry-run");
   CHECK(dry.code == 0);
+  // --no-adaptive: the full grid's estimate (a bad block is refused above for its own field)
+  const test::Ran full = test::run_reinit("sweep " + test::temp_dir() + "/ad_ok.json --no-adaptive --dry-run");
+  CHECK(full.code == 0);
+  CHECK_THAT(full.out, Contains("cells: 289"));
   CHECK_THAT(dry.out, Contains("level 0 runs 25 cells") && Contains("at most 289 cells"));
 }
