@@ -216,8 +216,10 @@ Subcommand add_sweep(CLI::App& app) {
 
 Subcommand add_merge(CLI::App& app) {
   auto a = std::make_shared<MergeArgs>();
-  auto* sub = app.add_subcommand("merge", "Merge the shard maps of one sweep (or the shard curves of one critical search) into the whole");
-  sub->add_option("shards", a->inputs, "shard maps written by 'reinit sweep --shard I/N' (or curves by 'reinit critical --shard I/N')")->required();
+  auto* sub = app.add_subcommand("merge", "Merge the shards of one run into the whole: the maps of a sweep, the curves of a critical "
+                                          "search, or the reports of an mfpt run");
+  sub->add_option("shards", a->inputs, "shard outputs written by 'reinit sweep|critical|mfpt --shard I/N', each checked before "
+                                       "it is taken")->required();
   sub->add_option("-o,--output", a->out, "merged map path")->required();
   sub->add_option("--csv", a->csv, "also write one CSV row per cell here");
   sub->add_flag("--allow-mixed-builds", a->mixed, "merge shards made by different reinit builds (git commits)");
