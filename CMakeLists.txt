@@ -155,7 +155,8 @@ if(REINIT_BUILD_TESTS)
   # plotting scripts, run headless on outputs the tests make with the reinit binary
   add_test(NAME python_plots
            COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_SOURCE_DIR}/tests/python -v)
-  set_tests_properties(python_plots PROPERTIES TIMEOUT 600
+  # (the sanitizer build runs the cookbook's recipes and the report pages several times slower)
+  set_tests_properties(python_plots PROPERTIES TIMEOUT 1500
     ENVIRONMENT "REINIT_BINARY=$<TARGET_FILE:reinit>;MPLBACKEND=Agg;REINIT_SOURCE_DIR=${CMAKE_SOURCE_DIR};REINIT_TEST_OUTPUT=${CMAKE_BINARY_DIR}/test_output")
 
   # the Python package against the executable: same bits, validation, GIL, Ctrl-C, progress
