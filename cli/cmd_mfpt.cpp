@@ -67,11 +67,20 @@ int dry_run(const MfptConfig& cfg, size_t mine, int threads, RunEngine e) {
               rate, snap_s);
   std::printf("estimated wall time: %s (%.3g s); at most %s (%.3g s: every realisation walking %.3g s)\n",
               fmt_duration(est).c_str(), est, fmt_duration(bound).c_str(), bound, longest);
+  const double to_max = (cfg.sc.push_process.max_steps + 1) * snap.period / 2;  // max_steps steps of the steady gait
+  if (cfg.sc.stop.duration < to_max)
+    std::printf("warning: stop.duration %s s ends a walking run before max_steps %d (about %s s of steady walking): the "
+                "MFPT is then restricted to the steps observed; give stop.duration %s s or more\n",
+                format_number(cfg.sc.stop.duration).c_str(), cfg.sc.push_process.max_steps, format_number(std::ceil(to_max)).c_str(),
+                format_number(std::ceil(to_max)).c_str());
   return 0;
 }
 
 void print_summary(const Json& doc, const std::string& out) {
   const Json& ms = doc["mfpt_steps"];
+  if (ms.contains("short_follow_up"))
+    std::fprintf(stderr, "reinit: warning: %s; give a longer stop.duration to follow runs to max_steps\n",
+                 ms["short_follow_up"].get<std::string>().c_str());
   std::fprintf(stderr, "reinit: %zu realisations (%zu resumed) in %.1f s with %d thread(s): MFPT %.3g steps [%.3g, %.3g]%s; %s\n",
                doc["realisations_done"].get<size_t>(), doc["run"]["cells_resumed"].get<size_t>(),
                doc["run"]["wall_time_s"].get<double>(), doc["run"]["threads"].get<int>(), ms["estimate"].get<double>(),

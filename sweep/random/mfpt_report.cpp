@@ -45,12 +45,17 @@ Json mfpt_estimates(const std::vector<MfptRecord>& done, int max_steps) {
     classes[outcome_name(r.outcome)] = classes[outcome_name(r.outcome)].get<int>() + 1;
   }
   const std::vector<KmPoint> ks = kaplan_meier(by_steps), kt = kaplan_meier(by_seconds);
-  // steps: restricted to max_steps; seconds: to the longest time observed
+  // both restricted to the longest time observed: past it nobody is at risk and the curve
+  // estimates nothing (with runs censored at max_steps that is max_steps itself)
   int tau_k = 0;
   for (const MfptRecord& r : done) tau_k = std::max(tau_k, r.steps);
-  if (censored) tau_k = max_steps;
+  Json steps = interval_json(restricted_mean(ks, tau_k), tau_k, censored);
+  if (censored && tau_k < max_steps)
+    steps["short_follow_up"] = "no run was observed past " + std::to_string(tau_k) + " steps (stop.duration ended the "
+                               "walking runs before max_steps " + std::to_string(max_steps) + "): restricted to " +
+                               std::to_string(tau_k) + " steps";
   return Json{{"estimator", "Kaplan-Meier restricted mean survival time, Greenwood variance (docs/random_pushes.md)"},
-              {"mfpt_steps", interval_json(restricted_mean(ks, tau_k), tau_k, censored)},
+              {"mfpt_steps", steps},
               {"mfpt_seconds", interval_json(restricted_mean(kt, tau_s), tau_s, censored)},
               {"survival", survival_json(ks, max_steps)},
               {"fall_classes", classes},

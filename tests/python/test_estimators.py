@@ -353,10 +353,8 @@ class MfptFollowUpShorterThanMaxSteps(ReinitCase, unittest.TestCase):
         self.assertGreater(len(cens), len(self.steps) // 2)
         self.assertLess(max(self.steps), MFPT_SHORT_FOLLOW_UP["push_process"]["max_steps"] // 2)
 
-    # DEFECT (estimator): mfpt_steps.restricted_to is max_steps (30) although no realisation was
-    # observed beyond 9 steps, and the estimate integrates S over the 21 unobserved steps
-    # (sweep/random/mfpt_report.cpp mfpt_estimates: tau_k = max_steps when any run is censored)
-    @unittest.expectedFailure
+    # restricted to the longest time observed (sweep/random/mfpt_report.cpp mfpt_estimates), and
+    # the report says why (mfpt_steps.short_follow_up)
     def test_restricted_to_the_observed_times(self):
         longest = max(self.steps)
         est, _, _ = restricted_mean(kaplan_meier(self.steps, self.fell), longest)
@@ -364,6 +362,8 @@ class MfptFollowUpShorterThanMaxSteps(ReinitCase, unittest.TestCase):
         self.assertLessEqual(got["restricted_to"], longest,
                              "MFPT %.2f steps restricted to %r, but nobody was observed past %d steps (the restricted "
                              "mean to %d is %.2f)" % (got["estimate"], got["restricted_to"], longest, longest, est))
+        self.assertAlmostEqual(got["estimate"], est, delta=1e-9 * max(1.0, est))
+        self.assertIn("short_follow_up", got)
 
 
 # ---------------------------------------------------------------- Wilson, basin stability
