@@ -39,8 +39,10 @@ TEST_CASE("the default model walks 30 s, and speed and step period converge in d
   REQUIRE(b.run.outcome == Outcome::walking);
   CHECK(a.run.t_end == Approx(30.0));
   CHECK(a.run.n_bsps >= 55);
-  CHECK(std::fabs(a.run.mean_speed / b.run.mean_speed - 1) < 0.005);
-  CHECK(std::fabs(a.run.step_period / b.run.step_period - 1) < 0.005);
+  // measured: 7.0e-5 (speed) and 6.4e-5 (period) from dt 5e-4 to 2e-4, the RK4's O(dt^4);
+  // the bounds are 3x that (a first- or second-order step gives 1e-3 or more)
+  CHECK(std::fabs(a.run.mean_speed / b.run.mean_speed - 1) < 2e-4);
+  CHECK(std::fabs(a.run.step_period / b.run.step_period - 1) < 2e-4);
   // the neighbourhood docs/model.md reports for this reading (0.824 m/s, 0.516 s, 0.425 m)
   CHECK(a.run.mean_speed == Approx(0.824).epsilon(0.03));
   CHECK(a.run.step_period == Approx(0.516).epsilon(0.03));
@@ -61,11 +63,12 @@ TEST_CASE("the snapshot agrees with the reference implementation's", "[walker][r
   INFO("snapshot at " << s.time << " s, reference left BSP at " << ref["left_bsp_time"].get<double>());
   // both take their 20th left BSP (phase-matched); a different transient shows only as the
   // touchdown's position within a step
-  // (docs/model.md quotes 1.3 ms, 6e-4 rad and 1.2 mm: the bounds leave room for rounding only)
-  CHECK(std::fabs(s.time - ref["left_bsp_time"].get<double>()) < 2e-3);
-  for (int i = ix::x3; i <= ix::x6; ++i) CHECK(std::fabs(s.x[i] - r["state"][i].get<double>()) < 1e-3);
-  CHECK(std::fabs(s.x[ix::x1] - r["state"][0].get<double>()) < 2e-3);
-  CHECK(std::fabs(s.x[ix::x2] - r["state"][1].get<double>()) < 1e-3);
+  // measured gaps (docs/model.md): 0.4 ms (two steps), angles 1.0e-4 rad at most, x1 0.47 mm,
+  // x2 8e-6 m; each bound about 2.5-3x its gap, so a real change of the gait fails it
+  CHECK(std::fabs(s.time - ref["left_bsp_time"].get<double>()) < 1e-3);
+  for (int i = ix::x3; i <= ix::x6; ++i) CHECK(std::fabs(s.x[i] - r["state"][i].get<double>()) < 3e-4);
+  CHECK(std::fabs(s.x[ix::x1] - r["state"][0].get<double>()) < 1.5e-3);
+  CHECK(std::fabs(s.x[ix::x2] - r["state"][1].get<double>()) < 3e-5);
 }
 
 TEST_CASE("the start does not depend on the last bit of cos()", "[walker][start]") {
