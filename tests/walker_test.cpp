@@ -39,8 +39,10 @@ TEST_CASE("the default model walks 30 s, and speed and step period converge in d
   REQUIRE(b.run.outcome == Outcome::walking);
   CHECK(a.run.t_end == Approx(30.0));
   CHECK(a.run.n_bsps >= 55);
-  // measured: 7.0e-5 (speed) and 6.4e-5 (period) from dt 5e-4 to 2e-4, the RK4's O(dt^4);
-  // the bounds are 3x that (a first- or second-order step gives 1e-3 or more)
+  // measured: 7.0e-5 (speed) and 6.4e-5 (period) from dt 5e-4 to 2e-4; the bounds are 3x that.
+  // The gap is the events' (touchdowns and BSPs are taken at the step that crosses them), not
+  // the RK4's: a planted lower-order stage (k3 from k1) leaves it at 7.2e-5. The order itself is
+  // tested through the lanes' kernel in tests/rk4_test.cpp, which that plant fails
   CHECK(std::fabs(a.run.mean_speed / b.run.mean_speed - 1) < 2e-4);
   CHECK(std::fabs(a.run.step_period / b.run.step_period - 1) < 2e-4);
   // the neighbourhood docs/model.md reports for this reading (0.824 m/s, 0.516 s, 0.425 m)
