@@ -237,49 +237,41 @@ py::object snapshot(const py::object& config, const py::dict& sets, bool stabili
   return to_python(out);
 }
 
-py::object sweep(const py::object& config, const py::dict& sets, int threads, const std::string& engine,
-                 const std::string& simd, const std::string& shard, const std::string& journal, bool no_prefix,
-                 bool no_adaptive, const py::object& progress) {
-  const Json doc = config_document(config, sets);
-  const reinit::AdaptiveSweep s = reinit::adaptive_sweep_from_json(doc, no_adaptive);
-  reinit::SweepOptions opt = batch_options(threads, engine, simd, shard, journal, no_prefix);
+// a batch command's document: run(opt) under the stop signals with progress through the
+// callback; KeyboardInterrupt (the journal kept) when stopped
+template <class Run>
+py::object batch_document(reinit::SweepOptions opt, const py::object& progress, const Run& run) {
   PyProgress pr(progress);
   opt.progress = pr.callback();
   const reinit::cli::Documented d = run_stoppable(pr, [&](const std::atomic<bool>* stop) {
     opt.stop = stop;
-    return reinit::cli::sweep_document(s, name_of(config), opt);
+    return run(opt);
   });
-  if (d.interrupted) raise_interrupt(journal);
+  if (d.interrupted) raise_interrupt(opt.journal_path);
   return to_python(d.doc);
+}
+
+py::object sweep(const py::object& config, const py::dict& sets, int threads, const std::string& engine,
+                 const std::string& simd, const std::string& shard, const std::string& journal, bool no_prefix,
+                 bool no_adaptive, const py::object& progress) {
+  const reinit::AdaptiveSweep s = reinit::adaptive_sweep_from_json(config_document(config, sets), no_adaptive);
+  return batch_document(batch_options(threads, engine, simd, shard, journal, no_prefix), progress,
+                        [&](const reinit::SweepOptions& o) { return reinit::cli::sweep_document(s, name_of(config), o); });
 }
 
 py::object critical(const py::object& config, const py::dict& sets, int threads, const std::string& engine,
                     const std::string& simd, const std::string& shard, const std::string& journal, bool no_prefix,
                     const py::object& progress) {
   const reinit::CriticalConfig cfg = reinit::critical_from_json(config_document(config, sets));
-  reinit::SweepOptions opt = batch_options(threads, engine, simd, shard, journal, no_prefix);
-  PyProgress pr(progress);
-  opt.progress = pr.callback();
-  const reinit::cli::Documented d = run_stoppable(pr, [&](const std::atomic<bool>* stop) {
-    opt.stop = stop;
-    return reinit::cli::critical_document(cfg, name_of(config), opt);
-  });
-  if (d.interrupted) raise_interrupt(journal);
-  return to_python(d.doc);
+  return batch_document(batch_options(threads, engine, simd, shard, journal, no_prefix), progress,
+                        [&](const reinit::SweepOptions& o) { return reinit::cli::critical_document(cfg, name_of(config), o); });
 }
 
 py::object mfpt(const py::object& config, const py::dict& sets, int threads, const std::string& engine,
                 const std::string& simd, const std::string& shard, const std::string& journal, const py::object& progress) {
   const reinit::MfptConfig cfg = reinit::mfpt_from_json(config_document(config, sets));
-  reinit::SweepOptions opt = batch_options(threads, engine, simd, shard, journal, false);
-  PyProgress pr(progress);
-  opt.progress = pr.callback();
-  const reinit::cli::Documented d = run_stoppable(pr, [&](const std::atomic<bool>* stop) {
-    opt.stop = stop;
-    return reinit::cli::mfpt_document(cfg, name_of(config), opt);
-  });
-  if (d.interrupted) raise_interrupt(journal);
-  return to_python(d.doc);
+  return batch_document(batch_options(threads, engine, simd, shard, journal, false), progress,
+                        [&](const reinit::SweepOptions& o) { return reinit::cli::mfpt_document(cfg, name_of(config), o); });
 }
 
 py::tuple optimize(const py::object& config, const py::dict& sets, int threads, const std::string& engine,

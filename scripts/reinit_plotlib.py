@@ -128,13 +128,21 @@ def need(obj, dotted, path, kind=None):
     return cur
 
 
-def has(obj, dotted):
+_MISSING = object()
+
+
+def get(obj, dotted, default=None):
+    """obj's value at a dotted key path ("run.shard.index"), or default where a key is missing."""
     cur = obj
     for key in dotted.split("."):
         if not isinstance(cur, dict) or key not in cur:
-            return False
+            return default
         cur = cur[key]
-    return True
+    return cur
+
+
+def has(obj, dotted):
+    return get(obj, dotted, _MISSING) is not _MISSING
 
 
 class Trajectory:

@@ -101,13 +101,7 @@ def with_unit(text, unit):
     return "%s %s" % (text, unit) if text != "" and unit and unit != "1" else text
 
 
-def get(doc, dotted, default=None):
-    cur = doc
-    for key in dotted.split("."):
-        if not isinstance(cur, dict) or key not in cur:
-            return default
-        cur = cur[key]
-    return cur
+get = rp.get  # a value at a dotted key path, or a default
 
 
 def first_of(doc, *paths):

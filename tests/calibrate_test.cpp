@@ -37,6 +37,19 @@ const char* kTiny = R"({
 
 CalibrateConfig tiny() { return calibrate_config_from_json(Json::parse(kTiny)); }
 
+// a calibration of c journalled at `journal` (made afresh) and stopped after `evaluations`
+void stopped_after(const CalibrateConfig& c, const std::string& journal, size_t evaluations) {
+  std::filesystem::remove(journal);
+  std::atomic<bool> stop{false};
+  CalibrateOptions first;
+  first.journal = journal;
+  first.interrupt = &stop;
+  first.on_evaluation = [&stop, evaluations](size_t done, size_t) {
+    if (done >= evaluations) stop = true;
+  };
+  REQUIRE(run_calibrate(c, first).interrupted);
+}
+
 // the document without what depends on the run (wall time, cache hits)
 Json stable_part(Json j) {
   j.erase("run");
@@ -144,15 +157,7 @@ TEST_CASE("calibrate: a tiny calibration moves toward its target, and resumes to
   CHECK(full.preset.model.joints.p1 == full.json["x"][0].get<double>() * ModelParams{}.joints.p1);
   // interrupted after 5 evaluations, then run again from its journal
   const std::string j2 = temp_dir() + "/calibrate_resumed.journal";
-  std::filesystem::remove(j2);
-  std::atomic<bool> stop{false};
-  CalibrateOptions first;
-  first.journal = j2;
-  first.interrupt = &stop;
-  first.on_evaluation = [&stop](size_t done, size_t) {
-    if (done >= 5) stop = true;
-  };
-  REQUIRE(run_calibrate(c, first).interrupted);
+  stopped_after(c, j2, 5);
   CalibrateOptions again;
   again.journal = j2;
   const CalibrateOutput resumed = run_calibrate(c, again);
@@ -206,15 +211,7 @@ TEST_CASE("calibrate: an edited journal line is refused, re-checksummed or not",
   using Catch::Matchers::Contains;
   const CalibrateConfig c = tiny();
   const std::string journal = temp_dir() + "/calibrate_edit.journal";
-  std::filesystem::remove(journal);
-  std::atomic<bool> stop{false};
-  CalibrateOptions first;
-  first.journal = journal;
-  first.interrupt = &stop;
-  first.on_evaluation = [&stop](size_t done, size_t) {
-    if (done >= 2) stop = true;
-  };
-  REQUIRE(run_calibrate(c, first).interrupted);
+  stopped_after(c, journal, 2);
   const std::string text = test::read_text(journal);
   const size_t nl = text.find('\n');
   const std::string head = text.substr(0, nl + 1);

@@ -24,26 +24,14 @@ Run with
 
 import json
 import os
-import shutil
 import signal
 import subprocess
-import tempfile
 import time
 import unittest
 
-SOURCE_DIR = os.environ.get("REINIT_SOURCE_DIR") or os.path.abspath(
-    os.path.join(os.path.dirname(__file__), "..", ".."))
+from reinit_testlib import ScratchCase  # noqa: E402
 
 
-def find_binary():
-    b = os.environ.get("REINIT_BINARY")
-    if b:
-        return b
-    for cand in ("build/release/reinit", "build/plots/reinit"):
-        p = os.path.join(SOURCE_DIR, cand)
-        if os.path.exists(p):
-            return p
-    return None
 
 
 def compact(obj):
@@ -107,33 +95,10 @@ CALIBRATE = {
 }
 
 
-class ReinitCase:
-    """A temporary directory and the reinit binary (a mixin of unittest.TestCase: the cases
+class ReinitCase(ScratchCase):
+    """The scratch directory and the reinit binary (a mixin of unittest.TestCase: the cases
     below name TestCase last, so that these bases are not collected as tests themselves)."""
-    tmp = None
-
-    @classmethod
-    def setUpClass(cls):
-        cls.binary = find_binary()
-        if not cls.binary or not os.path.exists(cls.binary):
-            raise AssertionError("set REINIT_BINARY to the reinit executable (got %r)" % cls.binary)
-        cls.tmp = tempfile.mkdtemp(prefix="reinit_checksums_")
-
-    @classmethod
-    def tearDownClass(cls):
-        if cls.tmp and not os.environ.get("REINIT_KEEP_TEST_OUTPUT"):
-            shutil.rmtree(cls.tmp, ignore_errors=True)
-
-    @classmethod
-    def path(cls, name):
-        return os.path.join(cls.tmp, name)
-
-    @classmethod
-    def write_json(cls, name, doc):
-        p = cls.path(name)
-        with open(p, "w") as f:
-            json.dump(doc, f)
-        return p
+    tmp_prefix = "reinit_checksums_"
 
     @classmethod
     def run_reinit(cls, args, check=True):

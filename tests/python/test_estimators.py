@@ -25,26 +25,14 @@ import collections
 import json
 import math
 import os
-import shutil
 import subprocess
-import tempfile
 import unittest
 
-SOURCE_DIR = os.environ.get("REINIT_SOURCE_DIR") or os.path.abspath(
-    os.path.join(os.path.dirname(__file__), "..", ".."))
+from reinit_testlib import ScratchCase  # noqa: E402
 
 Z95 = 1.959963984540054  # the two-sided 95 % normal quantile, Phi^-1(0.975)
 
 
-def find_binary():
-    b = os.environ.get("REINIT_BINARY")
-    if b:
-        return b
-    for cand in ("build/release/reinit", "build/plots/reinit"):
-        p = os.path.join(SOURCE_DIR, cand)
-        if os.path.exists(p):
-            return p
-    return None
 
 
 # ---------------------------------------------------------------- independent estimators
@@ -189,22 +177,10 @@ class ReferenceImplementations(unittest.TestCase):
         self.assertAlmostEqual(wilson(0, 20)[1], Z95 ** 2 / (20 + Z95 ** 2), places=15)
 
 
-class ReinitCase:
-    """A temporary directory and the reinit binary (a mixin of unittest.TestCase, named last by
+class ReinitCase(ScratchCase):
+    """The scratch directory and the reinit binary (a mixin of unittest.TestCase, named last by
     the cases below, so that the shared bases are not collected as tests themselves)."""
-    tmp = None
-
-    @classmethod
-    def setUpClass(cls):
-        cls.binary = find_binary()
-        if not cls.binary or not os.path.exists(cls.binary):
-            raise AssertionError("set REINIT_BINARY to the reinit executable (got %r)" % cls.binary)
-        cls.tmp = tempfile.mkdtemp(prefix="reinit_estimators_")
-
-    @classmethod
-    def tearDownClass(cls):
-        if cls.tmp and not os.environ.get("REINIT_KEEP_TEST_OUTPUT"):
-            shutil.rmtree(cls.tmp, ignore_errors=True)
+    tmp_prefix = "reinit_estimators_"
 
     @classmethod
     def run_json(cls, command, name, config):

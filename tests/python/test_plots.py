@@ -14,15 +14,13 @@ import importlib
 import io
 import json
 import os
-import shutil
 import struct
 import subprocess
 import sys
-import tempfile
 import unittest
 
-SOURCE_DIR = os.environ.get("REINIT_SOURCE_DIR") or os.path.abspath(
-    os.path.join(os.path.dirname(__file__), "..", ".."))
+from reinit_testlib import SOURCE_DIR, ScratchCase  # tests/python is on the path
+
 SCRIPTS = os.path.join(SOURCE_DIR, "scripts")
 sys.path.insert(0, SCRIPTS)
 
@@ -34,15 +32,6 @@ PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.execu
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
-def find_binary():
-    b = os.environ.get("REINIT_BINARY")
-    if b:
-        return b
-    for cand in ("build/release/reinit", "build/plots/reinit"):
-        p = os.path.join(SOURCE_DIR, cand)
-        if os.path.exists(p):
-            return p
-    return None
 
 
 def hex_rgb(h):
@@ -183,32 +172,8 @@ def mfpt_report(path, config_hash, commit="abc1234567"):
 PHI_C, PHI_C_NORMAL = r"$\varphi_c$", r"$\varphi_{c,\mathrm{normal}}$"
 
 
-class PlotTestBase(unittest.TestCase):
-    tmp = None
-
-    @classmethod
-    def setUpClass(cls):
-        cls.binary = find_binary()
-        if not cls.binary or not os.path.exists(cls.binary):
-            raise AssertionError("set REINIT_BINARY to the reinit executable (got %r)" % cls.binary)
-        cls.tmp = tempfile.mkdtemp(prefix="reinit_plots_")
-
-    @classmethod
-    def tearDownClass(cls):
-        if cls.tmp and not os.environ.get("REINIT_KEEP_TEST_OUTPUT"):
-            shutil.rmtree(cls.tmp, ignore_errors=True)
-
-    @classmethod
-    def path(cls, name):
-        return os.path.join(cls.tmp, name)
-
-    @classmethod
-    def write_json(cls, name, doc):
-        """doc written as JSON to the file `name` in the test's directory; its path."""
-        path = cls.path(name)
-        with open(path, "w") as f:
-            json.dump(doc, f)
-        return path
+class PlotTestBase(ScratchCase, unittest.TestCase):
+    tmp_prefix = "reinit_plots_"
 
     @classmethod
     def reinit(cls, *args):

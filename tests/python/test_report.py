@@ -52,19 +52,12 @@ import numpy as np  # noqa: E402
 
 import cdp  # noqa: E402
 import reinit_plotlib as rp  # noqa: E402
+from reinit_testlib import find_binary  # noqa: E402
 
 PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
 COOKBOOK = os.path.join(SOURCE_DIR, "configs", "cookbook")
 CONFIGS = os.path.join(SOURCE_DIR, "configs")
 SKIP_MESSAGE = "reinit-test: skipped: chromium missing"
-
-
-def find_binary():
-    b = os.environ.get("REINIT_BINARY")
-    if b:
-        return b
-    p = os.path.join(SOURCE_DIR, "build", "release", "reinit")
-    return p if os.path.exists(p) else None
 
 
 def require_chromium():
