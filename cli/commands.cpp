@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <csignal>
 #include <cstring>
+#include <limits>
 #include <cstdio>
 
 #include <fcntl.h>
@@ -143,6 +144,10 @@ void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& config, c
                   "the array engine (Slurm, Kubernetes Indexed Jobs, AWS Batch; docs/cluster.md)");
   sub->add_option("-j,--threads", a.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
   sub->add_flag("--dry-run", a.dry_run, dry + ", run nothing");
+  sub->add_option("--probe-cells", a.probe_cells,
+                  "--dry-run: time the estimate on this many cells spread over the grid, however long they take "
+                  "(default: as many as fit about 2 s, stopped past 10 s)")
+      ->check(CLI::PositiveNumber);
   sub->add_flag("--no-prefix", a.no_prefix,
                 "walk every run from its start instead of resuming the run prefix runs share up to the first "
                 "push (same results; for benchmarks)");
@@ -269,7 +274,10 @@ CentralEstimate central_estimate(const Json& doc, const SweepProbe& d, const Cos
     return c;
   }
   const Engine engine = engine_from_options(a.engine, a.simd);
-  c.probe = production_probe(doc, probe_target(e, d.cells, threads), threads, engine);
+  // --probe-cells: the user's size, run to its end; else sized to the calibration, watched
+  const bool asked = a.probe_cells > 0;
+  const size_t target = asked ? std::min(a.probe_cells, d.cells) : probe_target(e, d.cells, threads);
+  c.probe = production_probe(doc, target, threads, engine, asked ? std::numeric_limits<double>::infinity() : 10.0);
   if (c.probe.cells == 0) {
     c.why_not = "the probe ran past its budget";
     return c;

@@ -61,6 +61,7 @@ struct BatchArgs {
   std::string config, out, csv, shard, engine = "batch", simd;
   std::vector<std::string> sets;  // --set
   int threads = 0;
+  size_t probe_cells = 0;  // --probe-cells: the dry run's timed sub-grid (0: sized to ~2 s)
   bool dry_run = false, no_prefix = false;
 };
 // declares them on sub: `config` says what the config holds, `doc` names what -o writes

@@ -211,7 +211,9 @@ TEST_CASE("an adaptive dry run on a grid its probe covers counts the cells the r
     "axes": [{"name": "force", "path": "pushes[0].force", "linspace": {"start": 0, "stop": 160, "count": 9}},
              {"name": "phi", "path": "phi_c_schedule.values[0]", "linspace": {"start": -0.4, "stop": 0.1, "count": 7}}],
     "horizon": 20, "adaptive": {"initial": [3, 4]}})");
-  const test::Ran dry = test::run_reinit("sweep " + cfg + " --dry-run -j 1");
+  // --probe-cells 63: the whole grid however slow the build (the default sizes the probe to
+  // about 2 s of this machine, fewer cells under the sanitizers)
+  const test::Ran dry = test::run_reinit("sweep " + cfg + " --dry-run --probe-cells 63 -j 1");
   REQUIRE(dry.code == 0);
   const std::string out = dir + "/adaptive_small_map.json";
   const test::Ran run = test::run_reinit("sweep " + cfg + " -o " + out + " -j 1");

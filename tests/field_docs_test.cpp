@@ -31,6 +31,7 @@ void leaves(const Json& j, const std::string& path, std::set<std::string>& out) 
 TEST_CASE("every scenario field has a unit, default, range and description", "[config][docs]") {
   Scenario s;
   s.pushes.emplace_back();  // so that the writer writes a push's fields too
+  s.perturb.emplace_back();  // and a perturbation's
   std::set<std::string> written;
   leaves(to_json(s), "", written);
   std::set<std::string> described;

@@ -67,10 +67,17 @@ TEST_CASE("defaults --describe prints every field with its unit and description"
   size_t n = 0;
   for (const FieldDoc& f : scenario_fields()) {
     INFO(f.path);
-    CHECK_THAT(r.out, Contains("| `" + f.path + "` | " + f.default_text + " | " + f.unit + " |"));
     CHECK(!f.description.empty());
-    CHECK_THAT(r.out, Contains(f.description));
     ++n;
+    // a perturbation's 40 state coordinates (delta, direction, scale) share one row
+    const size_t dot = f.path.rfind('.');
+    const std::string parent = f.path.substr(0, dot + 1);
+    if (parent == "perturb[].delta." || parent == "perturb[].direction." || parent == "perturb[].scale.") {
+      CHECK_THAT(r.out, Contains("| `" + parent + "NAME` | " + f.default_text + " | NAME's |"));
+      continue;
+    }
+    CHECK_THAT(r.out, Contains("| `" + f.path + "` | " + f.default_text + " | " + f.unit + " |"));
+    CHECK_THAT(r.out, Contains(f.description));
   }
   CHECK(n > 50);
 }

@@ -169,7 +169,8 @@ inline size_t count_lines(const std::string& path) {
 }
 
 // run the built reinit with args (stderr discarded) and kill it with SIGKILL once `journal`
-// holds `lines` lines (or after 4 s); true if it died by the signal
+// holds `lines` complete lines; true if it reached them and died by the signal (false when it
+// ended first or had not reached them in 10 minutes: a sanitizer build is many times slower)
 inline bool kill_when_journalled(std::vector<std::string> args, const std::string& journal, size_t lines) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -181,11 +182,17 @@ inline bool kill_when_journalled(std::vector<std::string> args, const std::strin
     ::execv(REINIT_BINARY, argv.data());
     _exit(127);
   }
-  for (int k = 0; k < 400 && count_lines(journal) < lines; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ::kill(pid, SIGKILL);
   int st = 0;
+  bool reached = false, ended = false;
+  for (int k = 0; k < 60000 && !reached && !ended; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    reached = count_complete_lines(journal) >= lines;
+    ended = !reached && ::waitpid(pid, &st, WNOHANG) == pid;
+  }
+  if (ended) return false;
+  ::kill(pid, SIGKILL);
   ::waitpid(pid, &st, 0);
-  return WIFSIGNALED(st);
+  return reached && WIFSIGNALED(st);
 }
 
 // `reinit COMMAND CONFIG -o OUT` on one thread killed once OUT.journal holds `lines` lines (OUT

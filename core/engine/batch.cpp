@@ -74,6 +74,7 @@ void Batch::step() {
     if (!l.active) continue;
     Walker& wk = l.run->walker();
     wk.begin_lane_step();
+    wk.take_kick(x_.data(), j, w_);
     disc_.set(j, wk.disc());
   }
   if (n_active_ == 0) return;

@@ -31,12 +31,14 @@ void prepare_policy(PhiPolicy& p, const Model& m, const Snapshot& s, double dt) 
 }
 
 Drive::Drive(const Scenario& sc, Walker& w, double step_period, const Snapshot* start)
-    : sc_(&sc), w_(&w), ps_(sc.pushes.size()), step_period_(step_period), policy_(sc.phi_c_policy) {
-  for (size_t i = 0; i < sc.pushes.size(); ++i) {
-    const Onset& o = sc.pushes[i].onset;
-    if (o.after == OnsetRef::time) ps_[i].on = to_step(o.time);
-    ps_[i].delay = o.phase > 0 ? o.delay + o.phase * step_period : o.delay;
-  }
+    : sc_(&sc), w_(&w), ps_(sc.pushes.size()), ks_(sc.perturb.size()), step_period_(step_period),
+      policy_(sc.phi_c_policy) {
+  const auto resolve = [&](const Onset& o, long& on, double& delay) {
+    if (o.after == OnsetRef::time) on = to_step(o.time);
+    delay = o.phase > 0 ? o.delay + o.phase * step_period : o.delay;
+  };
+  for (size_t i = 0; i < sc.pushes.size(); ++i) resolve(sc.pushes[i].onset, ps_[i].on, ps_[i].delay);
+  for (size_t i = 0; i < sc.perturb.size(); ++i) resolve(sc.perturb[i].onset, ks_[i].on, ks_[i].delay);
   set_lengths();
   normal_ = sc.model.posture.phi_c_normal;
   const PhiSchedule& ph = sc.phi_c_schedule;
@@ -63,6 +65,8 @@ long Drive::first_onset() const {
   long first = -1;
   for (const PushSteps& p : ps_)
     if (p.on >= 0 && (first < 0 || p.on < first)) first = p.on;
+  for (const KickSteps& k : ks_)
+    if (k.on >= 0 && (first < 0 || k.on < first)) first = k.on;
   for (const ProcSteps& p : proc_)
     if (first < 0 || p.on < first) first = p.on;
   return first;
@@ -73,6 +77,16 @@ long Drive::to_step(double t) const { return static_cast<long>(std::ceil(t / sc_
 void Drive::set_lengths() {
   for (size_t i = 0; i < ps_.size(); ++i)
     ps_[i].len = std::max(1L, std::lround(sc_->pushes[i].duration / sc_->dt));
+  for (size_t i = 0; i < ks_.size(); ++i) ks_[i].jump = perturbation_jump(sc_->perturb[i]);
+}
+
+// a BSP-relative onset counts from this BSP
+bool Drive::onset_at(const Onset& o, const BspRecord& r) const {
+  const bool kind = o.after == OnsetRef::any_bsp || (o.after == OnsetRef::left_bsp && r.leg == kLeft) ||
+                    (o.after == OnsetRef::right_bsp && r.leg == kRight);
+  if (!kind) return false;
+  const int count = o.after == OnsetRef::any_bsp ? r.index : w_->bsp_count(r.leg) - 1;
+  return count == o.index;
 }
 
 void Drive::start_schedule() {
@@ -119,6 +133,8 @@ void Drive::before_step() {
     if (n == p.on) sensed(push_impulse(shape, p.force, p.len, sc_->dt), n);
   }
   w_->disc().push = -F;  // a positive push acts backward on the hip
+  for (const KickSteps& k : ks_)
+    if (k.on == n) w_->kick(k.jump);
 }
 
 // the process at its k-th BSP (0: the start): a push with probability p
@@ -142,12 +158,13 @@ void Drive::process_bsp(int k, Leg leg, double t) {
 void Drive::on_bsp(const BspRecord& r) {
   for (size_t i = 0; i < ps_.size(); ++i) {
     const Onset& o = sc_->pushes[i].onset;
-    if (ps_[i].on >= 0 || o.after == OnsetRef::time) continue;
-    const bool kind = o.after == OnsetRef::any_bsp || (o.after == OnsetRef::left_bsp && r.leg == kLeft) ||
-                      (o.after == OnsetRef::right_bsp && r.leg == kRight);
-    if (!kind) continue;
-    const int count = o.after == OnsetRef::any_bsp ? r.index : w_->bsp_count(r.leg) - 1;
-    if (count == o.index) ps_[i].on = std::max(to_step(r.t + ps_[i].delay), w_->rk4_steps());
+    if (ps_[i].on < 0 && o.after != OnsetRef::time && onset_at(o, r))
+      ps_[i].on = std::max(to_step(r.t + ps_[i].delay), w_->rk4_steps());
+  }
+  for (size_t i = 0; i < ks_.size(); ++i) {
+    const Onset& o = sc_->perturb[i].onset;
+    if (ks_[i].on < 0 && o.after != OnsetRef::time && onset_at(o, r))
+      ks_[i].on = std::max(to_step(r.t + ks_[i].delay), w_->rk4_steps());
   }
   if (sc_->push_process.active()) process_bsp(r.index + 1, r.leg, r.t);
   last_bsp_t_ = r.t;
@@ -186,6 +203,8 @@ bool Drive::pushes_over() const {
   if (sc_->push_process.active() && proc_open_ && !process_finished()) return false;
   for (const PushSteps& p : ps_)
     if (p.on < 0 || w_->rk4_steps() < p.on + p.len) return false;
+  for (const KickSteps& k : ks_)
+    if (k.on < 0 || w_->rk4_steps() <= k.on) return false;
   for (size_t i = proc_first_; i < proc_.size(); ++i)
     if (w_->rk4_steps() < proc_[i].on + proc_[i].len) return false;
   return true;
@@ -200,6 +219,7 @@ void Drive::push_times(double& first, double& last_end) const {
     if (std::isnan(last_end) || end > last_end) last_end = end;
   };
   for (const PushSteps& p : ps_) take(p.on, p.len);
+  for (const KickSteps& k : ks_) take(k.on, 0);
   for (const ProcSteps& p : proc_) take(p.on, p.len);
 }
 

@@ -1,5 +1,6 @@
 // The scenario's drive of a run between steps: each push resolved to integration steps (from an
-// absolute time or from a BSP of a leg), the force on the hip for the coming step, and the phi_c
+// absolute time or from a BSP of a leg), the force on the hip for the coming step, the state
+// perturbations (a jump of the state before the step they fall on), and the phi_c
 // schedule advanced at every BSP; the random push process (drawn at each BSP) and the phi_c
 // policy (at a push's onset or a posture-neuron onset t1).
 #pragma once
@@ -58,6 +59,12 @@ class Drive {
     long len = 0;
     double delay = 0;  // after its BSP, the phase included [s]
   };
+  // one state perturbation resolved to integration steps: the state jumps before step `on`
+  struct KickSteps {
+    long on = -1;
+    double delay = 0;  // after its BSP, the phase included [s]
+    State jump = State::Zero();
+  };
   // one push of the process: force on steps [on, on + len)
   struct ProcSteps {
     long on = 0, len = 0;
@@ -66,7 +73,8 @@ class Drive {
   };
 
   long to_step(double t) const;
-  void set_lengths();
+  void set_lengths();  // the pushes' lengths and the perturbations' jumps, from the scenario
+  bool onset_at(const Onset& o, const BspRecord& r) const;
   void start_schedule();
   void process_bsp(int k, Leg leg, double t);
   double force_at(long n, long on, long len, PushShape shape, double force) const;
@@ -75,6 +83,7 @@ class Drive {
   const Scenario* sc_;
   Walker* w_;
   std::vector<PushSteps> ps_;
+  std::vector<KickSteps> ks_;
   double normal_ = 0;
   int sched_pos_ = -1;  // -1 not started, >= 0 index in force, -2 finished
   double step_period_ = NAN;

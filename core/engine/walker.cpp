@@ -93,6 +93,11 @@ void Walker::rk4(State& x, const Discrete& d, double h, Terms* terms) {
 }
 
 void Walker::begin_step() {
+  if (kicked_) {
+    x_ += kick_;
+    kick_.setZero();
+    kicked_ = false;
+  }
   prev_ = x_;
   step_disc_ = disc_;
 }

@@ -77,6 +77,18 @@ class Walker {
   // the lanes (stepped_from(), then events()); sync() takes the lane's state before anything
   // else reads the walker's (the run's end)
   void begin_lane_step() { step_disc_ = disc_; }
+  // a jump of the state (a perturbation) before the coming step: advance()/begin_step() add it
+  // to the walker's state, a batch adds it to the lane's (take_kick) before its step
+  void kick(const State& jump) {
+    kick_ += jump;
+    kicked_ = true;
+  }
+  void take_kick(double* x, int lane, int width) {
+    if (!kicked_) return;
+    for (int i = 0; i < kStateSize; ++i) x[i * width + lane] += kick_[i];
+    kick_.setZero();
+    kicked_ = false;
+  }
   void counted() { ++n_; }
   void stepped_from(const double* x0, const double* x, int lane, int width);
   void sync(const double* x, int lane, int width);
@@ -111,6 +123,8 @@ class Walker {
   double dt_;
   double work_[rk4_work_size(1)];
   State x_, prev_;
+  State kick_ = State::Zero();  // a jump not yet added (kick)
+  bool kicked_ = false;
   Discrete disc_, step_disc_;
   Terms terms_;
   long n_ = 0;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/model/field_docs.h"
+#include "core/model/state_names.h"
 
 namespace reinit {
 
@@ -109,6 +110,13 @@ constexpr FieldLine kLines[] = {
     {"stop.stop_on_fall", "end the run at a fall (false: integrate on to the duration)"},
     {"stop.recovery_tolerance", "section distance to the snapshot that counts as back at the gait"},
     {"stop.recovery_strides", "successive left BSPs within the tolerance that count as recovered"},
+    {"perturb", "state perturbations: jumps of the state itself at an onset (docs/perturbations.md)"},
+    {"perturb[].onset.after", "what the onset counts from: an absolute time or the index-th BSP of a leg (or of either)"},
+    {"perturb[].onset.index", "which BSP of that kind, counted from 0 at the start of the run"},
+    {"perturb[].onset.delay", "delay after that BSP"},
+    {"perturb[].onset.phase", "further delay in steady-gait step periods (half the snapshot's stride period)"},
+    {"perturb[].onset.time", "absolute onset for after \"time\""},
+    {"perturb[].size", "length of a jump along direction, in the norm the scale sets (sqrt of the sum of (jump / scale)^2)"},
     {"push_process.probability", "chance of a push after each BSP of the kind (0: no push process; docs/random_pushes.md)"},
     {"push_process.after", "which BSPs a push may follow: either leg's, the left's or the right's"},
     {"push_process.delay.uniform", "delay of the onset after the BSP [s]: uniform on [lo, hi]"},
@@ -151,12 +159,29 @@ constexpr FieldLine kLines[] = {
     {"output.every", "keep every n-th RK4 step in the trajectory"},
 };
 
+// the state-vector fields of a perturbation, one per coordinate (core/model/state_names.h)
+std::string state_field_description(const std::string& path) {
+  const struct {
+    const char* parent;
+    const char* what;
+  } kinds[] = {{"perturb[].delta.", "added at the onset to the "},
+               {"perturb[].direction.", "the jump's direction, component along the "},
+               {"perturb[].scale.", "the norm's unit along the "}};
+  for (const auto& k : kinds) {
+    const std::string parent = k.parent;
+    if (path.rfind(parent, 0) != 0) continue;
+    const int i = state_index(path.substr(parent.size()));
+    if (i >= 0) return std::string(k.what) + kStateCoordinates[static_cast<size_t>(i)].meaning;
+  }
+  return std::string();
+}
+
 }  // namespace
 
 std::string field_description(const std::string& path) {
   for (const FieldLine& f : kLines)
     if (path == f.path) return f.line;
-  return std::string();
+  return state_field_description(path);
 }
 
 std::vector<std::string> described_field_paths() {

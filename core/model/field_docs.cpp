@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <initializer_list>
 #include <utility>
 
 #include "core/io/config_io.h"
 #include "core/model/scenario.h"
+#include "core/model/state_names.h"
 
 namespace reinit {
 
@@ -98,11 +100,36 @@ std::vector<FieldDoc> scenario_fields() {
   return out;
 }
 
+namespace {
+
+// a field of a state vector (a perturbation's delta, direction, scale): "parent." and its
+// coordinate's index, or -1
+int state_field(const std::string& path, std::string& parent) {
+  const size_t dot = path.rfind('.');
+  if (dot == std::string::npos || path.rfind("perturb[].", 0) != 0) return -1;
+  parent = path.substr(0, dot + 1);
+  return parent == "perturb[]." ? -1 : state_index(path.substr(dot + 1));
+}
+
+}  // namespace
+
+// a state vector's 40 fields as one row (their defaults and ranges are alike; their units are
+// the coordinates')
 std::string fields_markdown() {
   std::string t = "| field | default | unit | allowed | meaning |\n|---|---|---|---|---|\n";
-  for (const FieldDoc& f : scenario_fields())
+  for (const FieldDoc& f : scenario_fields()) {
+    std::string parent;
+    const int i = state_field(f.path, parent);
+    if (i > 0) continue;
+    if (i == 0) {
+      const std::string what = f.description.substr(0, f.description.size() - std::strlen(kStateCoordinates[0].meaning));
+      t += "| `" + parent + "NAME` | " + f.default_text + " | NAME's | " + f.range_text + " | " + what +
+           "coordinate NAME: x1..x6, xd1..xd6, u1..u12, v1..v12, u_p1, v_p1, u_p2, v_p2 |\n";
+      continue;
+    }
     t += "| `" + f.path + "` | " + f.default_text + " | " + (f.unit.empty() ? "" : f.unit) + " | " + f.range_text +
          " | " + f.description + " |\n";
+  }
   return t;
 }
 

@@ -1,5 +1,6 @@
 #include "core/model/scenario.h"
 
+#include <cmath>
 #include <string>
 
 #include "core/io/config_io.h"
@@ -7,6 +8,41 @@
 #include "core/model/model.h"
 
 namespace reinit {
+
+namespace {
+
+void validate_onset(const Scenario& s, const Onset& o, const std::string& owner) {
+  const std::string at = owner + ".onset.phase";
+  if (o.phase > 0 && o.after == OnsetRef::time)
+    throw ConfigError(at, "value " + format_number(o.phase) + ": a phase is counted after a BSP, not with after \"time\"");
+  if (o.phase > 0 && s.start != StartKind::snapshot)
+    throw ConfigError(at, "value " + format_number(o.phase) +
+                              ": a phase needs the steady gait's step period, so start \"snapshot\"");
+}
+
+void validate_perturbation(const Scenario& s, size_t i) {
+  const Perturbation& p = s.perturb[i];
+  const std::string at = "perturb[" + std::to_string(i) + "]";
+  validate_onset(s, p.onset, at);
+  if (p.size == 0.0) return;
+  double d2 = 0;
+  for (double d : p.direction.v) d2 += d * d;
+  if (!(d2 > 0.0))
+    throw ConfigError(at + ".size", "value " + format_number(p.size) +
+                                        " needs a direction: every " + at + ".direction coordinate is 0");
+  if (!std::isfinite(d2)) throw ConfigError(at + ".direction", "its length overflows");
+}
+
+}  // namespace
+
+State perturbation_jump(const Perturbation& p) {
+  State e;
+  double d2 = 0;
+  for (double d : p.direction.v) d2 += d * d;
+  const double k = d2 > 0 ? p.size / std::sqrt(d2) : 0.0;
+  for (int i = 0; i < kStateSize; ++i) e[i] = p.delta.v[i] + k * p.scale.v[i] * p.direction.v[i];
+  return e;
+}
 
 void validate(const Scenario& s) {
   // step counts must fit the integration's counters
@@ -23,15 +59,8 @@ void validate(const Scenario& s) {
     throw ConfigError("phi_c_schedule.push",
                       "value " + std::to_string(ph.push) + " names no push (scenario has " +
                           std::to_string(s.pushes.size()) + ")");
-  for (size_t i = 0; i < s.pushes.size(); ++i) {
-    const Onset& o = s.pushes[i].onset;
-    const std::string at = "pushes[" + std::to_string(i) + "].onset.phase";
-    if (o.phase > 0 && o.after == OnsetRef::time)
-      throw ConfigError(at, "value " + format_number(o.phase) + ": a phase is counted after a BSP, not with after \"time\"");
-    if (o.phase > 0 && s.start != StartKind::snapshot)
-      throw ConfigError(at, "value " + format_number(o.phase) +
-                                ": a phase needs the steady gait's step period, so start \"snapshot\"");
-  }
+  for (size_t i = 0; i < s.pushes.size(); ++i) validate_onset(s, s.pushes[i].onset, "pushes[" + std::to_string(i) + "]");
+  for (size_t i = 0; i < s.perturb.size(); ++i) validate_perturbation(s, i);
   for (size_t i = 0; i < s.pushes.size(); ++i)
     if (s.pushes[i].duration < s.dt)
       throw ConfigError("pushes[" + std::to_string(i) + "].duration",

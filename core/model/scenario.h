@@ -7,6 +7,8 @@
 #include "core/model/params.h"
 #include "core/model/phi_policy.h"
 #include "core/model/push_process.h"
+#include "core/model/state.h"
+#include "core/model/state_names.h"
 
 namespace reinit {
 
@@ -27,6 +29,27 @@ struct Push {
   double duration = 0.1;  // [s]
   PushShape shape = PushShape::square;
   Onset onset;
+};
+
+// a state perturbation (docs/perturbations.md): at its onset (as a push's: a time, or a delay or
+// phase after a BSP) the state jumps by delta + size * u, u_i = scale_i d_i / |d| for the
+// direction d; |d| is its Euclidean length, so u has length 1 in the norm
+// ||e||_scale = sqrt(sum_i (e_i / scale_i)^2) and `size` is the jump's length in that norm
+struct StateVector {
+  double v[kStateSize] = {};  // by coordinate, in the state's units (core/model/state_names.h)
+};
+struct StateScale {
+  double v[kStateSize];  // the norm's unit per coordinate, in the coordinate's unit
+  StateScale() {
+    for (double& x : v) x = 1.0;
+  }
+};
+struct Perturbation {
+  Onset onset;
+  StateVector delta;      // added as given
+  StateVector direction;  // with `size`: a jump of that length along it
+  double size = 0.0;      // [1: in the scale's norm]
+  StateScale scale;
 };
 
 // phi_c[j] is the knee target during the approach to the j-th BSP counted from the reference:
@@ -78,6 +101,7 @@ struct Scenario {
   StartParams initial;
   SnapshotParams snapshot;
   std::vector<Push> pushes;
+  std::vector<Perturbation> perturb;
   PhiSchedule phi_c_schedule;
   PushProcess push_process;
   PhiPolicy phi_c_policy;
@@ -100,6 +124,24 @@ template <class V> void visit_fields(Push& p, V& v) {
   v.num("duration", p.duration, "s", Range{0.0, 100.0, true, false});
   v.choice("shape", p.shape, {{"square", PushShape::square}, {"half_sine", PushShape::half_sine}});
   v.object("onset", p.onset);
+}
+
+template <class V> void visit_fields(StateVector& s, V& v) {
+  for (size_t i = 0; i < kStateCoordinates.size(); ++i)
+    v.num(kStateCoordinates[i].name, s.v[i], kStateCoordinates[i].unit, Range{-1e3, 1e3});
+}
+
+template <class V> void visit_fields(StateScale& s, V& v) {
+  for (size_t i = 0; i < kStateCoordinates.size(); ++i)
+    v.num(kStateCoordinates[i].name, s.v[i], kStateCoordinates[i].unit, Range{0.0, 1e6, true, false});
+}
+
+template <class V> void visit_fields(Perturbation& p, V& v) {
+  v.object("onset", p.onset);
+  v.object("delta", p.delta);
+  v.object("direction", p.direction);
+  v.num("size", p.size, "1", Range{-1e3, 1e3});
+  v.object("scale", p.scale);
 }
 
 template <class V> void visit_fields(PhiSchedule& s, V& v) {
@@ -137,6 +179,7 @@ template <class V> void visit_fields(Scenario& s, V& v) {
   v.object("initial", s.initial);
   v.object("snapshot", s.snapshot);
   v.list("pushes", s.pushes);
+  v.list("perturb", s.perturb);
   v.object("phi_c_schedule", s.phi_c_schedule);
   v.object("push_process", s.push_process);
   v.object("phi_c_policy", s.phi_c_policy);
@@ -146,5 +189,8 @@ template <class V> void visit_fields(Scenario& s, V& v) {
 
 // cross-field checks after parsing (ConfigError naming the field)
 void validate(const Scenario& s);
+
+// the jump a perturbation adds to the state: delta + size * u (above)
+State perturbation_jump(const Perturbation& p);
 
 }  // namespace reinit

@@ -175,10 +175,14 @@ ProductionProbe production_probe(const Json& doc, size_t target, int threads, En
   std::atomic<bool> stop{false}, finished{false};
   opt.stop = &stop;
   std::thread watchdog([&] {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(budget_s);
-    while (!finished.load() && std::chrono::steady_clock::now() < until)
+    // an infinite budget (the user sized the probe): no deadline, the time point never formed
+    const bool bounded = std::isfinite(budget_s);
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(bounded ? budget_s : 0.0));
+    while (!finished.load() && (!bounded || std::chrono::steady_clock::now() < until))
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    stop.store(true);
+    if (!finished.load()) stop.store(true);
   });
   SweepOutcome r;
   try {

@@ -81,7 +81,7 @@ struct ProductionProbe {
 // spread evenly over each axis's values, its ends included
 std::vector<std::vector<size_t>> spread_subgrid(const std::vector<size_t>& shape, size_t target);
 // the probe of doc (a sweep document; its axes made only at the kept values) on `threads`;
-// stopped, with cells 0 (not timed), when it runs longer than budget_s
+// stopped, with cells 0 (not timed), when it runs longer than budget_s (never when infinite)
 ProductionProbe production_probe(const Json& doc, size_t target, int threads, Engine engine, double budget_s = 10.0,
                                  int width = 0);
 // the cells' wall time of a run of `cells` cells in `groups` prefix groups (share_prefixes), each

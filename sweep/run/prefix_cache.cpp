@@ -20,6 +20,16 @@ bool acts_from_onset(const std::string& path, bool push_schedule) {
   if (path.rfind("pushes[", 0) == 0 && path.find('.') == path.find("].") + 1 &&
       (ends_with("].force") || ends_with("].duration")))
     return true;
+  // a perturbation's jump (not its onset): delta.*, direction.*, scale.*, size
+  if (path.rfind("perturb[", 0) == 0) {
+    const size_t dot = path.find("].");
+    if (dot != std::string::npos) {
+      const std::string rest = path.substr(dot + 2);
+      if (rest == "size" || rest.rfind("delta.", 0) == 0 || rest.rfind("direction.", 0) == 0 ||
+          rest.rfind("scale.", 0) == 0)
+        return true;
+    }
+  }
   return push_schedule && path.rfind("phi_c_schedule.values[", 0) == 0 && path.back() == ']';
 }
 
@@ -105,6 +115,11 @@ std::uint64_t PrefixCache::key(const Scenario& sc) {
     p.force = 0;
     p.duration = 0;
     p.shape = PushShape::square;
+  }
+  for (Perturbation& p : k.perturb) {
+    const Onset on = p.onset;
+    p = Perturbation{};
+    p.onset = on;
   }
   if (k.phi_c_schedule.reference == ScheduleRef::push) k.phi_c_schedule.values.clear();
   FieldHash h;
