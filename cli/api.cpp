@@ -7,6 +7,7 @@
 #include "core/engine/snapshot.h"
 #include "core/model/overrides.h"
 #include "optimizer/policy_tune.h"
+#include "optimizer/shock_refine.h"
 #include "sweep/boundary/adaptive_map.h"
 #include "sweep/boundary/adaptive_run.h"
 #include "sweep/boundary/critical_curve.h"
@@ -106,6 +107,32 @@ Documented critical_document(const CriticalConfig& cfg, const std::string& confi
   d.doc = curve_to_json(cfg, r);
   d.doc["run"]["config_file"] = utf8_or_escaped(config_name);
   return d;
+}
+
+Documented shock_document(const ShockConfig& cfg, const std::string& config_name, const SweepOptions& opt) {
+  const CriticalConfig c = critical_from_json(cfg.critical);
+  Documented d = critical_document(c, config_name, opt);
+  if (d.interrupted || opt.sharded) return d;
+  d.doc = shock_report_document(cfg, d.doc, config_name, opt);
+  return d;
+}
+
+Json shock_report_document(const ShockConfig& cfg, const Json& curve, const std::string& config_name,
+                           const SweepOptions& opt) {
+  if (!is_curve(curve)) throw std::runtime_error("the survey is not a critical curve (reinit critical / merge output)");
+  const CriticalConfig c = critical_from_json(cfg.critical);
+  if (curve.value("config_hash", "") != c.hash)
+    throw std::runtime_error("the survey curve is not this config's (config_hash " + curve.value("config_hash", std::string("none")) +
+                             ", the config's survey " + c.hash + ")");
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<ShockRadius> radii = shock_radii(cfg, curve);
+  const Json refined = cfg.spec.refine_best > 0 ? refine_shock(cfg, radii, opt) : Json(nullptr);
+  Json doc = metadata();
+  doc.update(shock_report(cfg, curve, refined));
+  doc["survey"] = curve;
+  doc["run"] = {{"config_file", utf8_or_escaped(config_name)},
+                {"refine_wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+  return doc;
 }
 
 Documented mfpt_document(const MfptConfig& cfg, const std::string& config_name, const SweepOptions& opt) {

@@ -16,6 +16,7 @@
 #include "sweep/boundary/branch.h"
 #include "sweep/boundary/critical.h"
 #include "sweep/boundary/critical_run.h"
+#include "sweep/boundary/shock.h"
 #include "sweep/config/adaptive.h"
 #include "sweep/random/mfpt.h"
 #include "sweep/run/runner.h"
@@ -51,6 +52,13 @@ Documented sweep_document(const AdaptiveSweep& s, const std::string& config_name
 // reinit critical: the curve (*run, when given, gets the points as the search left them)
 Documented critical_document(const CriticalConfig& cfg, const std::string& config_name, const SweepOptions& opt,
                              CriticalRun* run = nullptr);
+
+// reinit shock: the survey's curve (a shard's when opt is sharded: merged by reinit merge,
+// reported by shock_report_document) or, unsharded, the report with the survey and refinement
+Documented shock_document(const ShockConfig& cfg, const std::string& config_name, const SweepOptions& opt);
+// the report of a whole survey curve (a merged one): the radii, the minimum, the refinement
+Json shock_report_document(const ShockConfig& cfg, const Json& curve, const std::string& config_name,
+                           const SweepOptions& opt);
 
 // reinit mfpt: the report
 Documented mfpt_document(const MfptConfig& cfg, const std::string& config_name, const SweepOptions& opt);

@@ -64,9 +64,11 @@ double rounds_estimate(const CentralEstimate& c, double points, double scan, dou
   return s;
 }
 
+}  // namespace
+
 // the scan and the bisections bound a point's runs; the cost per run is measured. The lattice is
 // counted from the axes' sizes; only the calibration cells' values are made
-int dry_run(const Json& doc, const Shard& shard, int threads, const CriticalArgs& a) {
+int critical_dry_run(const Json& doc, const Shard& shard, int threads, const BatchArgs& a) {
   CriticalSpec s;
   const Json lattice = critical_lattice_doc(doc, s);
   const SweepProbe d = sweep_probe(lattice);
@@ -108,6 +110,8 @@ int dry_run(const Json& doc, const Shard& shard, int threads, const CriticalArgs
   return 0;
 }
 
+namespace {
+
 void print_summary(const CriticalRun& r, const std::string& out, int horizon) {
   size_t counts[4] = {0, 0, 0, 0}, points = 0, islands = 0, bands = 0, walking = 0, undecided = 0;
   long runs = 0;
@@ -137,7 +141,7 @@ int run(const CriticalArgs& a) {
   const Json doc = read_config(a.config, a.sets);
   const Shard shard = batch_shard(a);
   const int threads = batch_threads(a);
-  if (a.dry_run) return dry_run(doc, shard, threads, a);
+  if (a.dry_run) return critical_dry_run(doc, shard, threads, a);
   const CriticalConfig cfg = critical_from_json(doc);
   check_batch_outputs(a, cfg.lattice.base, "curve", "--dry-run");
   const StopSignals signals;

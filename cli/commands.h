@@ -30,6 +30,7 @@ Subcommand add_defaults(CLI::App& app);
 Subcommand add_sweep(CLI::App& app);     // cli/cmd_sweep.cpp
 Subcommand add_merge(CLI::App& app);
 Subcommand add_critical(CLI::App& app);  // cli/cmd_critical.cpp
+Subcommand add_shock(CLI::App& app);     // cli/cmd_shock.cpp
 Subcommand add_optimize(CLI::App& app);  // cli/cmd_optimize.cpp
 Subcommand add_branch(CLI::App& app);    // cli/cmd_branch.cpp
 Subcommand add_mfpt(CLI::App& app);      // cli/cmd_mfpt.cpp
@@ -68,6 +69,8 @@ struct BatchArgs {
 // ("survival map"), `unit` what a shard splits ("cells"), `dry` what --dry-run prints
 void add_batch_options(CLI::App* sub, BatchArgs& a, const std::string& config, const std::string& doc,
                        const std::string& unit, const std::string& dry);
+// reinit critical --dry-run of a critical config (reinit shock's survey prints it too)
+int critical_dry_run(const Json& doc, const Shard& shard, int threads, const BatchArgs& a);
 // --engine and --simd alone (add_batch_options declares them too)
 void add_engine_options(CLI::App* sub, std::string& engine, std::string& simd);
 // --engine and --simd checked (ConfigError naming the option) and applied: the engine, with the

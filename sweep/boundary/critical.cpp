@@ -76,10 +76,11 @@ const char* point_status_name(PointStatus s) {
 
 size_t CriticalConfig::cell(size_t point, size_t k) const {
   size_t cell = 0, stride = 1, rest = point;
-  for (size_t a = lattice.axes.size(); a-- > 0;) {
-    const size_t n = lattice.axes[a].values.size();
+  const size_t critical_dim = lattice.axes[spec.axis].dim;
+  for (size_t d = lattice.dims.size(); d-- > 0;) {
+    const size_t n = lattice.dims[d];
     size_t c = k;
-    if (a != spec.axis) c = rest % n, rest /= n;
+    if (d != critical_dim) c = rest % n, rest /= n;
     cell += c * stride;
     stride *= n;
   }
@@ -99,9 +100,6 @@ Json critical_lattice_doc(const Json& j, CriticalSpec& spec) {
     throw ConfigError("axes", "expected a non-empty array of axes, one of them marked \"critical\": true");
   if (j.contains("sample"))
     throw ConfigError("sample", "reinit critical searches a grid of the other axes; a sampled sweep has none (run it with reinit sweep)");
-  for (size_t k = 0; k < j["axes"].size(); ++k)
-    if (j["axes"][k].is_object() && j["axes"][k].contains("paths"))
-      throw ConfigError("axes[" + std::to_string(k) + "].paths", "reinit critical takes one path per axis (no axis groups)");
   Json sweep = j;
   int marked = 0;
   for (size_t k = 0; k < j["axes"].size(); ++k) {
@@ -118,6 +116,11 @@ Json critical_lattice_doc(const Json& j, CriticalSpec& spec) {
     sweep["axes"][k] = read_critical_axis(a, where, spec);
   }
   if (!marked) throw ConfigError("axes", "no axis is marked \"critical\": true (the one searched for the boundary)");
+  // axis groups (several paths along one dimension of points) only after the critical axis, so
+  // that its entry is its axis and its dimension
+  for (size_t k = 0; k < spec.axis; ++k)
+    if (j["axes"][k].is_object() && j["axes"][k].contains("paths"))
+      throw ConfigError("axes[" + std::to_string(k) + "].paths", "an axis group must come after the critical axis");
   for (size_t k = 0; k < j["axes"].size(); ++k)
     for (const char* f : {"tolerance", "probes", "bands"})
       if (k != spec.axis && j["axes"][k].is_object() && j["axes"][k].contains(f))

@@ -29,7 +29,7 @@ Json point_json(const CriticalConfig& cfg, size_t p, const CriticalPoint& r) {
   const Axis& ca = lat.axes[cfg.spec.axis];
   Json j = Json::object();
   const std::vector<size_t> c = lat.coords(cfg.cell(p, 0));
-  for (size_t a : cfg.point_axes()) j[lat.axes[a].path] = lat.axes[a].values[c[a]];
+  for (size_t a : cfg.point_axes()) j[lat.axes[a].path] = lat.axes[a].values[c[lat.axes[a].dim]];
   j["status"] = point_status_name(r.status);
   if (r.status == PointStatus::bands) {
     j["bands"] = Json::array();
@@ -165,10 +165,9 @@ Json curve_to_json(const CriticalConfig& cfg, const CriticalRun& r) {
                         {"values", s.intervals + 1}, {"probes", s.probes}, {"bands", s.bands}};
   j["axes"] = Json::array();
   Json shape = Json::array();
-  for (size_t a : cfg.point_axes()) {
-    j["axes"].push_back(lat.echo["axes"][a]);
-    shape.push_back(lat.axes[a].values.size());
-  }
+  for (size_t a : cfg.point_axes()) j["axes"].push_back(lat.echo["axes"][a]);
+  for (size_t d = 0; d < lat.dims.size(); ++d)  // the points' dimensions (a group's paths share one)
+    if (d != lat.axes[s.axis].dim) shape.push_back(lat.dims[d]);
   j["shape"] = shape;
   j["points"] = cfg.points();
   j["outcome_classes"] = outcome_classes_json();
