@@ -438,10 +438,22 @@ def cells(m):
             for a in axes:
                 c[a["path"]] = a["values"][i]
         else:
-            rem = i
-            for a, s in reversed(list(zip(axes, shape))):
-                c[a["path"]] = a["values"][rem % s]
-                rem //= s
+            # an axis group's paths share one dimension (the map's axes carry "group")
+            dims, groups = [], {}
+            for a in axes:
+                g = a.get("group")
+                if g is None or g not in groups:
+                    if g is not None:
+                        groups[g] = len(set(dims))
+                    dims.append(len(set(dims)))
+                else:
+                    dims.append(groups[g])
+            coord, rem = [0] * len(shape), i
+            for d in reversed(range(len(shape))):
+                coord[d] = rem % shape[d]
+                rem //= shape[d]
+            for a, d in zip(axes, dims):
+                c[a["path"]] = a["values"][coord[d]]
         for k, col in res.items():
             if isinstance(col, list) and len(col) == n:
                 c[k] = col[i]
