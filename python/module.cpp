@@ -267,6 +267,14 @@ py::object critical(const py::object& config, const py::dict& sets, int threads,
                         [&](const reinit::SweepOptions& o) { return reinit::cli::critical_document(cfg, name_of(config), o); });
 }
 
+py::object shock(const py::object& config, const py::dict& sets, int threads, const std::string& engine,
+                 const std::string& simd, const std::string& shard, const std::string& journal, bool no_prefix,
+                 const py::object& progress) {
+  const reinit::ShockConfig cfg = reinit::shock_from_json(config_document(config, sets));
+  return batch_document(batch_options(threads, engine, simd, shard, journal, no_prefix), progress,
+                        [&](const reinit::SweepOptions& o) { return reinit::cli::shock_document(cfg, name_of(config), o); });
+}
+
 py::object mfpt(const py::object& config, const py::dict& sets, int threads, const std::string& engine,
                 const std::string& simd, const std::string& shard, const std::string& journal, const py::object& progress) {
   const reinit::MfptConfig cfg = reinit::mfpt_from_json(config_document(config, sets));
@@ -364,6 +372,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("snapshot", &snapshot);
   m.def("sweep", &sweep);
   m.def("critical", &critical);
+  m.def("shock", &shock);
   m.def("mfpt", &mfpt);
   m.def("optimize", &optimize);
   m.def("branch", &branch);

@@ -6,7 +6,9 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <filesystem>
 
+#include "core/engine/report.h"
 #include "core/engine/simulate.h"
 #include "core/engine/trajectory.h"
 #include "core/physics/dynamics.h"
@@ -203,4 +205,31 @@ TEST_CASE("along the impulse's direction the critical jump is the critical short
   CHECK(long_ns == Approx(kick_ns).epsilon(0.03));
   // the hip's own share: a jump of -0.0184 m/s per N s, an effective mass of 54 kg (m1 = 48 kg)
   CHECK(-1.0 / per_ns[0] == Approx(54.4).epsilon(0.01));
+}
+
+TEST_CASE("the shipped shock and policy configs are read by their commands (--dry-run)", "[shock][cli][configs]") {
+  size_t n = 0;
+  for (const std::string& c : test::example_configs("shock_")) {
+    INFO(c);
+    CHECK(test::run_reinit("shock " + c + " --dry-run -j 1").code == 0);
+    ++n;
+  }
+  const struct {
+    const char* prefix;
+    const char* command;
+  } kinds[] = {{"three_pushes_", "sweep"}, {"critical_", "critical"}, {"eval_", "mfpt"}, {"tune_", "optimize"}};
+  for (const auto& k : kinds)
+    for (const auto& e : std::filesystem::directory_iterator(test::source_path("configs/policies"))) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind(k.prefix, 0) != 0) continue;
+      INFO(name);
+      CHECK(test::run_reinit(std::string(k.command) + " " + e.path().string() + " --dry-run -j 1").code == 0);
+      ++n;
+    }
+  // the policy itself is a scenario's phi_c_policy
+  Json policy = read_json_file(test::source_path("configs/policies/linear_strong.json"));
+  policy.erase("_comment");
+  const Scenario sc = scenario_from_json(Json{{"phi_c_policy", policy}});
+  CHECK(sc.phi_c_policy.type == PolicyType::linear);
+  CHECK(n >= 8);
 }

@@ -20,11 +20,11 @@ import os
 from typing import Any, Callable, Dict, Mapping, Optional, Union
 
 from . import _core
-from ._convert import (CriticalCurve, MfptResult, SimulateResult, branch_frame, curve_frame,
+from ._convert import (CriticalCurve, MfptResult, SimulateResult, branch_frame, curve_frame, shock_frame,
                        map_dataset, mfpt_result, outcome_labels)
 
 __all__ = [
-    "ConfigError", "defaults", "describe", "config", "simulate", "snapshot", "sweep", "critical",
+    "ConfigError", "defaults", "describe", "config", "simulate", "snapshot", "sweep", "critical", "shock",
     "mfpt", "optimize", "branch", "policy_fit", "load", "outcome_labels", "SimulateResult",
     "MfptResult", "CriticalCurve", "__version__", "__commit__", "simd",
 ]
@@ -185,6 +185,21 @@ def critical(cfg: Config, set: Optional[Mapping[str, Any]] = None, *, threads: i
     doc = _with_progress(progress, "point", lambda fn: _core.critical(
         _cfg(cfg), _sets(set), threads, engine, simd, shard or "", journal or "", no_prefix, fn))
     return curve_frame(doc)
+
+
+def shock(cfg: Config, set: Optional[Mapping[str, Any]] = None, *, threads: int = 0, engine: str = "batch",
+          simd: str = "", shard: Optional[str] = None, journal: Optional[str] = None, no_prefix: bool = False,
+          progress: Progress = True):
+    """The minimal fatal shock (``reinit shock``, docs/perturbations.md), as a pandas DataFrame:
+    one row per surveyed direction (its unit vector by coordinate, the radius and its bracket,
+    status, outcome). ``.document`` holds the CLI's report (``minimal``, ``refined``, the survey's
+    curve). With ``shard`` the document is the survey's curve shard (merge, then the CLI's
+    ``--survey``); the other options are those of :func:`sweep`."""
+    doc = _with_progress(progress, "direction", lambda fn: _core.shock(
+        _cfg(cfg), _sets(set), threads, engine, simd, shard or "", journal or "", no_prefix, fn))
+    if doc.get("format") != "reinit-shock":
+        return curve_frame(doc)
+    return shock_frame(doc)
 
 
 def mfpt(cfg: Config, set: Optional[Mapping[str, Any]] = None, *, threads: int = 0, engine: str = "batch",

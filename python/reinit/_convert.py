@@ -258,3 +258,16 @@ class SimulateResult:
         r = self.result
         return (f"SimulateResult({r['outcome']} after {r['t_end']:.3g} s, {len(r.get('bsps') or [])} BSPs listed, "
                 f"{len(self.data) if self.data is not None else 0} trajectory rows)")
+
+
+def shock_frame(doc: Dict[str, Any]):
+    """A shock report as a DataFrame: one row per surveyed direction, its components by
+    coordinate, radius, survived, fell, status and outcome; ``.document`` is the report."""
+    coords = list(doc["coordinates"])
+    rows = []
+    for k, d in enumerate(doc["directions"]):
+        rows.append({"direction": k, **dict(zip(coords, d["direction"])), "radius": d["radius"],
+                     "survived": d["survived"], "fell": d["fell"], "status": d["status"], "outcome": d["outcome"]})
+    df = _frame_with(rows, doc, CriticalCurve)
+    df.document = doc
+    return df

@@ -1206,5 +1206,40 @@ class PolicyStudy(PlotTestBase):
         self.assertAlmostEqual(study_tools.sign_test(3, 3), 1.0)
 
 
+
+SHOCK = {"base": {"perturb": [{"onset": {"after": "time", "time": 0.3}}], "stop": {"duration": 8}},
+         "radius": {"stop": 1.0, "tolerance": 0.02, "probes": 3}, "horizon": 4, "refine": {"best": 1, "maxeval": 3}}
+
+
+class Shock(PlotTestBase):
+    """plot_shock.py on reports of reinit shock: polar in 2-D, sorted radii in more."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        for name, coords, n in (("plane", ["xd1", "xd2"], 8), ("rates", ["xd3", "xd4", "xd5"], 6)):
+            cls.write_json("cfg_shock_%s.json" % name, dict(SHOCK, coordinates=coords, directions=n))
+            cls.reinit("shock", cls.path("cfg_shock_%s.json" % name), "-o", cls.path("shock_%s.json" % name), "-j", "2")
+
+    def test_polar_in_a_plane_and_sorted_in_more(self):
+        import plot_shock
+        fig = self.drawn_figure(plot_shock, [self.path("shock_plane.json"), "-o", self.path("shock_plane.png")])
+        ax = fig.axes[0]
+        self.assertEqual(ax.name, "polar")
+        doc = rp.load_json(self.path("shock_plane.json"))
+        # the closed curve through every direction, in angle order, at its radius
+        line = ax.lines[0]
+        self.assertEqual(len(line.get_ydata()), len(doc["directions"]) + 1)
+        self.assertEqual(sorted(line.get_ydata()[:-1]), sorted(d["radius"] for d in doc["directions"]))
+        fig = self.drawn_figure(plot_shock, [self.path("shock_rates.json"), "-o", self.path("shock_rates.png")])
+        self.assertNotEqual(fig.axes[0].name, "polar")
+        self.assert_png(self.path("shock_rates.png"))
+
+    def test_refuses_what_is_not_a_shock_report(self):
+        self.write_json("not_shock.json", {"format": "reinit-critical-curve"})
+        r = self.script("plot_shock.py", self.path("not_shock.json"), "-o", self.path("x.png"), expect=2)
+        self.assertIn("not a reinit shock report", r.stderr)
+        self.assertFalse(os.path.exists(self.path("x.png")))
+
 if __name__ == "__main__":
     unittest.main()

@@ -136,6 +136,18 @@ class SameBits(Tmp):
         self.assertEqual(len(df), 3)
         self.assertEqual(list(df["survived"]), [r["survived"] for r in want["results"]])
 
+    def test_shock(self):
+        small = {"directions": 6, "refine.best": 1, "refine.maxeval": 3, "radius.probes": 5}
+        sets = [f"--set={k}={v}" for k, v in small.items()]
+        cli("shock", cfg("shock_hip_velocity.json"), "-o", self.path("s.json"), *sets)
+        want = read_json(self.path("s.json"))
+        df = reinit.shock(cfg("shock_hip_velocity.json"), set=small, progress=False)
+        same_numbers(self, strip(want), strip(df.document))
+        self.assertEqual(len(df), 6)
+        self.assertEqual(list(df["radius"]), [d["radius"] for d in want["directions"]])
+        self.assertEqual(list(df["xd1"]), [d["direction"][0] for d in want["directions"]])
+        self.assertEqual(df["radius"].min(), want["minimal"]["radius"])
+
     def test_mfpt(self):
         cli("mfpt", cfg("mfpt_mild.json"), "-o", self.path("r.json"), "--set", "realisations=24")
         want = read_json(self.path("r.json"))
