@@ -72,7 +72,8 @@ TEST_CASE("defaults --describe prints every field with its unit and description"
     // a perturbation's 40 state coordinates (delta, direction, scale) share one row
     const size_t dot = f.path.rfind('.');
     const std::string parent = f.path.substr(0, dot + 1);
-    if (parent == "perturb[].delta." || parent == "perturb[].direction." || parent == "perturb[].scale.") {
+    if (parent == "perturb[].delta." || parent == "perturb[].direction." || parent == "perturb[].scale." ||
+        parent == "push_process.kick.direction." || parent == "push_process.kick.scale.") {
       CHECK_THAT(r.out, Contains("| `" + parent + "NAME` | " + f.default_text + " | NAME's |"));
       continue;
     }

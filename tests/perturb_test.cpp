@@ -15,6 +15,7 @@
 #include <Eigen/Cholesky>
 
 #include "core/physics/dynamics.h"
+#include "sweep/random/mfpt.h"
 #include "sweep/run/runner.h"
 #include "tests/sweep_util.h"
 #include "tests/test_util.h"
@@ -196,4 +197,60 @@ TEST_CASE("a sweep over a jump: the batch engine and shared prefixes give the sc
   for (const CellResult& c : ref.map.cells) walking += c.outcome == CellOutcome::walking;
   CHECK(walking > 0);
   CHECK(walking < ref.map.cells.size());
+}
+
+TEST_CASE("a kick process: random jumps of the state after BSPs, the same realisations in both engines",
+          "[perturb][mfpt]") {
+  const auto config = [](double lo, double hi) {
+    Json j = Json::parse(R"({"start": "snapshot", "realisations": 40, "seed": 3, "stop": {"duration": 20},
+      "push_process": {"kind": "kick", "probability": 0.5, "after": "any_bsp", "phase": {"uniform": [0.1, 0.5]},
+                       "direction": "both", "kick": {"direction": {"xd1": 1}}, "max_steps": 12}})");
+    j["push_process"]["force"] = {{"uniform", {lo, hi}}};
+    return mfpt_from_json(j);
+  };
+  const MfptConfig mild = config(0.0, 0.03), hard = config(0.05, 0.15);
+  SweepOptions scalar, batch;
+  scalar.engine = Engine::scalar;
+  scalar.threads = 1;
+  batch.threads = 2;
+  const MfptRun a = run_mfpt(hard, scalar), b = run_mfpt(hard, batch);
+  REQUIRE(a.records.size() == 40);
+  size_t kicks = 0;
+  for (size_t i = 0; i < a.records.size(); ++i) {
+    CHECK(record_to_json(a.records[i]) == record_to_json(b.records[i]));
+    for (const ProcessPush& p : a.records[i].pushes) {
+      CHECK(p.duration == 0.0);  // a jump, not a push
+      CHECK(std::fabs(p.force) >= 0.05);
+      CHECK(std::fabs(p.force) <= 0.15);
+      ++kicks;
+    }
+  }
+  CHECK(kicks > 20);
+  // the size matters: kicks of at most 0.03 m/s are walked through more often than 0.05-0.15
+  const MfptRun m = run_mfpt(mild, batch);
+  const auto walking = [](const MfptRun& r) {
+    size_t n = 0;
+    for (const MfptRecord& x : r.records) n += x.outcome == Outcome::walking;
+    return n;
+  };
+  INFO("walking: mild " << walking(m) << ", hard " << walking(a));
+  CHECK(walking(m) > walking(a));
+}
+
+TEST_CASE("a kick process is refused without a direction or a size distribution", "[perturb][mfpt][config]") {
+  const auto error_of_process = [](const char* text) {
+    try {
+      Json j = Json::parse(R"({"start": "snapshot", "realisations": 4})");
+      j["push_process"] = Json::parse(text);
+      mfpt_from_json(j);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK_THAT(error_of_process(R"({"kind": "kick", "probability": 0.5, "force": {"uniform": [0, 1]}})"),
+             Contains("push_process.kick.direction"));
+  CHECK_THAT(error_of_process(R"({"kind": "kick", "probability": 0.5, "kick": {"direction": {"xd1": 1}}})"),
+             Contains("push_process.force") && Contains("size"));
+  CHECK_THAT(error_of_process(R"({"kind": "kik", "probability": 0.5})"), Contains("push_process.kind"));
 }

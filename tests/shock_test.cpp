@@ -70,7 +70,7 @@ TEST_CASE("shock directions: evenly spaced in 2-D, unit Sobol points on the sphe
   const auto two = shock_directions(2, 8, 0);
   REQUIRE(two.size() == 8);
   for (size_t k = 0; k < 8; ++k) {
-    CHECK(std::atan2(two[k][1], two[k][0]) == Approx(std::remainder(2 * kPi * k / 8.0, 2 * kPi)).margin(1e-12));
+    CHECK(std::atan2(two[k][1], two[k][0]) == Approx(std::remainder(2 * kPi * static_cast<double>(k) / 8.0, 2 * kPi)).margin(1e-12));
   }
   const auto five = shock_directions(5, 64, 3);
   double mean[5] = {};

@@ -49,6 +49,7 @@ Drive::Drive(const Scenario& sc, Walker& w, double step_period, const Snapshot* 
   }
   if (policy_.type == PolicyType::linear && !policy_.steady_set && start)
     prepare_policy(policy_, w.model(), *start, sc.dt);
+  if (sc.push_process.kind == ProcessKind::kick) kick_unit_ = scaled_unit(sc.push_process.kick.direction, sc.push_process.kick.scale);
   if (sc.push_process.active()) {
     proc_.reserve(static_cast<size_t>(std::min(sc.push_process.max_steps, 4096)));
     process_bsp(0, kLeft, 0.0);  // the start is the snapshot's left BSP
@@ -129,6 +130,10 @@ void Drive::before_step() {
   for (size_t i = proc_first_; i < proc_.size(); ++i) {
     const ProcSteps& p = proc_[i];
     if (n < p.on || n >= p.on + p.len) continue;
+    if (p.kick) {
+      w_->kick(p.force * kick_unit_);
+      continue;
+    }
     F += force_at(n, p.on, p.len, shape, p.force);
     if (n == p.on) sensed(push_impulse(shape, p.force, p.len, sc_->dt), n);
   }
@@ -149,7 +154,8 @@ void Drive::process_bsp(int k, Leg leg, double t) {
   if (!d.arrives) return;
   ProcSteps s;
   s.on = std::max(to_step(t + d.delay), w_->rk4_steps());
-  s.len = std::max(1L, std::lround(pp.duration / sc_->dt));
+  s.kick = pp.kind == ProcessKind::kick;
+  s.len = s.kick ? 1 : std::max(1L, std::lround(pp.duration / sc_->dt));
   s.force = d.force;
   s.bsp = k;
   proc_.push_back(s);
@@ -195,7 +201,7 @@ std::vector<ProcessPush> Drive::process_pushes() const {
   std::vector<ProcessPush> out;
   for (const ProcSteps& p : proc_)
     if (p.on < w_->rk4_steps())
-      out.push_back({p.bsp, static_cast<double>(p.on) * sc_->dt, p.force, static_cast<double>(p.len) * sc_->dt});
+      out.push_back({p.bsp, static_cast<double>(p.on) * sc_->dt, p.force, p.kick ? 0.0 : static_cast<double>(p.len) * sc_->dt});
   return out;
 }
 

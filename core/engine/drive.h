@@ -67,8 +67,9 @@ class Drive {
   };
   // one push of the process: force on steps [on, on + len)
   struct ProcSteps {
-    long on = 0, len = 0;
-    double force = 0;
+    long on = 0, len = 0;  // a kick: len 1 (the step it lands before), no force
+    double force = 0;      // a kick: its signed size
+    bool kick = false;
     int bsp = 0;  // the process BSP it followed (0: the start)
   };
 
@@ -95,6 +96,7 @@ class Drive {
   double sensed_impulse_ = 0;  // pushes begun since the last BSP [N s]
   long sensed_on_ = -1;        // onset step of the first of them (-1: none)
   PhiPolicy policy_;          // with its steady observables
+  State kick_unit_ = State::Zero();  // a kick process's unit jump (scaled_unit)
 };
 
 }  // namespace reinit

@@ -117,6 +117,7 @@ constexpr FieldLine kLines[] = {
     {"perturb[].onset.phase", "further delay in steady-gait step periods (half the snapshot's stride period)"},
     {"perturb[].onset.time", "absolute onset for after \"time\""},
     {"perturb[].size", "length of a jump along direction, in the norm the scale sets (sqrt of the sum of (jump / scale)^2)"},
+    {"push_process.kind", "what arrives: a push on the hip, or a kick (a jump of the state along kick.direction, its size drawn from force)"},
     {"push_process.probability", "chance of a push after each BSP of the kind (0: no push process; docs/random_pushes.md)"},
     {"push_process.after", "which BSPs a push may follow: either leg's, the left's or the right's"},
     {"push_process.delay.uniform", "delay of the onset after the BSP [s]: uniform on [lo, hi]"},
@@ -166,7 +167,9 @@ std::string state_field_description(const std::string& path) {
     const char* what;
   } kinds[] = {{"perturb[].delta.", "added at the onset to the "},
                {"perturb[].direction.", "the jump's direction, component along the "},
-               {"perturb[].scale.", "the norm's unit along the "}};
+               {"perturb[].scale.", "the norm's unit along the "},
+               {"push_process.kick.direction.", "a kick's direction, component along the "},
+               {"push_process.kick.scale.", "a kick's norm, its unit along the "}};
   for (const auto& k : kinds) {
     const std::string parent = k.parent;
     if (path.rfind(parent, 0) != 0) continue;

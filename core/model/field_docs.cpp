@@ -106,9 +106,10 @@ namespace {
 // coordinate's index, or -1
 int state_field(const std::string& path, std::string& parent) {
   const size_t dot = path.rfind('.');
-  if (dot == std::string::npos || path.rfind("perturb[].", 0) != 0) return -1;
+  const bool perturb = path.rfind("perturb[].", 0) == 0, kick = path.rfind("push_process.kick.", 0) == 0;
+  if (dot == std::string::npos || (!perturb && !kick)) return -1;
   parent = path.substr(0, dot + 1);
-  return parent == "perturb[]." ? -1 : state_index(path.substr(dot + 1));
+  return parent == "perturb[]." || parent == "push_process.kick." ? -1 : state_index(path.substr(dot + 1));
 }
 
 }  // namespace

@@ -84,7 +84,11 @@ void validate_push_process(const PushProcess& p, double dt, bool snapshot_start)
   check_distribution(p.phase, "push_process.phase", 0.0, 100.0, "step periods");
   check_distribution(p.force, "push_process.force", -1e5, 1e5, "N");
   if (!p.active()) return;
-  if (!p.force.given()) throw ConfigError("push_process.force", "a push process needs a force distribution");
+  if (!p.force.given())
+    throw ConfigError("push_process.force", p.kind == ProcessKind::kick ? "a kick process draws each kick's size from the force distribution: give one"
+                                                                       : "a push process needs a force distribution");
+  if (p.kind == ProcessKind::kick && scaled_unit(p.kick.direction, p.kick.scale).isZero(0.0))
+    throw ConfigError("push_process.kick.direction", "every coordinate is 0: a kick process needs a direction");
   if (p.duration < dt)
     throw ConfigError("push_process.duration",
                       "value " + format_number(p.duration) + " is shorter than dt (" + format_number(dt) + ")");

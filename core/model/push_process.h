@@ -11,6 +11,7 @@
 
 #include "core/io/config_io.h"
 #include "core/model/params.h"
+#include "core/model/state_names.h"
 
 namespace reinit {
 
@@ -37,9 +38,20 @@ struct ProcessDistribution {
 enum class ProcessAfter { any_bsp, left_bsp, right_bsp };
 enum class PushDirection { backward, forward, both };
 enum class PushShape { square, half_sine };  // a push's time course (also scenario pushes)
+// what arrives: a push on the hip, or a kick (a jump of the state, as a scenario's perturb)
+enum class ProcessKind { push, kick };
+// a kick's direction and norm: the jump is size * u, u_i = scale_i d_i / |d| (scaled_unit), its
+// size drawn from the process's `force` distribution, signed by `direction` (backward: along
+// +d, forward: along -d, both: either)
+struct ProcessKick {
+  StateVector direction;
+  StateScale scale;
+};
 
 struct PushProcess {
   double probability = 0.0;  // chance of a push after each BSP of the kind (0: no process)
+  ProcessKind kind = ProcessKind::push;
+  ProcessKick kick;          // kind "kick": the jump's direction and norm
   ProcessAfter after = ProcessAfter::any_bsp;
   ProcessDistribution delay;  // after the BSP [s]
   ProcessDistribution phase;  // further delay in steady-gait step periods [1]
@@ -63,7 +75,7 @@ struct ProcessDraw {
 struct ProcessPush {
   int bsp = 0;          // the process BSP it followed (0: the start, k: the run's k-th BSP) [1]
   double onset = 0;     // [s]
-  double force = 0;     // peak, signed: positive pushes backward [N]
+  double force = 0;     // peak, signed: positive pushes backward [N]; a kick's signed size [1]
   double duration = 0;  // [s]
 };
 
@@ -88,8 +100,15 @@ template <class V> void visit_fields(ProcessDistribution& d, V& v) {
   v.numbers("choice", d.choice, "1", Range{-1e6, 1e6});
 }
 
+template <class V> void visit_fields(ProcessKick& k, V& v) {
+  v.object("direction", k.direction);
+  v.object("scale", k.scale);
+}
+
 template <class V> void visit_fields(PushProcess& p, V& v) {
   v.num("probability", p.probability, "1", Range{0.0, 1.0});
+  v.choice("kind", p.kind, {{"push", ProcessKind::push}, {"kick", ProcessKind::kick}});
+  v.object("kick", p.kick);
   v.choice("after", p.after,
            {{"any_bsp", ProcessAfter::any_bsp}, {"left_bsp", ProcessAfter::left_bsp},
             {"right_bsp", ProcessAfter::right_bsp}});

@@ -36,11 +36,8 @@ void validate_perturbation(const Scenario& s, size_t i) {
 }  // namespace
 
 State perturbation_jump(const Perturbation& p) {
-  State e;
-  double d2 = 0;
-  for (double d : p.direction.v) d2 += d * d;
-  const double k = d2 > 0 ? p.size / std::sqrt(d2) : 0.0;
-  for (int i = 0; i < kStateSize; ++i) e[i] = p.delta.v[i] + k * p.scale.v[i] * p.direction.v[i];
+  State e = p.size * scaled_unit(p.direction, p.scale);
+  for (int i = 0; i < kStateSize; ++i) e[i] += p.delta.v[i];
   return e;
 }
 

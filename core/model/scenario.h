@@ -35,15 +35,6 @@ struct Push {
 // phase after a BSP) the state jumps by delta + size * u, u_i = scale_i d_i / |d| for the
 // direction d; |d| is its Euclidean length, so u has length 1 in the norm
 // ||e||_scale = sqrt(sum_i (e_i / scale_i)^2) and `size` is the jump's length in that norm
-struct StateVector {
-  double v[kStateSize] = {};  // by coordinate, in the state's units (core/model/state_names.h)
-};
-struct StateScale {
-  double v[kStateSize];  // the norm's unit per coordinate, in the coordinate's unit
-  StateScale() {
-    for (double& x : v) x = 1.0;
-  }
-};
 struct Perturbation {
   Onset onset;
   StateVector delta;      // added as given
@@ -124,16 +115,6 @@ template <class V> void visit_fields(Push& p, V& v) {
   v.num("duration", p.duration, "s", Range{0.0, 100.0, true, false});
   v.choice("shape", p.shape, {{"square", PushShape::square}, {"half_sine", PushShape::half_sine}});
   v.object("onset", p.onset);
-}
-
-template <class V> void visit_fields(StateVector& s, V& v) {
-  for (size_t i = 0; i < kStateCoordinates.size(); ++i)
-    v.num(kStateCoordinates[i].name, s.v[i], kStateCoordinates[i].unit, Range{-1e3, 1e3});
-}
-
-template <class V> void visit_fields(StateScale& s, V& v) {
-  for (size_t i = 0; i < kStateCoordinates.size(); ++i)
-    v.num(kStateCoordinates[i].name, s.v[i], kStateCoordinates[i].unit, Range{0.0, 1e6, true, false});
 }
 
 template <class V> void visit_fields(Perturbation& p, V& v) {

@@ -3,8 +3,10 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <string>
 
+#include "core/io/range.h"
 #include "core/model/state.h"
 
 namespace reinit {
@@ -63,6 +65,40 @@ inline int state_index(const std::string& name) {
   for (int i = 0; i < kStateSize; ++i)
     if (name == kStateCoordinates[static_cast<size_t>(i)].name) return i;
   return -1;
+}
+
+// a vector of the state by coordinate name, as config fields (a perturbation's delta and
+// direction; scale: the weights of a norm)
+struct StateVector {
+  double v[kStateSize] = {};  // by coordinate, in the state's units (core/model/state_names.h)
+};
+struct StateScale {
+  double v[kStateSize];  // the norm's unit per coordinate, in the coordinate's unit
+  StateScale() {
+    for (double& x : v) x = 1.0;
+  }
+};
+template <class V> void visit_fields(StateVector& s, V& v) {
+  for (size_t i = 0; i < kStateCoordinates.size(); ++i)
+    v.num(kStateCoordinates[i].name, s.v[i], kStateCoordinates[i].unit, Range{-1e3, 1e3});
+}
+
+template <class V> void visit_fields(StateScale& s, V& v) {
+  for (size_t i = 0; i < kStateCoordinates.size(); ++i)
+    v.num(kStateCoordinates[i].name, s.v[i], kStateCoordinates[i].unit, Range{0.0, 1e6, true, false});
+}
+
+
+// the direction d as a jump of length 1 in the norm sqrt(sum_i (e_i / scale_i)^2):
+// u_i = scale_i d_i / |d| (|d| Euclidean); zero when d is
+inline State scaled_unit(const StateVector& d, const StateScale& scale) {
+  double d2 = 0;
+  for (double x : d.v) d2 += x * x;
+  State u = State::Zero();
+  if (!(d2 > 0)) return u;
+  const double k = 1.0 / std::sqrt(d2);
+  for (int i = 0; i < kStateSize; ++i) u[i] = k * scale.v[i] * d.v[i];
+  return u;
 }
 
 }  // namespace reinit

@@ -101,7 +101,9 @@ std::string record_problem(const MfptRecord& r, const MfptConfig& cfg) {
   for (const ProcessPush& p : r.pushes) {
     if (p.bsp < 0 || p.bsp > r.steps) return "a push after BSP " + std::to_string(p.bsp) + " of " + std::to_string(r.steps) + " steps";
     if (!(p.onset >= 0) || p.onset > r.seconds + cfg.sc.dt) return "a push at " + num(p.onset) + " s, after the record's end";
-    if (!(p.duration > 0) || !std::isfinite(p.force)) return "a push of duration " + num(p.duration) + " s, force " + num(p.force);
+    const bool kick = cfg.sc.push_process.kind == ProcessKind::kick;  // a jump: duration 0, its size as force
+    if (!(kick ? p.duration == 0 : p.duration > 0) || !std::isfinite(p.force))
+      return "a push of duration " + num(p.duration) + " s, force " + num(p.force);
   }
   return "";
 }
