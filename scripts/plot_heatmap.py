@@ -65,8 +65,36 @@ def parse_args(argv=None):
                    help="adaptive maps: draw the cells filled from their corners lighter, the simulated "
                         "ones in full colour")
 
+    p.add_argument("--mark", action="append", default=[], metavar="X,Y",
+                   help="mark a point of the drawn axes (repeatable; --mark=-1,0 when X is negative); a slice of state jumps (both drawn "
+                        "axes perturb[...].delta) marks the steady gait, jump 0,0, by itself")
     rp.add_size_args(p, 7.0, 4.6)
     return p.parse_args(argv)
+
+
+def marked_points(m, args, xk, yk):
+    """[(x, y, label)]: the --mark points, or the steady gait (0, 0) of a slice of state jumps."""
+    out = []
+    for text in args.mark:
+        try:
+            x, y = (float(v) for v in text.split(","))
+        except ValueError:
+            raise rp.InputError(m.path, "--mark %s: expected X,Y (two numbers)" % text)
+        out.append((x, y, "marked %s" % text))
+    paths = [m.axes[k]["path"] for k in (xk, yk) if k is not None]
+    if not out and len(paths) == 2 and all(p.startswith("perturb[") and ".delta." in p for p in paths):
+        out.append((0.0, 0.0, "steady gait (no jump)"))
+    return out
+
+
+def draw_marks(ax, points):
+    """The marked points as black stars; their legend handles."""
+    from matplotlib.lines import Line2D
+    handles = []
+    for x, y, label in points:
+        ax.plot([x], [y], marker="*", ms=12, color="black", mec="white", mew=0.8, ls="", zorder=6)
+        handles.append(Line2D([], [], marker="*", ms=10, color="black", ls="", label=label))
+    return handles
 
 
 def choose_axes(m, args):
@@ -308,6 +336,7 @@ def draw_scatter(m, args):
     if (outcome == rp.NOT_IN_SHARD).any():  # a shard's map: the other shards' cells are not drawn
         ax.scatter([], [], s=size, facecolors="none", edgecolors=rp.GREY,
                    label=not_in_shard_label(int((outcome == rp.NOT_IN_SHARD).sum())))
+    draw_marks(ax, marked_points(m, args, xk, yk))
     step = rp.step_period_range(m.doc)
     ax.set_xlabel(rp.axis_label(m.axes[xk], step))
     if yk is not None:
@@ -584,6 +613,7 @@ def draw_map(args, m=None):
     if args.simulated:
         handles.append(shade_filled(ax, m, idx, xk, yk, xe, ye))
     handles += overlay_critical(ax, m, args.critical, xk, yk)
+    handles += draw_marks(ax, marked_points(m, args, xk, yk))
 
     def legend(extra):
         ax.legend(handles=handles + extra, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0,

@@ -207,11 +207,16 @@ TEST_CASE("along the impulse's direction the critical jump is the critical short
   CHECK(-1.0 / per_ns[0] == Approx(54.4).epsilon(0.01));
 }
 
-TEST_CASE("the shipped shock and policy configs are read by their commands (--dry-run)", "[shock][cli][configs]") {
+TEST_CASE("the shipped shock, basin and policy configs are read by their commands (--dry-run)", "[shock][cli][configs]") {
   size_t n = 0;
   for (const std::string& c : test::example_configs("shock_")) {
     INFO(c);
     CHECK(test::run_reinit("shock " + c + " --dry-run -j 1").code == 0);
+    ++n;
+  }
+  for (const std::string& c : test::example_configs("basin_")) {  // slices and boxes of state jumps
+    INFO(c);
+    CHECK(test::run_reinit("sweep " + c + " --dry-run -j 1").code == 0);
     ++n;
   }
   const struct {
@@ -231,5 +236,5 @@ TEST_CASE("the shipped shock and policy configs are read by their commands (--dr
   policy.erase("_comment");
   const Scenario sc = scenario_from_json(Json{{"phi_c_policy", policy}});
   CHECK(sc.phi_c_policy.type == PolicyType::linear);
-  CHECK(n >= 8);
+  CHECK(n >= 10);
 }

@@ -1241,5 +1241,37 @@ class Shock(PlotTestBase):
         self.assertIn("not a reinit shock report", r.stderr)
         self.assertFalse(os.path.exists(self.path("x.png")))
 
+
+SLICE = {"base": {"perturb": [{"onset": {"after": "time", "time": 0.3}}], "stop": {"duration": 8}},
+         "axes": [{"path": "perturb[0].delta.xd1", "linspace": {"start": -0.3, "stop": 0.2, "count": 6}},
+                  {"path": "perturb[0].delta.xd3", "linspace": {"start": -1, "stop": 1, "count": 5}}],
+         "horizon": 4}
+
+
+class BasinSlice(PlotTestBase):
+    """plot_heatmap.py on a slice of state jumps: the steady gait (jump 0, 0) marked by itself,
+    --mark for other points, a bad --mark refused."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.write_json("cfg_slice.json", SLICE)
+        cls.reinit("sweep", cls.path("cfg_slice.json"), "-o", cls.path("slice.json"), "-j", "2")
+
+    def stars(self, fig):
+        return [l for l in fig.axes[0].lines if l.get_marker() == "*"]
+
+    def test_steady_gait_marked_in_a_slice_of_jumps(self):
+        import plot_heatmap
+        fig = self.drawn_figure(plot_heatmap, [self.path("slice.json"), "-o", self.path("slice.png")])
+        stars = self.stars(fig)
+        self.assertEqual(len(stars), 1)
+        self.assertEqual((list(stars[0].get_xdata()), list(stars[0].get_ydata())), ([0.0], [0.0]))
+        fig = self.drawn_figure(plot_heatmap, [self.path("slice.json"), "-o", self.path("slice2.png"),
+                                               "--mark", "0.5,-0.1", "--mark=-1,0.1"])
+        self.assertEqual(sorted(float(l.get_xdata()[0]) for l in self.stars(fig)), [-1.0, 0.5])
+        r = self.script("plot_heatmap.py", self.path("slice.json"), "-o", self.path("x.png"), "--mark", "1;2", expect=2)
+        self.assertIn("--mark 1;2", r.stderr)
+
 if __name__ == "__main__":
     unittest.main()
