@@ -1273,5 +1273,33 @@ class BasinSlice(PlotTestBase):
         r = self.script("plot_heatmap.py", self.path("slice.json"), "-o", self.path("x.png"), "--mark", "1;2", expect=2)
         self.assertIn("--mark 1;2", r.stderr)
 
+
+RESPONSE = {"start": "snapshot", "realisations": 12, "seed": 5, "stop": {"duration": 10},
+            "push_process": {"probability": 1.0, "after": "any_bsp", "phase": {"uniform": [0.1, 0.4]},
+                              "force": {"uniform": [20, 80]}, "duration": 0.1, "max_steps": 6},
+            "phi_c_policy": {"type": "linear", "gains": {"xd1": -1.138, "x3": 1.0075, "phi1": -0.4426, "x2": -14.625}}}
+
+
+class PolicyResponse(PlotTestBase):
+    """plot_policy_response.py: one dot per push that a BSP followed, at the phi_c of that BSP."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.write_json("cfg_response.json", RESPONSE)
+        cls.reinit("mfpt", cls.path("cfg_response.json"), "-o", cls.path("response.json"), "-j", "2")
+
+    def test_one_dot_per_followed_push_at_its_phi_c(self):
+        import plot_policy_response
+        doc = rp.load_json(self.path("response.json"))
+        want = sorted((p["force"], r["phi_c"][p["bsp"]]) for r in doc["records"] for p in r["pushes"]
+                      if p["bsp"] < len(r["phi_c"]))
+        fig = self.drawn_figure(plot_policy_response, [self.path("response.json"), "-o", self.path("response.png")])
+        got = sorted(tuple(xy) for c in fig.axes[0].collections for xy in c.get_offsets().tolist())
+        self.assertEqual(got, [tuple(w) for w in want])
+        self.assertGreater(len(want), 12)
+        r = self.script("plot_policy_response.py", self.path("cfg_response.json"), "-o", self.path("x.png"), expect=2)
+        self.assertIn("not a reinit mfpt report", r.stderr)
+
 if __name__ == "__main__":
     unittest.main()
