@@ -99,13 +99,14 @@ TEST_CASE("simulate writes a summary that walks for the example config", "[cli]"
 }
 
 TEST_CASE("every example scenario in configs/ loads and runs", "[cli][configs]") {
-  // scenario configs are those not named sweep_*, optimize_*, critical_*, calibrate_* or shock_*
+  // scenario configs are those not named sweep_*, optimize_*, critical_*, calibrate_*, shock_* or basin_*
   // (those have their own tests); mfpt_* are scenarios with realisations and a seed: realisation 0 runs here
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(test::source_path("configs"))) {
     const std::string name = e.path().filename().string();
     if (e.path().extension() != ".json" || name.rfind("sweep_", 0) == 0 || name.rfind("optimize_", 0) == 0 ||
-        name.rfind("critical_", 0) == 0 || name.rfind("calibrate_", 0) == 0 || name.rfind("shock_", 0) == 0)
+        name.rfind("critical_", 0) == 0 || name.rfind("calibrate_", 0) == 0 || name.rfind("shock_", 0) == 0 ||
+        name.rfind("basin_", 0) == 0)
       continue;
     INFO(name);
     const Json doc = read_json_file(e.path().string());
