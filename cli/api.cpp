@@ -5,6 +5,7 @@
 
 #include "cli/commands.h"
 #include "core/engine/snapshot.h"
+#include "core/stability/dt_check.h"
 #include "core/model/overrides.h"
 #include "optimizer/policy_tune.h"
 #include "optimizer/shock_refine.h"
@@ -63,7 +64,7 @@ Json simulate_document(const Scenario& sc, const std::string& config_name, bool 
   return j;
 }
 
-Json snapshot_document(const Scenario& sc, bool stability, bool* converged, GaitStability* g) {
+Json snapshot_document(const Scenario& sc, bool stability, bool* converged, GaitStability* g, bool dt_check) {
   const Model m = make_model(sc.model);
   const Snapshot s = make_snapshot(m, sc);
   Json j = metadata();
@@ -71,6 +72,7 @@ Json snapshot_document(const Scenario& sc, bool stability, bool* converged, Gait
   if (stability && s.converged) {
     const GaitStability gs = gait_stability(m, s, sc.dt);
     j["stability"] = gait_stability_to_json(gs);
+    if (dt_check && gs.ok) j["numerical"] = stability_dt_check(m, sc, gs);
     if (g) *g = gs;
   }
   if (converged) *converged = s.converged;

@@ -43,7 +43,10 @@ Json simulate_document(const Scenario& sc, const std::string& config_name, bool 
 
 // reinit snapshot [--stability]; *converged says whether the steady gait was reached, *g (may
 // be null) gets the stability computed
-Json snapshot_document(const Scenario& sc, bool stability, bool* converged, GaitStability* g = nullptr);
+// dt_check (with stability): the block "numerical", the stability again at dt/2 and dt/4 with
+// Richardson extrapolation (core/stability/dt_check.h)
+Json snapshot_document(const Scenario& sc, bool stability, bool* converged, GaitStability* g = nullptr,
+                       bool dt_check = false);
 
 // reinit sweep (plain, sampled or adaptive): the map; a shard's map holds its own cells only
 Documented sweep_document(const AdaptiveSweep& s, const std::string& config_name, const SweepOptions& opt,

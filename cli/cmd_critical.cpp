@@ -17,7 +17,9 @@ namespace reinit::cli {
 
 namespace {
 
-using CriticalArgs = BatchArgs;
+struct CriticalArgs : BatchArgs {
+  bool dt_check = false;  // --dt-check
+};
 
 int ceil_log2(size_t n) {
   int k = 0;
@@ -51,7 +53,7 @@ double probe_brackets(const ProductionProbe& p, size_t axis) {
 // run as the probe's mean cell, a bisection run, next to the boundary, as its walking cells
 // (which run to the horizon; the falls next to the boundary fall late)
 double rounds_estimate(const CentralEstimate& c, double points, double scan, double brackets, int per_bracket, int threads,
-                       const CriticalArgs& a) {
+                       const BatchArgs& a) {
   const bool batch = engine_from_options(a.engine, a.simd) == Engine::batch;
   const double slots = static_cast<double>(threads) * (batch ? std::max(1, simd_lanes()) : 1);
   const double prefix = c.share_prefixes ? c.prefix_steps : 0.0;
@@ -143,14 +145,29 @@ int run(const CriticalArgs& a) {
   const int threads = batch_threads(a);
   if (a.dry_run) return critical_dry_run(doc, shard, threads, a);
   const CriticalConfig cfg = critical_from_json(doc);
+  if (a.dt_check && !a.shard.empty())
+    throw ConfigError("--dt-check", "checks a whole curve: run it without --shard (or on the merged shards' config)");
   check_batch_outputs(a, cfg.lattice.base, "curve", "--dry-run");
   const StopSignals signals;
   SweepOptions opt = batch_run_options(a, threads, signals);
   Progress bar("points", "critical");
   opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
   CriticalRun run;
-  const Documented r = critical_document(cfg, a.config, opt, &run);
+  Documented r = critical_document(cfg, a.config, opt, &run);
   if (r.interrupted) return stopped_exit("search", opt.journal_path, "finished runs");
+  if (a.dt_check) {
+    // the same search at dt/2, unjournalled: a stop loses the check, never the curve's runs
+    Json halved = doc;
+    halved["base"]["dt"] = cfg.lattice.base.dt / 2;
+    SweepOptions o = opt;
+    o.journal_path.clear();
+    Progress check_bar("points at dt/2", "critical");
+    o.progress = [&check_bar](size_t d, size_t t) { check_bar(d, t); };
+    const Documented half = critical_document(critical_from_json(halved), a.config, o);
+    if (half.interrupted) return stopped_exit("search", opt.journal_path, "finished runs");
+    r.doc["numerical"] = curve_dt_check(r.doc, half.doc, cfg.lattice.base.dt);
+    std::fprintf(stderr, "reinit: dt check: %s\n", r.doc["numerical"]["verdict"].get<std::string>().c_str());
+  }
   write_finished(r.doc, a.out, a.csv, a.csv.empty() ? "" : curve_json_to_csv(r.doc), opt.journal_path);
   print_summary(run, a.out, cfg.lattice.horizon);
   return 0;
@@ -163,6 +180,9 @@ Subcommand add_critical(CLI::App& app) {
   auto* sub = app.add_subcommand("critical", "Find the boundary of walking along one axis at every point of the others");
   add_batch_options(sub, *a, "sweep JSON with one axis marked \"critical\": true (docs/critical.md)", "curve", "points",
                     "print the points, the runs per point and an estimated wall time");
+  sub->add_flag("--dt-check", a->dt_check,
+                "search every point again at dt/2 and report each boundary's shift (output block \"numerical\", CSV "
+                "column shift_dt2; docs/model.md)");
   return {sub, [a] { return run(*a); }};
 }
 

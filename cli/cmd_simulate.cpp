@@ -53,7 +53,7 @@ struct SnapshotArgs {
   std::string config;
   std::vector<std::string> sets;
   std::string out = "-";
-  bool stability = false;
+  bool stability = false, dt_check = false;
 };
 
 // the located gait's Floquet multipliers and sensitivity norm, on stderr
@@ -74,9 +74,13 @@ int snapshot_command(const SnapshotArgs& a) {
   check_distinct(scenario_inputs(a.config, sc), {{"--output", a.out}});
   bool converged = false;
   GaitStability g;
-  const Json j = snapshot_document(sc, a.stability, &converged, &g);
+  if (a.dt_check && !a.stability) throw ConfigError("--dt-check", "checks the stability: give --stability too");
+  const Json j = snapshot_document(sc, a.stability, &converged, &g, a.dt_check);
   write_output(a.out, j.dump(2) + "\n");
   if (a.stability && converged) print_stability(g);
+  if (j.contains("numerical"))
+    std::fprintf(stderr, "reinit: dt check (dt, dt/2, dt/4): %s\n",
+                 j["numerical"].value("verdict", j["numerical"].value("failure", std::string("?"))).c_str());
   const Json& s = j["snapshot"];
   std::fprintf(stderr, "reinit: snapshot %s after %d strides (%.2f s), residual %.3g, period %.5f s\n",
                converged ? "converged" : "NOT converged", s["strides"].get<int>(), s["time"].get<double>(),
@@ -106,6 +110,9 @@ Subcommand add_snapshot(CLI::App& app) {
   sub->add_option("-o,--output", a->out, "snapshot JSON path ('-' = stdout)");
   sub->add_flag("--stability", a->stability,
                 "also the Floquet multipliers and gait sensitivity norm of the located stride map (docs/stability.md)");
+  sub->add_flag("--dt-check", a->dt_check,
+                "with --stability: the stability again at dt/2 and dt/4, with Richardson extrapolation of the period, "
+                "speed, dominant multiplier and sensitivity norm (output block \"numerical\"; docs/model.md)");
   add_set_option(sub, a->sets);
   return {sub, [a] { return snapshot_command(*a); }};
 }

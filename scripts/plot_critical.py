@@ -11,7 +11,9 @@ every walking band per point instead (e.g. the phi_c that rescue each push force
 To draw a curve over a survival map with matching axes: scripts/plot_heatmap.py MAP --critical
 curve.json. A curve with more than one other axis is drawn as one series per value of the axes
 not drawn (--x picks the drawn one). An onset-phase axis is labelled in step periods, with the
-step period in seconds (half the stride period of the curve's snapshots).
+step period in seconds (half the stride period of the curve's snapshots). A curve of
+`reinit critical --dt-check` also shows each boundary found again at dt/2, as a grey cross
+joined to the dt one: the curve's numerical error bar.
 """
 
 import sys
@@ -46,12 +48,40 @@ def summary(curve):
     return text
 
 
+def draw_dt_check(ax, curve, xk, critical_on_y=True):
+    """A curve of `reinit critical --dt-check`: each point's boundary found again at dt/2 (the
+    midpoint of its bracket) as a grey cross, joined to the dt midpoint by a thin line: the
+    curve's error bar. Returns the legend handle ([] without a check)."""
+    num = curve.doc.get("numerical")
+    if curve.bands or not isinstance(num, dict) or not isinstance(num.get("points"), list):
+        return []
+    from matplotlib.lines import Line2D
+    xpath = curve.axes[xk]["path"]
+    xy = (lambda u, v: (u, v)) if critical_on_y else (lambda u, v: (v, u))
+    drawn = 0
+    for p, q in zip(curve.doc["results"], num["points"]):
+        if not isinstance(p, dict) or not isinstance(q, dict) or p.get("status") != "boundary":
+            continue
+        lo, hi = q.get("survived_dt2"), q.get("fell_dt2")
+        if not isinstance(lo, (int, float)) or not isinstance(hi, (int, float)):
+            continue
+        u, mid, mid2 = p[xpath], 0.5 * (p["survived"] + p["fell"]), 0.5 * (lo + hi)
+        ax.plot(*xy([u, u], [mid, mid2]), color="#777777", lw=0.8, zorder=5)
+        ax.plot(*xy([u], [mid2]), marker="x", color="#555555", ms=5, ls="", zorder=7)
+        drawn += 1
+    if not drawn:
+        return []
+    return [Line2D([], [], marker="x", color="#555555", ls="-", lw=0.8,
+                   label="at dt/2: %s" % num.get("verdict", "").split(" (")[0])]
+
+
 def make_figure(args, curve=None):
     """The figure of the curve (curve, or the one at args.curve)."""
     curve = curve or rp.CriticalCurve(args.curve)
     xk = curve.find_axis(args.xaxis)
     fig, ax = rp.subplots(args)
     handles = rp.draw_critical(ax, curve, xk, critical_on_y=not args.across)
+    handles += draw_dt_check(ax, curve, xk, critical_on_y=not args.across)
     ca, xa = curve.critical, curve.axes[xk]
     step = rp.step_period_range(curve.doc)
     crit_label = rp.axis_label(ca, step) + " (tolerance %s)" % rp.fmt_number(ca["tolerance"])

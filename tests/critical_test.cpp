@@ -305,3 +305,33 @@ TEST_CASE("bad critical configs exit 2 naming the field", "[critical][config]") 
   CHECK(mixed.code == 2);
   CHECK_THAT(mixed.err, Contains("not_curve.json") && Contains("format"));
 }
+
+TEST_CASE("critical --dt-check: each point searched again at dt/2, as a run at dt/2 finds it, its shift reported",
+          "[critical][cli][dtcheck]") {
+  const std::string dir = test::temp_dir(), cfg = test::source_path("configs/critical_phase.json");
+  const std::string small = " --set axes[0].linspace.count=3 --set axes[1].tolerance=1";
+  const test::Ran r = test::run_reinit("critical " + cfg + small + " --dt-check -o " + dir + "/dtc.json --csv " + dir + "/dtc.csv");
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.err, Catch::Matchers::Contains("dt check: boundaries resolved to +-"));
+  const test::Ran half = test::run_reinit("critical " + cfg + small + " --set base.dt=0.00025 -o " + dir + "/dtc_half.json");
+  REQUIRE(half.code == 0);
+  const Json a = read_json_file(dir + "/dtc.json"), b = read_json_file(dir + "/dtc_half.json");
+  const Json& n = a["numerical"];
+  CHECK(n["dt2"].get<double>() == 0.00025);
+  REQUIRE(n["points"].size() == 3);
+  double worst = 0;
+  for (size_t p = 0; p < 3; ++p) {
+    INFO("point " << p);
+    CHECK(n["points"][p]["survived_dt2"] == b["results"][p]["survived"]);
+    CHECK(n["points"][p]["fell_dt2"] == b["results"][p]["fell"]);
+    const double mid = 0.5 * (a["results"][p]["survived"].get<double>() + a["results"][p]["fell"].get<double>());
+    const double mid2 = 0.5 * (b["results"][p]["survived"].get<double>() + b["results"][p]["fell"].get<double>());
+    CHECK(n["points"][p]["shift"].get<double>() == Approx(mid2 - mid));
+    worst = std::max(worst, std::fabs(mid2 - mid));
+  }
+  CHECK(n["max_shift"].get<double>() == Approx(worst));
+  CHECK(test::read_text(dir + "/dtc.csv").find(",shift_dt2\n") != std::string::npos);
+  const test::Ran sharded = test::run_reinit("critical " + cfg + small + " --dt-check --shard 0/2 -o " + dir + "/x.json");
+  CHECK(sharded.code == 2);
+  CHECK_THAT(sharded.err, Catch::Matchers::Contains("--dt-check"));
+}

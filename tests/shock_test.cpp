@@ -133,7 +133,7 @@ TEST_CASE("a shock survey's radius along each direction is that direction's own 
   CHECK(report["minimal"] == m);
 }
 
-TEST_CASE("reinit shock: shards, merge and --survey give the unsharded report; another config's survey is refused",
+TEST_CASE("reinit shock: shards, merge and --survey give the unsharded report, and another config's survey is refused",
           "[shock][cli]") {
   const std::string dir = test::temp_dir();
   const std::string cfg = test::write_temp("shock_cli.json", shock_json("").dump());

@@ -1,5 +1,8 @@
 #include "sweep/boundary/critical_curve.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "core/engine/report.h"
@@ -179,6 +182,50 @@ Json curve_to_json(const CriticalConfig& cfg, const CriticalRun& r) {
   return j;
 }
 
+namespace {
+
+double midpoint(const Json& r) {
+  if (!r.is_object() || !r.value("survived", Json()).is_number()) return NAN;
+  const double lo = r["survived"].get<double>();
+  return r.value("fell", Json()).is_number() ? 0.5 * (lo + r["fell"].get<double>()) : lo;
+}
+
+}  // namespace
+
+Json curve_dt_check(const Json& curve, const Json& half, double dt) {
+  const Json& a = curve.at("results");
+  const Json& b = half.at("results");
+  Json points = Json::array();
+  double worst = 0;
+  size_t changed = 0, compared = 0;
+  for (size_t p = 0; p < a.size() && p < b.size(); ++p) {
+    if (a[p].is_null() || b[p].is_null()) {
+      points.push_back(nullptr);
+      continue;
+    }
+    Json q = {{"status_dt2", b[p]["status"]}};
+    const bool same = a[p]["status"] == b[p]["status"];
+    changed += same ? 0 : 1;
+    if (b[p].contains("bands")) {
+      q["bands_dt2"] = b[p]["bands"].size();
+    } else {
+      q["survived_dt2"] = b[p].value("survived", Json());
+      q["fell_dt2"] = b[p].value("fell", Json());
+      const double shift = midpoint(b[p]) - midpoint(a[p]);
+      q["shift"] = std::isfinite(shift) ? Json(shift) : Json(nullptr);
+      if (same && std::isfinite(shift)) worst = std::max(worst, std::fabs(shift)), ++compared;
+    }
+    points.push_back(q);
+  }
+  const std::string unit = curve["critical_axis"].value("unit", std::string());
+  char verdict[240];
+  std::snprintf(verdict, sizeof verdict, "boundaries resolved to +-%s %s (the largest shift of %zu points from dt to dt/2)%s",
+                format_number(worst).c_str(), unit.c_str(), compared,
+                changed ? (", " + std::to_string(changed) + " points changed status").c_str() : "");
+  return {{"dt", dt}, {"dt2", dt / 2}, {"checked", "every point's search, again at dt/2"}, {"points", points},
+          {"max_shift", worst}, {"status_changed", changed}, {"verdict", verdict}};
+}
+
 std::string curve_json_to_csv(const Json& curve) {
   std::ostringstream o;
   const bool bands = curve["critical_axis"]["bands"].get<bool>();
@@ -193,7 +240,8 @@ std::string curve_json_to_csv(const Json& curve) {
   } else {
     for (const char* c : point_cols) o << "," << c;
   }
-  o << ",runs,probe_runs" << (bands ? "" : ",islands") << "\n";
+  const bool shifts = !bands && curve.contains("numerical") && curve["numerical"].contains("points");
+  o << ",runs,probe_runs" << (bands ? "" : ",islands") << (shifts ? ",shift_dt2" : "") << "\n";
   const Json& res = curve["results"];
   for (size_t p = 0; p < res.size(); ++p) {
     const Json& r = res[p];
@@ -205,7 +253,12 @@ std::string curve_json_to_csv(const Json& curve) {
     if (!bands) {
       o << head;
       for (const char* c : point_cols) o << "," << csv_field(r[c]);
-      o << tail << "," << csv_field(r["islands"]) << "\n";
+      o << tail << "," << csv_field(r["islands"]);
+      if (shifts) {
+        const Json& q = curve["numerical"]["points"][p];
+        o << "," << (q.is_object() ? csv_field(q.value("shift", Json())) : std::string());
+      }
+      o << "\n";
       continue;
     }
     if (r["bands"].empty()) o << head << ",," << std::string(5, ',') << tail << "\n";

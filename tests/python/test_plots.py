@@ -1301,5 +1301,26 @@ class PolicyResponse(PlotTestBase):
         r = self.script("plot_policy_response.py", self.path("cfg_response.json"), "-o", self.path("x.png"), expect=2)
         self.assertIn("not a reinit mfpt report", r.stderr)
 
+
+class CriticalDtCheck(PlotTestBase):
+    """plot_critical.py on a curve of reinit critical --dt-check: a grey cross per point at its
+    boundary found again at dt/2."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.write_json("cfg_dtc.json", CRITICAL_PHASE)
+        cls.reinit("critical", cls.path("cfg_dtc.json"), "--dt-check", "-o", cls.path("dtc.json"), "-j", "2")
+
+    def test_a_cross_per_point_at_its_dt2_midpoint(self):
+        import plot_critical
+        doc = rp.load_json(self.path("dtc.json"))
+        want = sorted(0.5 * (q["survived_dt2"] + q["fell_dt2"]) for q, r in zip(doc["numerical"]["points"], doc["results"])
+                      if r["status"] == "boundary")
+        fig = self.drawn_figure(plot_critical, [self.path("dtc.json"), "-o", self.path("dtc.png")])
+        crosses = sorted(float(l.get_ydata()[0]) for l in fig.axes[0].lines if l.get_marker() == "x" and len(l.get_ydata()) == 1)
+        self.assertEqual(crosses, want)
+        self.assertTrue(any("at dt/2" in t.get_text() for t in fig.axes[0].get_legend().get_texts()))
+
 if __name__ == "__main__":
     unittest.main()
