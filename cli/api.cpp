@@ -111,6 +111,21 @@ Documented critical_document(const CriticalConfig& cfg, const std::string& confi
   return d;
 }
 
+Documented critical_dt_check(const Json& config, const Json& curve, const SweepOptions& opt) {
+  const double dt = critical_from_json(config).lattice.base.dt;
+  Json halved = config;
+  halved["base"]["dt"] = dt / 2;
+  SweepOptions o = opt;
+  o.journal_path.clear();
+  const Documented half = critical_document(critical_from_json(halved), "", o);
+  Documented d;
+  d.interrupted = half.interrupted;
+  if (d.interrupted) return d;
+  d.doc = curve;
+  d.doc["numerical"] = curve_dt_check(curve, half.doc, dt);
+  return d;
+}
+
 Documented shock_document(const ShockConfig& cfg, const std::string& config_name, const SweepOptions& opt) {
   const CriticalConfig c = critical_from_json(cfg.critical);
   Documented d = critical_document(c, config_name, opt);

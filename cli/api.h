@@ -63,6 +63,10 @@ Documented shock_document(const ShockConfig& cfg, const std::string& config_name
 Json shock_report_document(const ShockConfig& cfg, const Json& curve, const std::string& config_name,
                            const SweepOptions& opt);
 
+// reinit critical --dt-check: the curve of `config` (at its dt) with the block "numerical" from the
+// same search at dt/2 (unjournalled: a stop loses the check, never the curve's runs)
+Documented critical_dt_check(const Json& config, const Json& curve, const SweepOptions& opt);
+
 // reinit mfpt: the report
 Documented mfpt_document(const MfptConfig& cfg, const std::string& config_name, const SweepOptions& opt);
 

@@ -156,16 +156,12 @@ int run(const CriticalArgs& a) {
   Documented r = critical_document(cfg, a.config, opt, &run);
   if (r.interrupted) return stopped_exit("search", opt.journal_path, "finished runs");
   if (a.dt_check) {
-    // the same search at dt/2, unjournalled: a stop loses the check, never the curve's runs
-    Json halved = doc;
-    halved["base"]["dt"] = cfg.lattice.base.dt / 2;
     SweepOptions o = opt;
-    o.journal_path.clear();
     Progress check_bar("points at dt/2", "critical");
     o.progress = [&check_bar](size_t d, size_t t) { check_bar(d, t); };
-    const Documented half = critical_document(critical_from_json(halved), a.config, o);
-    if (half.interrupted) return stopped_exit("search", opt.journal_path, "finished runs");
-    r.doc["numerical"] = curve_dt_check(r.doc, half.doc, cfg.lattice.base.dt);
+    const Documented checked = critical_dt_check(doc, r.doc, o);
+    if (checked.interrupted) return stopped_exit("search", opt.journal_path, "finished runs");
+    r.doc = checked.doc;
     std::fprintf(stderr, "reinit: dt check: %s\n", r.doc["numerical"]["verdict"].get<std::string>().c_str());
   }
   write_finished(r.doc, a.out, a.csv, a.csv.empty() ? "" : curve_json_to_csv(r.doc), opt.journal_path);

@@ -227,12 +227,13 @@ py::tuple simulate(const py::object& config, const py::dict& sets, bool trajecto
   return py::make_tuple(to_python(out), traj);
 }
 
-py::object snapshot(const py::object& config, const py::dict& sets, bool stability) {
+py::object snapshot(const py::object& config, const py::dict& sets, bool stability, bool dt_check) {
   const Json doc = config_document(config, sets);
+  if (dt_check && !stability) throw reinit::ConfigError("dt_check", "checks the stability: give stability=True too");
   Json out;
   {
     py::gil_scoped_release nogil;
-    out = reinit::cli::snapshot_document(reinit::scenario_from_json(doc), stability, nullptr);
+    out = reinit::cli::snapshot_document(reinit::scenario_from_json(doc), stability, nullptr, nullptr, dt_check);
   }
   return to_python(out);
 }
@@ -261,10 +262,20 @@ py::object sweep(const py::object& config, const py::dict& sets, int threads, co
 
 py::object critical(const py::object& config, const py::dict& sets, int threads, const std::string& engine,
                     const std::string& simd, const std::string& shard, const std::string& journal, bool no_prefix,
-                    const py::object& progress) {
-  const reinit::CriticalConfig cfg = reinit::critical_from_json(config_document(config, sets));
+                    bool dt_check, const py::object& progress) {
+  const Json doc = config_document(config, sets);
+  const reinit::CriticalConfig cfg = reinit::critical_from_json(doc);
+  if (dt_check && !shard.empty()) throw reinit::ConfigError("dt_check", "checks a whole curve: run it without shard");
   return batch_document(batch_options(threads, engine, simd, shard, journal, no_prefix), progress,
-                        [&](const reinit::SweepOptions& o) { return reinit::cli::critical_document(cfg, name_of(config), o); });
+                        [&](const reinit::SweepOptions& o) {
+                          reinit::cli::Documented d = reinit::cli::critical_document(cfg, name_of(config), o);
+                          if (dt_check && !d.interrupted) {
+                            const reinit::cli::Documented c = reinit::cli::critical_dt_check(doc, d.doc, o);
+                            if (c.interrupted) return c;
+                            d.doc = c.doc;
+                          }
+                          return d;
+                        });
 }
 
 py::object shock(const py::object& config, const py::dict& sets, int threads, const std::string& engine,

@@ -145,10 +145,12 @@ def simulate(cfg: Config, set: Optional[Mapping[str, Any]] = None, *, trajectory
     return SimulateResult(doc, traj)
 
 
-def snapshot(cfg: Config, set: Optional[Mapping[str, Any]] = None, *, stability: bool = False) -> Dict[str, Any]:
+def snapshot(cfg: Config, set: Optional[Mapping[str, Any]] = None, *, stability: bool = False,
+             dt_check: bool = False) -> Dict[str, Any]:
     """Walk to the steady gait (``reinit snapshot``); with ``stability=True`` also its Floquet
-    multipliers and gait sensitivity norm (``reinit snapshot --stability``). A dict."""
-    return _core.snapshot(_cfg(cfg), _sets(set), stability)
+    multipliers and gait sensitivity norm (``reinit snapshot --stability``), with ``dt_check=True``
+    the same at dt/2 and dt/4 with Richardson extrapolation (the block ``"numerical"``). A dict."""
+    return _core.snapshot(_cfg(cfg), _sets(set), stability, dt_check)
 
 
 def sweep(cfg: Config, set: Optional[Mapping[str, Any]] = None, *, threads: int = 0, engine: str = "batch",
@@ -177,13 +179,14 @@ def sweep(cfg: Config, set: Optional[Mapping[str, Any]] = None, *, threads: int 
 
 def critical(cfg: Config, set: Optional[Mapping[str, Any]] = None, *, threads: int = 0, engine: str = "batch",
              simd: str = "", shard: Optional[str] = None, journal: Optional[str] = None, no_prefix: bool = False,
-             progress: Progress = True) -> CriticalCurve:
+             dt_check: bool = False, progress: Progress = True) -> CriticalCurve:
     """The boundary of walking along the critical axis at every point of the others
     (``reinit critical``), as a pandas DataFrame: one row per point, or one per walking band
-    when the config asks for bands. ``.document`` holds the CLI's JSON; the other options are
-    those of :func:`sweep`."""
+    when the config asks for bands. ``.document`` holds the CLI's JSON; ``dt_check=True`` adds
+    the search again at dt/2 (``--dt-check``: ``.document["numerical"]``, a ``shift_dt2`` column);
+    the other options are those of :func:`sweep`."""
     doc = _with_progress(progress, "point", lambda fn: _core.critical(
-        _cfg(cfg), _sets(set), threads, engine, simd, shard or "", journal or "", no_prefix, fn))
+        _cfg(cfg), _sets(set), threads, engine, simd, shard or "", journal or "", no_prefix, dt_check, fn))
     return curve_frame(doc)
 
 

@@ -160,8 +160,13 @@ def curve_frame(doc: Dict[str, Any]):
         head = {"point": p, **{a: r[a] for a in axes}, "status": r["status"]}
         tail = {"runs": r["runs"], "probe_runs": r["probe_runs"]}
         if not bands:
-            rows.append({**head, "survived": r.get("survived"), "fell": r.get("fell"), "outcome": r.get("outcome"),
-                         "islands": list(r.get("islands") or []), **tail})
+            row = {**head, "survived": r.get("survived"), "fell": r.get("fell"), "outcome": r.get("outcome"),
+                   "islands": list(r.get("islands") or []), **tail}
+            checked = (doc.get("numerical") or {}).get("points")
+            if isinstance(checked, list):  # critical --dt-check: the boundary's shift at dt/2
+                q = checked[p] if p < len(checked) else None
+                row["shift_dt2"] = q.get("shift") if isinstance(q, dict) else None
+            rows.append(row)
             continue
         if not r["bands"]:
             rows.append({**head, "band": None, **tail})

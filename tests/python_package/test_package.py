@@ -148,6 +148,16 @@ class SameBits(Tmp):
         self.assertEqual(list(df["xd1"]), [d["direction"][0] for d in want["directions"]])
         self.assertEqual(df["radius"].min(), want["minimal"]["radius"])
 
+    def test_critical_dt_check(self):
+        sets = [f"--set={k}={v}" for k, v in SMALL_CRITICAL.items()]
+        cli("critical", cfg("critical_phase.json"), "--dt-check", "-o", self.path("cd.json"), *sets)
+        want = read_json(self.path("cd.json"))
+        df = reinit.critical(cfg("critical_phase.json"), set=SMALL_CRITICAL, dt_check=True, progress=False)
+        same_numbers(self, strip(want), strip(df.document))
+        self.assertEqual(list(df["shift_dt2"]), [q["shift"] for q in want["numerical"]["points"]])
+        with self.assertRaises(reinit.ConfigError):
+            reinit.snapshot(cfg("steady_walking.json"), dt_check=True)
+
     def test_mfpt(self):
         cli("mfpt", cfg("mfpt_mild.json"), "-o", self.path("r.json"), "--set", "realisations=24")
         want = read_json(self.path("r.json"))
