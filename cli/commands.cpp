@@ -269,7 +269,8 @@ Json metadata() {
 CentralEstimate central_estimate(const Json& doc, const SweepProbe& d, const CostEstimate& e, int threads,
                                  const BatchArgs& a) {
   CentralEstimate c;
-  if (e.capped > 0) {
+  // calibration cells cut at their cap say the probe may run long; a probe the user sized runs anyway
+  if (e.capped > 0 && a.probe_cells == 0) {
     c.why_not = "calibration cells ran past the cap";
     return c;
   }

@@ -238,3 +238,15 @@ TEST_CASE("the shipped shock, basin and policy configs are read by their command
   CHECK(sc.phi_c_policy.type == PolicyType::linear);
   CHECK(n >= 10);
 }
+
+TEST_CASE("reinit shock killed with SIGKILL resumes from its journal to the uninterrupted report",
+          "[shock][cli][journal]") {
+  const std::string dir = test::temp_dir();
+  const std::string cfg = test::write_temp("shock_resume.json", shock_json(R"({"directions": 12})").dump());
+  REQUIRE(test::run_reinit("shock " + cfg + " -o " + dir + "/shock_plain.json -j 1").code == 0);
+  test::kill_and_resume("shock", cfg, dir + "/shock_killed.json", 20);
+  const Json a = read_json_file(dir + "/shock_plain.json"), b = read_json_file(dir + "/shock_killed.json");
+  CHECK(b["survey"]["run"]["cells_resumed"].get<long>() > 0);
+  CHECK(a["directions"] == b["directions"]);
+  CHECK(a["minimal"] == b["minimal"]);
+}
