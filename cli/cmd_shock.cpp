@@ -65,6 +65,7 @@ int run(const ShockArgs& a) {
   check_batch_outputs(a, lattice.lattice.base, "shock report", "--dry-run");
   const StopSignals signals;
   SweepOptions opt = batch_run_options(a, threads, signals);
+  if (opt.sharded && !a.csv.empty()) throw ConfigError("--csv", "a survey shard has no report to write as CSV: merge first");
   Json out;
   if (!a.survey.empty()) {
     if (opt.sharded) throw ConfigError("--shard", "a report of a merged survey is not sharded");
@@ -76,7 +77,6 @@ int run(const ShockArgs& a) {
     if (r.interrupted) return stopped_exit("survey", opt.journal_path, "finished runs");
     out = r.doc;
   }
-  if (opt.sharded && !a.csv.empty()) throw ConfigError("--csv", "a survey shard has no report to write as CSV: merge first");
   write_finished(out, a.out, a.csv, a.csv.empty() ? "" : directions_csv(out), opt.journal_path);
   if (opt.sharded)
     std::fprintf(stderr, "reinit: survey shard %d/%d written to %s: merge the shards (reinit merge), then "

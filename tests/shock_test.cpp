@@ -178,6 +178,9 @@ TEST_CASE("along the impulse's direction the critical jump is the critical short
   Vec6 e1 = Vec6::Zero();
   e1[0] = -1.0;
   const Vec6 per_ns = mass_matrix(g.m, x).ldlt().solve(e1);  // the jump of one N s
+  // configs/shock_impulse_direction.json ships this direction (docs/perturbations.md checks its figures)
+  const Json shipped = read_json_file(test::source_path("configs/shock_impulse_direction.json"))["directions"][0];
+  for (int i = 0; i < 6; ++i) CHECK(shipped[static_cast<size_t>(i)].get<double>() == Approx(per_ns[i]).epsilon(1e-7));
   Json cfg = shock_json("");
   cfg["coordinates"] = {"xd1", "xd2", "xd3", "xd4", "xd5", "xd6"};
   cfg["directions"] = Json::array({std::vector<double>(per_ns.data(), per_ns.data() + 6)});

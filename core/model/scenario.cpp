@@ -1,6 +1,5 @@
 #include "core/model/scenario.h"
 
-#include <cmath>
 #include <string>
 
 #include "core/io/config_io.h"
@@ -24,13 +23,9 @@ void validate_perturbation(const Scenario& s, size_t i) {
   const Perturbation& p = s.perturb[i];
   const std::string at = "perturb[" + std::to_string(i) + "]";
   validate_onset(s, p.onset, at);
-  if (p.size == 0.0) return;
-  double d2 = 0;
-  for (double d : p.direction.v) d2 += d * d;
-  if (!(d2 > 0.0))
+  if (p.size != 0.0 && scaled_unit(p.direction, p.scale).isZero(0.0))
     throw ConfigError(at + ".size", "value " + format_number(p.size) +
                                         " needs a direction: every " + at + ".direction coordinate is 0");
-  if (!std::isfinite(d2)) throw ConfigError(at + ".direction", "its length overflows");
 }
 
 }  // namespace
