@@ -24,6 +24,9 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # the lanes: Highway (vectors, run-time choice of the instruction set) and SLEEF (sin/cos)
 find_package(hwy REQUIRED)
 find_library(SLEEF_LIBRARY sleef REQUIRED)
+# big survival maps as NetCDF-4 (sweep/store/map_netcdf; bench/format_choice.py measured the choice)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
 
 # the commit the binary is built from (+dirty), stamped into every output; refreshed at every
 # build, the header changes only when the commit does
@@ -74,7 +77,7 @@ target_link_libraries(reinit_core INTERFACE reinit_core_stability)
 # run (cells on threads and lanes) < boundary (critical, adaptive, branch) | random (mfpt)
 reinit_layer(reinit_sweep_sampling sweep/sampling USES reinit_core_model)
 reinit_layer(reinit_sweep_config sweep/config USES reinit_sweep_sampling)
-reinit_layer(reinit_sweep_store sweep/store USES reinit_sweep_config reinit_core_engine)
+reinit_layer(reinit_sweep_store sweep/store USES reinit_sweep_config reinit_core_engine EXTERNAL PkgConfig::NETCDF)
 reinit_layer(reinit_sweep_run sweep/run USES reinit_sweep_store EXTERNAL OpenMP::OpenMP_CXX)
 reinit_layer(reinit_sweep_boundary sweep/boundary USES reinit_sweep_run reinit_core_stability)
 reinit_layer(reinit_sweep_random sweep/random USES reinit_sweep_run)

@@ -13,6 +13,7 @@ namespace reinit::cli {
 
 struct MapPaths {
   std::string config, out, csv;
+  MapFormat format = MapFormat::json;  // of out
 };
 
 // the level-0 cells and an upper bound on the cells run (every cell of the grid), with times;

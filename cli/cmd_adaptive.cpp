@@ -132,7 +132,7 @@ int run_adaptive_map(const AdaptiveSweep& s, const MapPaths& paths, const SweepO
   const Documented r = sweep_document(s, paths.config, opt, [&bar](const std::string& stage) { bar.stage(stage); });
   if (r.interrupted) return stopped_exit("sweep", opt.journal_path, "cells run");
   const Json& map = r.doc;
-  write_finished(map, paths.out, paths.csv, paths.csv.empty() ? "" : map_json_to_csv(map), opt.journal_path);
+  write_finished_map(map, paths.out, paths.format, paths.csv, paths.csv.empty() ? "" : map_json_to_csv(map), opt.journal_path);
   print_summary(map, paths.out, s.cfg.horizon);
   return 0;
 }

@@ -16,7 +16,7 @@ struct PolicyArgs {
 int fit(const PolicyArgs& a) {
   check_distinct({{"the map", a.map}}, {{"--output", a.out}});
   check_writable(a.out, "--output");
-  const Json p = policy_fit_document(read_json_file(a.map), a.map);
+  const Json p = policy_fit_document(read_result_file(a.map), a.map);
   write_output(a.out, p.dump(2) + "\n");
   std::fprintf(stderr, "reinit: table policy over %zu impulses%s from %s\n", p["impulse"].size(),
                p.contains("phase") ? (" x " + std::to_string(p["phase"].size()) + " phases").c_str() : "", a.map.c_str());

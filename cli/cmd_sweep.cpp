@@ -23,7 +23,7 @@ namespace reinit::cli {
 namespace {
 
 struct SweepArgs : BatchArgs {
-  std::string cell;
+  std::string cell, format;
   bool no_adaptive = false;
 };
 
@@ -123,7 +123,7 @@ int dry_run(const Json& doc, const Shard& shard, int nthreads, const SweepArgs& 
 
 // the map (and CSV) of a finished sweep; the journal is removed once the map holds every cell
 void write_map(const SweepConfig& cfg, const SweepArgs& a, const Json& map, const std::string& journal) {
-  write_finished(map, a.out, a.csv, a.csv.empty() ? "" : map_json_to_csv(map), journal);
+  write_finished_map(map, a.out, map_format(a.format, a.out, "--format"), a.csv, a.csv.empty() ? "" : map_json_to_csv(map), journal);
   size_t walking = 0, total = 0, undecided = 0;
   for (const Json& o : map["results"]["outcome"])
     if (!o.is_null()) ++total, walking += o == "walking", undecided += o == "undecided";
@@ -147,7 +147,7 @@ int run_map(const AdaptiveSweep& s, const SweepArgs& a, int nthreads) {
   SweepOptions opt = batch_run_options(a, nthreads, signals);
   Progress bar;
   opt.progress = [&bar](size_t d, size_t t) { bar(d, t); };
-  if (s.adaptive) return run_adaptive_map(s, MapPaths{a.config, a.out, a.csv}, opt, bar);
+  if (s.adaptive) return run_adaptive_map(s, MapPaths{a.config, a.out, a.csv, map_format(a.format, a.out, "--format")}, opt, bar);
   const Documented r = sweep_document(s, a.config, opt);
   if (r.interrupted) return stopped_exit("sweep", opt.journal_path, "finished cells");
   write_map(cfg, a, r.doc, opt.journal_path);
@@ -167,6 +167,7 @@ int sweep_command(const SweepArgs& a) {
     adaptive_spec_from_json(doc["adaptive"], sweep_shape(plain));  // --no-adaptive: the block is still checked
     return dry_run(plain, shard, nthreads, a);
   }
+  map_format(a.format, a.out, "--format");  // checked before the run
   const AdaptiveSweep s = adaptive_sweep_from_json(doc, a.no_adaptive);
   if (!a.cell.empty()) return print_cell(s.cfg, a.cell);
   return run_map(s, a, nthreads);
@@ -174,9 +175,15 @@ int sweep_command(const SweepArgs& a) {
 
 struct MergeArgs {
   std::vector<std::string> inputs;
-  std::string out, csv;
+  std::string out, csv, format;
   bool mixed = false;
 };
+
+bool all_netcdf(const std::vector<std::string>& paths) {
+  for (const std::string& p : paths)
+    if (!is_netcdf_file(p)) return false;
+  return !paths.empty();
+}
 
 int merge_command(const MergeArgs& a) {
   std::vector<NamedPath> shards;
@@ -184,9 +191,21 @@ int merge_command(const MergeArgs& a) {
   check_distinct(shards, {{"--output", a.out}, {"--csv", a.csv}});
   check_writable(a.out, "--output");
   check_writable(a.csv, "--csv");
+  const MapFormat format = map_format(a.format, a.out, "--format");
+  // NetCDF shards to a NetCDF map: a block of cells at a time (an adaptive map's: whole)
+  if (format == MapFormat::netcdf && a.csv.empty() && all_netcdf(a.inputs) &&
+      merge_map_netcdf_streaming(a.inputs, a.out, a.mixed)) {
+    std::fprintf(stderr, "reinit: merged %zu shards into %s (NetCDF, streamed)\n", a.inputs.size(), a.out.c_str());
+    return 0;
+  }
   std::vector<Json> docs;
-  for (const std::string& p : a.inputs) docs.push_back(read_json_file(p));
+  for (const std::string& p : a.inputs) docs.push_back(read_result_file(p));
+  const auto json_only = [&](const char* what) {
+    if (format == MapFormat::netcdf)
+      throw ConfigError("--format", std::string("NetCDF holds survival maps; ") + what + " is written as JSON (give a .json output)");
+  };
   if (!docs.empty() && is_mfpt(docs[0])) {  // shards of `reinit mfpt`
+    json_only("an mfpt report");
     const Json whole = merge_mfpt(docs, a.inputs, a.mixed);
     write_output(a.out, whole.dump() + "\n");
     if (!a.csv.empty()) write_output(a.csv, mfpt_csv(whole));
@@ -194,8 +213,9 @@ int merge_command(const MergeArgs& a) {
     return 0;
   }
   const bool curves = !docs.empty() && is_curve(docs[0]);  // shards of `reinit critical`
+  if (curves) json_only("a critical curve");
   const Json map = curves ? merge_curves(docs, a.inputs, a.mixed) : merge_shards(docs, a.inputs, a.mixed);
-  write_output(a.out, map.dump() + "\n");
+  write_map_file(a.out, map, format);
   if (!a.csv.empty()) write_output(a.csv, curves ? curve_json_to_csv(map) : map_json_to_csv(map));
   std::fprintf(stderr, "reinit: merged %zu shards into %s\n", a.inputs.size(), a.out.c_str());
   return 0;
@@ -208,6 +228,8 @@ Subcommand add_sweep(CLI::App& app) {
   auto* sub = app.add_subcommand("sweep", "Run a sweep config and write a survival map (JSON)");
   add_batch_options(sub, *a, "sweep JSON: {base, axes, horizon, early_exit} (docs/sweep.md)", "survival map", "cells",
                     "print the cell count and an estimated wall time");
+  sub->add_option("--format", a->format, "the map's format: json, netcdf (NetCDF-4, for big maps: docs/sweep.md) or auto "
+                                         "(default: by -o's name, .nc is NetCDF)");
   sub->add_flag("--no-adaptive", a->no_adaptive, "run every cell of a config with \"adaptive\" (the full grid, as a plain sweep)");
   sub->add_option("--cell", a->cell, "print the scenario JSON of cell K, or of the cell nearest axis values given as "
                                      "\"NAME=VALUE,...\" by axis name or path (replay it with 'reinit simulate')");
@@ -223,7 +245,39 @@ Subcommand add_merge(CLI::App& app) {
   sub->add_option("-o,--output", a->out, "merged map path")->required();
   sub->add_option("--csv", a->csv, "also write one CSV row per cell here");
   sub->add_flag("--allow-mixed-builds", a->mixed, "merge shards made by different reinit builds (git commits)");
+  sub->add_option("--format", a->format, "the merged map's format: json, netcdf or auto (default: by -o's name, .nc is "
+                                         "NetCDF); shards may be either");
   return {sub, [a] { return merge_command(*a); }};
+}
+
+namespace {
+
+struct ConvertArgs {
+  std::string input, out, format;
+};
+
+int convert_command(const ConvertArgs& a) {
+  check_distinct({{"the map", a.input}}, {{"--output", a.out}});
+  check_writable(a.out, "--output");
+  const MapFormat format = map_format(a.format, a.out, "--format");
+  const Json map = read_result_file(a.input);
+  if (!map.is_object() || map.value("format", Json()) != Json("reinit-survival-map"))
+    throw ConfigError(a.input, "format: not a reinit survival map (convert takes a map or shard map)");
+  write_map_file(a.out, map, format);
+  std::fprintf(stderr, "reinit: %s written as %s\n", a.out.c_str(), format == MapFormat::netcdf ? "NetCDF-4" : "JSON");
+  return 0;
+}
+
+}  // namespace
+
+Subcommand add_convert(CLI::App& app) {
+  auto a = std::make_shared<ConvertArgs>();
+  auto* sub = app.add_subcommand("convert", "Write a survival map (or shard map) in the other format: JSON to NetCDF-4 or back, "
+                                            "the same document");
+  sub->add_option("map", a->input, "a map written by reinit sweep or merge, JSON or NetCDF")->required();
+  sub->add_option("-o,--output", a->out, "the converted map")->required();
+  sub->add_option("--format", a->format, "json, netcdf or auto (default: by -o's name, .nc is NetCDF)");
+  return {sub, [a] { return convert_command(*a); }};
 }
 
 }  // namespace reinit::cli

@@ -250,6 +250,19 @@ void write_finished(const Json& doc, const std::string& out, const std::string& 
   ::unlink(journal.c_str());
 }
 
+void write_map_file(const std::string& out, const Json& map, MapFormat format) {
+  if (format == MapFormat::netcdf) write_map_netcdf(out, map);
+  else write_output(out, map.dump() + "\n");
+}
+
+void write_finished_map(const Json& map, const std::string& out, MapFormat format, const std::string& csv_path,
+                        const std::string& csv, const std::string& journal) {
+  if (format == MapFormat::json) return write_finished(map, out, csv_path, csv, journal);
+  write_map_netcdf(out, map);
+  if (!csv_path.empty()) write_output(csv_path, csv);
+  ::unlink(journal.c_str());
+}
+
 std::vector<NamedPath> scenario_inputs(const std::string& config, const Scenario& sc) {
   std::vector<NamedPath> in{{"the config", config}};
   if (!sc.snapshot.file.empty()) in.push_back({"the config's snapshot.file", sc.snapshot.file});

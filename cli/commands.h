@@ -12,6 +12,7 @@
 #include "core/engine/report.h"
 #include "sweep/run/estimate.h"
 #include "sweep/run/runner.h"
+#include "sweep/store/map_netcdf.h"
 #include "sweep/store/survival_map.h"
 
 namespace reinit::cli {
@@ -29,6 +30,7 @@ Subcommand add_snapshot(CLI::App& app);
 Subcommand add_defaults(CLI::App& app);
 Subcommand add_sweep(CLI::App& app);     // cli/cmd_sweep.cpp
 Subcommand add_merge(CLI::App& app);
+Subcommand add_convert(CLI::App& app);
 Subcommand add_critical(CLI::App& app);  // cli/cmd_critical.cpp
 Subcommand add_shock(CLI::App& app);     // cli/cmd_shock.cpp
 Subcommand add_optimize(CLI::App& app);  // cli/cmd_optimize.cpp
@@ -113,6 +115,11 @@ int thread_count(int requested);
 // journal removed: the document holds every result
 void write_finished(const Json& doc, const std::string& out, const std::string& csv_path, const std::string& csv,
                     const std::string& journal);
+// a survival map's document to `out` in the format: JSON text, or NetCDF-4 (sweep/store/map_netcdf.h)
+void write_map_file(const std::string& out, const Json& map, MapFormat format);
+// the same as write_finished does, in the format
+void write_finished_map(const Json& map, const std::string& out, MapFormat format, const std::string& csv_path,
+                        const std::string& csv, const std::string& journal);
 
 // --dry-run's central estimate for the sweep-shaped doc (a sweep, a critical lattice), from its
 // probe d and calibration e: a sub-grid timed through the production path (estimate.h,

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(reinit::version()) + " (" + reinit::git_commit() + "), SIMD " + reinit::simd_target());
   namespace cli = reinit::cli;
   const std::vector<cli::Subcommand> subs = {cli::add_simulate(app), cli::add_snapshot(app), cli::add_defaults(app),
-                                             cli::add_sweep(app),    cli::add_merge(app),    cli::add_critical(app),
+                                             cli::add_sweep(app),    cli::add_merge(app),    cli::add_critical(app), cli::add_convert(app),
                                              cli::add_shock(app),
                                              cli::add_optimize(app), cli::add_branch(app),   cli::add_mfpt(app),
                                              cli::add_policy(app),   cli::add_calibrate(app),

@@ -330,7 +330,7 @@ py::object branch(const py::object& config, const py::dict& sets, const std::str
 }
 
 py::object policy_fit(const py::object& map) {
-  const Json doc = py::isinstance<py::str>(map) ? reinit::read_json_file(map.cast<std::string>(), size_t{1} << 32)
+  const Json doc = py::isinstance<py::str>(map) ? reinit::read_result_file(map.cast<std::string>())
                                                 : to_json_value(map, "", 0);
   Json p;
   {
@@ -373,7 +373,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("defaults", [] { return to_python(reinit::to_json(reinit::Scenario{})); });
   m.def("fields", &fields);
   m.def("fields_markdown", &reinit::fields_markdown);
-  m.def("read_json", [](const std::string& path) { return to_python(reinit::read_json_file(path, size_t{1} << 32)); });
+  m.def("read_json", [](const std::string& path) { return to_python(reinit::read_result_file(path)); });
   m.def("config", [](const py::object& c, const py::dict& sets) { return to_python(config_document(c, sets)); });
   m.def("scenario", [](const py::object& c, const py::dict& sets) {
     return to_python(reinit::to_json(reinit::scenario_from_json(config_document(c, sets))));

@@ -7,7 +7,8 @@ build="${1:-$here/build/release}"
 
 packages=(build-essential cmake ninja-build git libeigen3-dev libnlopt-cxx-dev catch2
           nlohmann-json3-dev libcli11-dev libhwy-dev libsleef-dev python3 python3-matplotlib python3-numpy python3-pil time
-          pybind11-dev python3-dev python3-pandas python3-xarray python3-tqdm chromium)
+          pybind11-dev python3-dev python3-pandas python3-xarray python3-tqdm chromium
+          libnetcdf-dev python3-netcdf4 pkg-config)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

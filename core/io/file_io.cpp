@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -176,40 +177,115 @@ void write_all(int fd, const std::string& text, const std::string& path) {
   }
 }
 
-void write_file_atomic(const std::string& path, const std::string& text) {
-  std::string target = path;
+namespace {
+
+// where a replacing write goes (through a link: the file it points to), and the mode it keeps
+struct Target {
+  std::string path;
   mode_t mode = 0666;  // a new file: as the umask allows
   bool existed = false;
+};
+
+Target target_of(const std::string& path) {
+  Target t{path};
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0) {
-    existed = true;
-    if (output_kind(path, "") == OutputKind::stream) return write_in_place(path, text);
-    mode = st.st_mode & 07777;  // a replaced file keeps its permissions
+    t.existed = true;
+    t.mode = st.st_mode & 07777;  // a replaced file keeps its permissions
     // through a symbolic link: replace the file it points to and keep the link
     if (char* real = ::realpath(path.c_str(), nullptr)) {
-      target = real;
+      t.path = real;
       std::free(real);
     }
   }
+  return t;
+}
+
+std::string temp_beside(const std::string& target) {
   static std::atomic<unsigned> serial{0};
-  const std::string tmp = target + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(serial++);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
-  if (fd < 0) throw IoError(path, "cannot write: " + errno_text());
+  return target + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(serial++);
+}
+
+// the temp file fsynced (its mode set when it replaces a file), renamed over the target
+void commit_temp(int fd, const std::string& tmp, const Target& t, const std::string& path) {
   try {
-    write_all(fd, text, path);
-    if (existed && ::fchmod(fd, mode) != 0) throw IoError(path, "cannot set permissions: " + errno_text());
+    if (t.existed && ::fchmod(fd, t.mode) != 0) throw IoError(path, "cannot set permissions: " + errno_text());
     if (::fsync(fd) != 0) throw IoError(path, "write failed: " + errno_text());
   } catch (...) {
     ::close(fd);
     ::unlink(tmp.c_str());
     throw;
   }
-  if (::close(fd) != 0 || std::rename(tmp.c_str(), target.c_str()) != 0) {
+  if (::close(fd) != 0 || std::rename(tmp.c_str(), t.path.c_str()) != 0) {
     const std::string e = errno_text();
     ::unlink(tmp.c_str());
     throw IoError(path, "write failed: " + e);
   }
-  fsync_folder(target);
+  fsync_folder(t.path);
+}
+
+std::string read_whole(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw IoError(path, "cannot read back: " + errno_text());
+  std::string out;
+  char buf[1 << 16];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) out.append(buf, n);
+  std::fclose(f);
+  return out;
+}
+
+}  // namespace
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  if (output_kind(path, "") == OutputKind::stream) return write_in_place(path, text);
+  const Target t = target_of(path);
+  const std::string tmp = temp_beside(t.path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, t.mode);
+  if (fd < 0) throw IoError(path, "cannot write: " + errno_text());
+  try {
+    write_all(fd, text, path);
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  commit_temp(fd, tmp, t, path);
+}
+
+void write_file_atomic_by(const std::string& path, const std::function<void(const std::string&)>& make) {
+  if (output_kind(path, "") == OutputKind::stream) {  // made in a private temp folder, then copied in place
+    const char* base = std::getenv("TMPDIR");
+    std::string pattern = std::string(base && *base ? base : "/tmp") + "/reinit-out.XXXXXX";
+    if (!::mkdtemp(pattern.data())) throw IoError(path, "cannot make a temp folder: " + errno_text());
+    const std::string folder = pattern;
+    const std::string tmp = folder + "/out";
+    try {
+      make(tmp);
+      write_in_place(path, read_whole(tmp));
+    } catch (...) {
+      ::unlink(tmp.c_str());
+      ::rmdir(folder.c_str());
+      throw;
+    }
+    ::unlink(tmp.c_str());
+    ::rmdir(folder.c_str());
+    return;
+  }
+  const Target t = target_of(path);
+  const std::string tmp = temp_beside(t.path);
+  try {
+    make(tmp);
+  } catch (...) {
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const std::string e = errno_text();
+    ::unlink(tmp.c_str());
+    throw IoError(path, "cannot write: " + e);
+  }
+  commit_temp(fd, tmp, t, path);
 }
 
 std::string utf8_or_escaped(const std::string& s) {

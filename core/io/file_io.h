@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,12 @@ void write_all(int fd, const std::string& text, const std::string& path);
 // rename over it (through a symbolic link: over the file it points to). A character device
 // or FIFO (/dev/null, a pipe): opened and written in place. IoError when the write fails.
 void write_file_atomic(const std::string& path, const std::string& text);
+
+// the same for a file another library makes: make(tmp) creates the file at tmp (a new path in
+// the target's folder), which is then fsynced and renamed over path; to a character device or
+// FIFO, make writes in a private temp folder and the bytes are copied in place. A make that
+// throws leaves path as it was.
+void write_file_atomic_by(const std::string& path, const std::function<void(const std::string& tmp)>& make);
 
 // text for a JSON string: itself if valid UTF-8, else with each invalid byte as \xHH
 // (a file name from the command line need not be UTF-8; JSON strings must be)

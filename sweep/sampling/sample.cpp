@@ -115,13 +115,16 @@ size_t MapLayout::index(size_t k, size_t i) const {
 
 Json basin_stability(const Json& outcomes) {
   std::vector<size_t> count(static_cast<size_t>(kOutcomeCount), 0);
-  size_t n = 0;
   for (const Json& o : outcomes) {
     OutcomeClass c;
-    if (!o.is_string() || !outcome_from_name(o.get<std::string>(), c)) continue;
-    ++n;
-    ++count[static_cast<size_t>(c)];
+    if (o.is_string() && outcome_from_name(o.get<std::string>(), c)) ++count[static_cast<size_t>(c)];
   }
+  return basin_stability_of(count);
+}
+
+Json basin_stability_of(const std::vector<size_t>& count) {
+  size_t n = 0;
+  for (size_t c : count) n += c;
   Json out = {{"n", n}};
   for (size_t k = 0; k < count.size(); ++k) {
     const double f = n ? static_cast<double>(count[k]) / static_cast<double>(n) : 0.0;

@@ -71,5 +71,7 @@ MapLayout map_layout(const Json& axes, bool sampled, const std::string& file);
 // per outcome class the fraction of finished cells with its 95 % Wilson interval and count,
 // and n, from a map's results.outcome (null: a cell not run)
 Json basin_stability(const Json& outcomes);
+// the same from the finished cells' count per outcome class (in the classes' order)
+Json basin_stability_of(const std::vector<size_t>& count);
 
 }  // namespace reinit

@@ -94,6 +94,12 @@ Json cell_checksums(const Json& results, size_t entries, const Json* index) {
 void check_shard_content(const Json& j, const std::string& nm, int index,
                          const std::function<size_t(size_t)>& shard_of) {
   check_config(j, nm);
+  check_shard_cells(j, nm, index, shard_of);
+}
+
+void check_shard_config(const Json& j, const std::string& nm) { check_config(j, nm); }
+
+void check_shard_cells(const Json& j, const std::string& nm, int index, const std::function<size_t(size_t)>& shard_of) {
   const StoredCells stored = stored_cells(j);
   const Json& res = j["results"];
   if (!j.contains("cell_checksums") || !j["cell_checksums"].is_array() || j["cell_checksums"].size() != stored.count)

@@ -34,5 +34,11 @@ Json cell_checksums(const Json& results, size_t entries, const Json* index = nul
 // shard_of gives the shard that owns each cell (i % count; an adaptive map's by box)
 void check_shard_content(const Json& shard, const std::string& name, int index,
                          const std::function<size_t(size_t)>& shard_of);
+// its two halves, for a merge that reads a shard's cells a block at a time: the config against
+// config_hash and the axes, shape and cells against the config; and the stored cells (each
+// owned, its checksum, its values), of a document whose cell_index lists the block's cells
+void check_shard_config(const Json& shard, const std::string& name);
+void check_shard_cells(const Json& shard, const std::string& name, int index,
+                       const std::function<size_t(size_t)>& shard_of);
 
 }  // namespace reinit
