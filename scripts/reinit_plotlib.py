@@ -98,7 +98,77 @@ def main_guard(main):
 # input
 
 
+HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"  # a NetCDF-4 file begins with it
+
+# the texts of results.no_gait_reason by code (sweep/store/survival_map.cpp, kReasonTexts)
+NO_GAIT_REASONS = (None, "the walk to the steady gait fell or diverged", "no steady gait within snapshot.max_strides")
+
+
+def _decode_column(name, raw, classes):
+    """A NetCDF map's column (numbers, sweep/store/map_netcdf.cpp) as the JSON map's values."""
+    import numpy as np
+    if name in ("outcome", "verified_fill"):
+        names = list(classes) + [None]
+        return [names[c] for c in np.where(raw < 0, len(classes), raw).astype(int).tolist()]
+    if name == "no_gait_reason":
+        return [NO_GAIT_REASONS[c] for c in raw.astype(int).tolist()]
+    if name in ("bsps_survived", "steps_to_recover"):
+        return [None if c == -2147483648 else c for c in raw.astype(np.int64).tolist()]
+    if name == "simulated":
+        return [None if c < 0 else bool(c) for c in raw.astype(int).tolist()]
+    return [None if v != v else v for v in raw.astype(float).tolist()]  # NaN: null
+
+
+def read_netcdf_map(path):
+    """A survival map (or shard map) written as NetCDF-4 by reinit (sweep -o map.nc, merge,
+    convert), as the JSON document it was written from."""
+    try:
+        import netCDF4
+    except ImportError:
+        raise InputError(path, "a NetCDF map: reading it needs the netCDF4 module (python3-netcdf4; scripts/setup.sh installs it)")
+    try:
+        ds = netCDF4.Dataset(path)
+    except OSError as e:
+        raise InputError(path, "cannot read as NetCDF: %s" % e)
+    with ds:
+        ds.set_auto_mask(False)
+        if getattr(ds, "format", None) != "reinit-survival-map":
+            raise InputError(path, "attribute 'format': not a reinit survival map")
+        header = json.loads(ds.reinit_header)
+        classes = header["outcome_classes"]
+        results = {}
+        for name in header["results"]:
+            results[name] = _decode_column(name, ds.variables[name][...].ravel(), classes)
+        sums = ds.variables["cell_checksum"][...].ravel().tolist()
+        checksums = [None if o is None else "%016x" % c for o, c in zip(results["outcome"], sums)]
+        doc = {}
+        for key, value in header.items():
+            if key == "results":
+                doc[key] = results
+            elif key == "cell_checksums":
+                doc[key] = checksums
+            elif key == "cell_index":
+                doc[key] = ds.variables["cell_index"][...].tolist()
+            else:
+                doc[key] = value
+        if "sample" in header:  # the per-cell axis values: the coordinates along "sample"
+            for entry in doc["axes"]:
+                name = entry.get("name") or entry["path"]
+                if "cell_index" in header or name.replace("/", "_") not in ds.variables:
+                    raise InputError(path, "a sampled shard map: its cells' axis values are drawn from its config; "
+                                           "plot the merged map (reinit merge)")
+                entry["values"] = ds.variables[name.replace("/", "_")][...].tolist()
+    return doc
+
+
 def load_json(path):
+    """A reinit document: JSON, or a survival map in NetCDF-4 (read_netcdf_map)."""
+    try:
+        with open(path, "rb") as f:
+            if f.read(8) == HDF5_SIGNATURE:
+                return read_netcdf_map(path)
+    except OSError as e:
+        raise InputError(path, "cannot read: %s" % e.strerror)
     try:
         with open(path, "r", encoding="utf-8") as f:
             return json.load(f)

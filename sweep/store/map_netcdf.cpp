@@ -28,6 +28,7 @@ namespace {
 constexpr int kFormatVersion = 1;
 constexpr size_t kChunkCells = size_t{1} << 16;  // a chunk (and a merge's block) of a map's variable [cells]
 constexpr size_t kEntryChunk = size_t{1} << 12;  // a chunk of a shard's variable [entries]
+constexpr size_t kMaxBlockCells = size_t{1} << 20;  // a merge's block at most [cells]
 constexpr int kDeflate = 1;                       // bench/format_choice.py: level 4 is no smaller
 constexpr double kNoCount = -2147483648.0;        // a count column's null, its _FillValue
 constexpr const char* kChecksums = "cell_checksum";
@@ -231,11 +232,21 @@ Layout layout_of(const Json& map, const std::string& file) {
   return lay;
 }
 
+// the axes a map's config gives (map_axes_of: a sample drawn again), or null when it gives none
+Json axes_of_config(const Json& map) {
+  if (!map.contains("config") || !map["config"].is_object()) return nullptr;
+  try {
+    return map_axes_of(map["config"]);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
 // the document without what the variables hold: results as its column names, checksums and
-// cell_index as null, a sampled map's per-cell axis values as null (drawn again from config)
+// cell_index as null, and axes as null when they are the ones config gives (read_header draws
+// them again: the values are not stored twice, nor a sample's per-cell draws at all)
 Json header_of(const Json& map) {
   Json h = Json::object();
-  const bool sampled = map.contains("sample");
   for (auto it = map.begin(); it != map.end(); ++it) {
     if (it.key() == "results") {
       Json names = Json::array();
@@ -243,11 +254,8 @@ Json header_of(const Json& map) {
       h["results"] = names;
     } else if (it.key() == "cell_checksums" || it.key() == kIndex) {
       h[it.key()] = nullptr;
-    } else if (it.key() == "axes" && sampled) {
-      Json axes = it.value();
-      for (Json& a : axes)
-        if (a.is_object() && a.contains("values")) a["values"] = nullptr;
-      h["axes"] = axes;
+    } else if (it.key() == "axes" && axes_of_config(map) == it.value()) {
+      h["axes"] = nullptr;
     } else {
       h[it.key()] = it.value();
     }
@@ -285,9 +293,8 @@ struct Writer {
     if (!dims.empty()) {
       nc_write_check(nc_def_var_chunking(id, v, NC_CHUNKED, chunks.data()), file, "chunks of " + name);
       nc_write_check(nc_def_var_deflate(id, v, 1, 1, kDeflate), file, "compression of " + name);
-      size_t bytes = 2 * 8;
-      for (size_t c : chunks) bytes *= c;
-      nc_write_check(nc_set_var_chunk_cache(id, v, bytes, 7, 0.75f), file, "chunk cache of " + name);
+      // no cache: every write covers whole chunks (a whole variable, or a merge's block)
+      nc_write_check(nc_set_var_chunk_cache(id, v, 0, 0, 0.75f), file, "chunk cache of " + name);
     }
     return v;
   }
@@ -427,8 +434,9 @@ Encoded encode_map(const Json& map, const Layout& lay, const std::string& file) 
   return e;
 }
 
-Writer define_dims(int id, const std::string& file, const Layout& lay) {
-  Writer w{id, file, {}, chunk_shape(lay.shape, lay.kind == Layout::entries ? kEntryChunk : kChunkCells)};
+// the dimensions, and the variables' chunks of about chunk_cells cells
+Writer define_dims(int id, const std::string& file, const Layout& lay, size_t chunk_cells) {
+  Writer w{id, file, {}, chunk_shape(lay.shape, chunk_cells)};
   for (size_t k = 0; k < lay.dims.size(); ++k) {
     int d = -1;
     nc_write_check(nc_def_dim(id, lay.dims[k].c_str(), lay.shape[k], &d), file, "dimension " + lay.dims[k]);
@@ -440,7 +448,7 @@ Writer define_dims(int id, const std::string& file, const Layout& lay) {
 void make_map_file(const std::string& tmp, const std::string& file, const Json& map, const Layout& lay, const Encoded& e) {
   NcFile f;
   f.create(tmp, file);
-  const Writer w = define_dims(f.id(), file, lay);
+  const Writer w = define_dims(f.id(), file, lay, lay.kind == Layout::entries ? kEntryChunk : kChunkCells);
   if (lay.kind != Layout::entries) write_coordinates(w, map, lay);  // a shard's cells: by cell_index
   for (size_t c = 0; c < e.names.size(); ++c) {
     const int v = w.def_column(e.names[c], nc_type_of(e.codecs[c]));
@@ -486,17 +494,9 @@ Json read_header(int id, const std::string& file) {
     throw ConfigError(file, "reinit_header: not a survival map's header (results lists the columns)");
   for (const Json& n : h["results"])
     if (!n.is_string()) throw ConfigError(file, "reinit_header.results: not a list of column names");
-  if (h.contains("sample") && h.contains("config")) {
-    Json drawn;
-    try {
-      drawn = map_axes_of(h["config"]);
-    } catch (const std::exception& e) {
-      throw ConfigError(file, std::string("reinit_header.config: its sample cannot be drawn again (") + e.what() + ")");
-    }
-    if (!h.contains("axes") || !h["axes"].is_array() || h["axes"].size() != drawn.size())
-      throw ConfigError(file, "reinit_header.axes: not the axes of config");
-    for (size_t k = 0; k < drawn.size(); ++k)
-      if (h["axes"][k].is_object()) h["axes"][k]["values"] = drawn[k]["values"];
+  if (h.contains("axes") && h["axes"].is_null()) {  // the config's (header_of)
+    h["axes"] = axes_of_config(h);
+    if (h["axes"].is_null()) throw ConfigError(file, "reinit_header.config: not a sweep's config (its axes cannot be made again)");
   }
   return h;
 }
@@ -571,8 +571,9 @@ struct OpenMap {
   int sums = -1, index = -1;
 };
 
-OpenMap inspect(int id, const std::string& file) {
-  OpenMap m{id, file, read_header(id, file), 0, {}, -1, -1};
+// the variables of an open file whose header is known
+OpenMap resolve(int id, const std::string& file, Json header) {
+  OpenMap m{id, file, std::move(header), 0, {}, -1, -1};
   m.entries = entry_count(id, m.header, file);
   for (const Json& n : m.header["results"])
     m.vars.push_back(column_var(id, n.get<std::string>(), nc_type_of(codec_of(n.get<std::string>(), file)), m.entries, file));
@@ -580,6 +581,8 @@ OpenMap inspect(int id, const std::string& file) {
   if (m.header.contains(kIndex)) m.index = column_var(id, kIndex, NC_UINT64, m.entries, file);
   return m;
 }
+
+OpenMap inspect(int id, const std::string& file) { return resolve(id, file, read_header(id, file)); }
 
 Entries read_entries(const OpenMap& m, size_t start, size_t n) {
   const bool whole = start == 0 && n == m.entries;
@@ -650,9 +653,11 @@ Json read_result_file(const std::string& path) {
 
 namespace {
 
+// a shard as the merge reads it: its header once, its file opened again for each block (an
+// open file costs about a megabyte of HDF5's caches: a thousand shards open at once would not
+// be a bounded merge)
 struct ShardReader {
-  NcFile file;
-  OpenMap map{-1, "", Json(), 0, {}, -1, -1};
+  OpenMap map{-1, "", Json(), 0, {}, -1, -1};  // the header, the entries; id: not open
   int index = 0;
   size_t cursor = 0;
 };
@@ -686,7 +691,7 @@ class SmallChunkCache {
  public:
   SmallChunkCache() {
     nc_get_chunk_cache(&size_, &nelems_, &preemption_);
-    nc_set_chunk_cache(4 * 8 * kEntryChunk, 7, 0.75f);
+    nc_set_chunk_cache(2 * 8 * kEntryChunk, 7, 0.75f);
   }
   SmallChunkCache(const SmallChunkCache&) = delete;
   SmallChunkCache& operator=(const SmallChunkCache&) = delete;
@@ -703,8 +708,10 @@ bool open_shards(const std::vector<std::string>& paths, std::vector<std::unique_
   const SmallChunkCache small;  // the shards are read once, in order
   for (const std::string& p : paths) {
     auto s = std::make_unique<ShardReader>();
-    s->file.open(p);
-    s->map = inspect(s->file.id(), p);
+    NcFile f;
+    f.open(p);
+    s->map = inspect(f.id(), p);
+    s->map.id = -1;
     const Json& h = s->map.header;
     if (!h.contains(kIndex) || is_adaptive_map(h)) return false;
     check_shard_fields(h, p, "cells");
@@ -741,7 +748,9 @@ void take_block(ShardReader& s, size_t a, size_t len, int count, std::vector<std
   if (s.cursor + n > s.map.entries)
     throw ConfigError(nm, "cell " + std::to_string(first + (s.map.entries - s.cursor) * c) +
                               " has no result: the shard did not finish (or lost the cell)");
-  Entries e = read_entries(s.map, s.cursor, n);
+  NcFile f;
+  f.open(nm);
+  Entries e = read_entries(resolve(f.id(), nm, s.map.header), s.cursor, n);
   for (size_t k = 0; k < n; ++k) {
     const size_t want = first + k * c;
     if (e.index[k].get<size_t>() != want)
@@ -790,7 +799,7 @@ void make_merged_file(const std::string& tmp, const std::string& file, Json& out
   const Layout lay = layout_of(out, file);
   NcFile f;
   f.create(tmp, file);
-  const Writer w = define_dims(f.id(), file, lay);
+  const Writer w = define_dims(f.id(), file, lay, block_cells);  // a block: whole chunks
   Json coords = out;
   coords["results"] = Json::object();
   for (const Json& nm : out["results"]) coords["results"][nm.get<std::string>()] = nullptr;
@@ -813,6 +822,13 @@ void make_merged_file(const std::string& tmp, const std::string& file, Json& out
 
 }  // namespace
 
+namespace {
+// a merge's block: a chunk of each shard's file (each read once), within [kChunkCells, kMaxBlockCells]
+size_t merge_block(int count) {
+  return std::min(kMaxBlockCells, std::max(kChunkCells, static_cast<size_t>(count) * kEntryChunk));
+}
+}  // namespace
+
 bool merge_map_netcdf_streaming(const std::vector<std::string>& paths, const std::string& out_path, bool mixed_builds,
                                 size_t block_cells) {
   if (paths.empty()) throw ConfigError("merge", "no shard maps given");
@@ -820,7 +836,8 @@ bool merge_map_netcdf_streaming(const std::vector<std::string>& paths, const std
   int count = 0;
   if (!open_shards(paths, shards, mixed_builds, count)) return false;
   Json out = merged_header(shards, count);
-  write_file_atomic_by(out_path, [&](const std::string& tmp) { make_merged_file(tmp, out_path, out, shards, count, block_cells ? block_cells : kChunkCells);
+  write_file_atomic_by(out_path, [&](const std::string& tmp) { make_merged_file(tmp, out_path, out, shards, count,
+                     block_cells ? block_cells : merge_block(count));
   });
   return true;
 }

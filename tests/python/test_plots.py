@@ -415,6 +415,26 @@ class Heatmap(PlotTestBase):
         self.assertEqual(out[1, 0], "walking", "no push at phi_c_normal walks\n%s" % out)
         self.assertTrue(np.isin(out[:, 2], FELL).all(), "160 N: falls at every phi_c\n%s" % out)
 
+    def test_a_netcdf_map_reads_as_its_json_twin_and_plots(self):
+        # the scripts read NetCDF maps (reinit sweep -o map.nc) as the JSON documents they were written from
+        nc = self.path("map_mixed.nc")
+        self.reinit("sweep", self.path("sweep_mixed.json"), "-o", nc, "-j", "1")
+        self.reinit("convert", nc, "-o", self.path("map_mixed_back.json"))
+        with open(self.path("map_mixed_back.json")) as f:
+            self.assertEqual(rp.load_json(nc), json.load(f))
+        with open(self.path("map_mixed.json")) as f:
+            self.assertEqual(rp.load_json(nc)["results"], json.load(f)["results"])
+        png = self.path("heatmap_nc.png")
+        self.script("plot_heatmap.py", nc, "-o", png)
+        self.assert_png(png)
+        sampled = self.path("map_sampled.nc")
+        self.reinit("sweep", self.path("sweep_sampled.json"), "-o", sampled, "-j", "1")
+        with open(self.path("map_sampled.json")) as f:
+            want = json.load(f)
+        got = rp.load_json(sampled)
+        self.assertEqual(got["axes"], want["axes"])  # the cells' draws, from the coordinates
+        self.assertEqual(got["basin_stability"], want["basin_stability"])
+
     def test_a_shard_map_is_refused_naming_the_merge(self):
         shard = self.path("map_mixed_shard.json")
         self.reinit("sweep", self.path("sweep_mixed.json"), "-o", shard, "-j", "1", "--shard", "1/2")

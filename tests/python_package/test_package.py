@@ -389,6 +389,28 @@ class Load(Tmp):
         self.assertEqual(reinit.load(self.path("r.json")).estimate, reinit.mfpt(cfg("mfpt_mild.json"), set=SMALL_MFPT,
                                                                                progress=False).estimate)
 
+    def test_a_netcdf_map_loads_as_its_json_twin(self):
+        # reinit sweep -o *.nc and the JSON map: one Dataset; xarray opens the file by itself too
+        cli("sweep", cfg("sweep_demo.json"), "-o", self.path("m.json"))
+        cli("sweep", cfg("sweep_demo.json"), "-o", self.path("m.nc"))
+        a, b = reinit.load(self.path("m.json")), reinit.load(self.path("m.nc"))
+        self.assertEqual(list(a.dims), list(b.dims))
+        for name in a.data_vars:
+            np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+        import xarray as xr
+        with xr.open_dataset(self.path("m.nc")) as raw:
+            np.testing.assert_array_equal(raw.outcome.values, a.outcome.values)
+            np.testing.assert_array_equal(raw["push force"].values, a["push force"].values)
+            np.testing.assert_array_equal(raw.distance.values, a.distance.values)
+            self.assertEqual(json.loads(raw.attrs["reinit_header"])["config_hash"], a.attrs["config_hash"])
+        # a shard of each format, and policy fit from the binary map
+        cli("sweep", cfg("sweep_demo.json"), "--shard", "1/2", "-o", self.path("s1.nc"))
+        cli("sweep", cfg("sweep_demo.json"), "--shard", "1/2", "-o", self.path("s1.json"))
+        np.testing.assert_array_equal(reinit.load(self.path("s1.nc")).outcome.values,
+                                      reinit.load(self.path("s1.json")).outcome.values)
+        fit_nc, fit_json = reinit.policy_fit(self.path("m.nc")), reinit.policy_fit(self.path("m.json"))
+        self.assertEqual((fit_nc["impulse"], fit_nc["phi_c"]), (fit_json["impulse"], fit_json["phi_c"]))
+
     def test_cell_index_matches_the_cli(self):
         ds = reinit.sweep(cfg("sweep_demo.json"), progress=False)
         sel = {"push force": 120.0, "phi_c of the first BSP after the push": -0.22}
