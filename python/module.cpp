@@ -374,6 +374,13 @@ PYBIND11_MODULE(_core, m) {
   m.def("fields", &fields);
   m.def("fields_markdown", &reinit::fields_markdown);
   m.def("read_json", [](const std::string& path) { return to_python(reinit::read_result_file(path)); });
+  m.def("write_map", [](const py::object& map, const std::string& path, const std::string& format) {
+    const Json doc = to_json_value(map, "", 0);
+    if (!doc.is_object() || doc.value("format", Json()) != Json("reinit-survival-map"))
+      throw reinit::ConfigError("map", "not a reinit survival map (a sweep's or load's map)");
+    py::gil_scoped_release nogil;
+    reinit::cli::write_map_file(path, doc, reinit::map_format(format, path, "format"));
+  });
   m.def("config", [](const py::object& c, const py::dict& sets) { return to_python(config_document(c, sets)); });
   m.def("scenario", [](const py::object& c, const py::dict& sets) {
     return to_python(reinit::to_json(reinit::scenario_from_json(config_document(c, sets))));

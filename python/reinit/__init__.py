@@ -25,7 +25,7 @@ from ._convert import (CriticalCurve, MfptResult, SimulateResult, branch_frame, 
 
 __all__ = [
     "ConfigError", "defaults", "describe", "config", "simulate", "snapshot", "sweep", "critical", "shock",
-    "mfpt", "optimize", "branch", "policy_fit", "load", "outcome_labels", "SimulateResult",
+    "mfpt", "optimize", "branch", "policy_fit", "load", "write_map", "outcome_labels", "SimulateResult",
     "MfptResult", "CriticalCurve", "__version__", "__commit__", "simd",
 ]
 
@@ -264,9 +264,18 @@ def policy_fit(map: Any) -> Dict[str, Any]:
     return _core.policy_fit(os.fspath(map) if isinstance(map, (str, os.PathLike)) else map)
 
 
+def write_map(map: Any, path: Union[str, "os.PathLike[str]"], format: str = "auto") -> None:
+    """Write a survival map (a Dataset from :func:`sweep`/:func:`load`, or its JSON as a dict)
+    as the CLI does: NetCDF-4 when ``path`` ends in ``.nc`` (or ``format="netcdf"``), else JSON;
+    atomically. ``reinit merge``, ``reinit convert`` and :func:`load` read either."""
+    if hasattr(map, "attrs") and "reinit_document" in getattr(map, "attrs", {}):
+        map = json.loads(map.attrs["reinit_document"])
+    _core.write_map(map, os.fspath(path), format)
+
+
 def load(path: Union[str, "os.PathLike[str]"]) -> Any:
     """Any file the CLI writes, in the form the call that makes it returns: a survival map or
-    shard map (JSON) as an xarray Dataset, a critical curve as a DataFrame, an mfpt report as
+    shard map (JSON or NetCDF-4) as an xarray Dataset, a critical curve as a DataFrame, an mfpt report as
     an :class:`MfptResult`, a branch as a DataFrame, an optimize output, snapshot or
     simulate summary as a dict; a CSV as a DataFrame."""
     p = os.fspath(path)
