@@ -152,7 +152,9 @@ if(REINIT_BUILD_TESTS)
   # lists it as skipped, never as passed
   catch_discover_tests(reinit_tests PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "reinit-test: skipped:")
 
-  # plotting scripts, run headless on outputs the tests make with the reinit binary
+  # plotting scripts, run headless on outputs the tests make with the reinit binary; and every
+  # other tests/python/test_*.py, among them test_mutate.py (scripts/mutate.sh --check on this
+  # tree, skipped while scripts/mutate.sh runs the suite on a mutated clone: REINIT_MUTATION)
   add_test(NAME python_plots
            COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_SOURCE_DIR}/tests/python -v)
   # (the sanitizer build runs the cookbook's recipes and the report pages several times slower)
