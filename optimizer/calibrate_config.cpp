@@ -184,6 +184,7 @@ CalibrateConfig calibrate_config_from_json(const Json& j) {
   r.finish();
   try {
     validate(c.scenario);
+    pin_snapshot_file(c.scenario);
   } catch (const ConfigError& e) {
     rethrow_under(e, "scenario.");
   }

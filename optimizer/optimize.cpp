@@ -47,6 +47,7 @@ void validate(const OptimizeConfig& c) {
 OptimizeConfig optimize_config_from_json(const Json& j) {
   OptimizeConfig c = from_json<OptimizeConfig>(j, "");
   validate(c);
+  pin_snapshot_file(c.scenario, "scenario.");
   return c;
 }
 

@@ -151,6 +151,8 @@ def read_netcdf_map(path):
                 doc[key] = ds.variables["cell_index"][...].tolist()
             else:
                 doc[key] = value
+        if doc.get("axes") is None:  # the config's axes (reinit stores them once)
+            doc["axes"] = [dict(a) for a in header["config"]["axes"]]
         if "sample" in header:  # the per-cell axis values: the coordinates along "sample"
             for entry in doc["axes"]:
                 name = entry.get("name") or entry["path"]

@@ -6,6 +6,7 @@
 
 #include "core/engine/report.h"
 #include "core/engine/simulate.h"
+#include "sweep/config/grid.h"
 #include "tests/test_util.h"
 
 using namespace reinit;
@@ -77,4 +78,46 @@ TEST_CASE("a snapshot file of another model or dt, or not a snapshot, is refused
   Scenario missing = sc;
   missing.snapshot.file = test::temp_dir() + "/no_such_snapshot.json";
   CHECK(refusal(missing) != "(accepted)");
+}
+
+TEST_CASE("a snapshot file's content is in the config hash: a replaced file is another config, a pinned one is checked",
+          "[snapshot][hash]") {
+  Scenario sc;
+  sc.stop.duration = 4.0;
+  const Model m = make_model(sc.model);
+  const Snapshot s = make_snapshot(m, sc);
+  REQUIRE(s.converged);
+  const std::string path = written_snapshot(sc, s, "pinned.json");
+  const Json doc = read_json_file(path);
+  const auto sweep_hash = [&] {
+    return sweep_from_json(Json{{"base", {{"start", "snapshot"}, {"snapshot", {{"file", path}}}, {"stop", {{"duration", 4}}}}},
+                                {"axes", {{{"path", "stop.duration"}, {"values", {3.0, 4.0}}}}},
+                                {"horizon", 2}})
+        .hash;
+  };
+  // read, the config names the file's content; the same content in other whitespace is the same
+  Json cfg = {{"start", "snapshot"}, {"snapshot", {{"file", path}}}};
+  const Scenario read = scenario_from_json(cfg);
+  CHECK(read.snapshot.file_checksum == snapshot_file_checksum(doc));
+  CHECK(read.snapshot.file_checksum.size() == 16);
+  const std::string h0 = sweep_hash();
+  test::write_temp("pinned.json", doc.dump());
+  CHECK(sweep_hash() == h0);
+  // the file replaced by another snapshot (one more stride of the gait): another config hash,
+  // so a journal or shard of the first is refused as another run's
+  Json other = doc;
+  other["snapshot"]["time"] = other["snapshot"]["time"].get<double>() + 1.0;
+  test::write_temp("pinned.json", other.dump(2));
+  CHECK(sweep_hash() != h0);
+  // a config that pins the first file's checksum: the run refuses the replaced file by name
+  cfg["snapshot"]["file_checksum"] = read.snapshot.file_checksum;
+  const Scenario pinned = scenario_from_json(cfg);  // read without the file: a pin
+  CHECK(pinned.snapshot.file_checksum == read.snapshot.file_checksum);
+  CHECK_THAT(refusal(pinned), Catch::Matchers::Contains("snapshot.file_checksum") &&
+                                  Catch::Matchers::Contains(snapshot_file_checksum(other)));
+  test::write_temp("pinned.json", doc.dump(2));
+  CHECK(refusal(pinned) == "(accepted)");
+  // a missing file is named when the config is read
+  cfg = {{"start", "snapshot"}, {"snapshot", {{"file", path + ".missing"}}}};
+  CHECK_THROWS_WITH(scenario_from_json(cfg), Catch::Matchers::Contains("snapshot.file"));
 }

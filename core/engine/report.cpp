@@ -34,6 +34,7 @@ Scenario scenario_from_json(const Json& j, const std::string& path) {
   Scenario s = from_json<Scenario>(k, path);
   try {
     validate(s);
+    pin_snapshot_file(s);
   } catch (const ConfigError& e) {
     if (path.empty()) throw;
     throw ConfigError(e.path().empty() ? path : path + "." + e.path(), e.message());

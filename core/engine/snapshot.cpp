@@ -147,7 +147,7 @@ Snapshot continue_snapshot(const Model& m, const Scenario& sc, const Model& m0, 
 }
 
 Snapshot make_snapshot(const Model& m, const Scenario& sc) {
-  if (!sc.snapshot.file.empty()) return load_snapshot_file(sc.snapshot.file, m, sc.dt);
+  if (!sc.snapshot.file.empty()) return load_snapshot_file(sc.snapshot.file, m, sc.dt, sc.snapshot.file_checksum);
   if (!sc.snapshot.continuation) {
     Walker w(m, sc.dt);
     w.start_initial(sc.initial);

@@ -95,8 +95,11 @@ Snapshot snapshot_from_json(const Json& j, double dt) {
   return s;
 }
 
-Snapshot load_snapshot_file(const std::string& path, const Model& m, double dt) {
+Snapshot load_snapshot_file(const std::string& path, const Model& m, double dt, const std::string& checksum) {
   const Json doc = read_json_file(path);
+  if (!checksum.empty() && snapshot_file_checksum(doc) != checksum)
+    throw ConfigError("snapshot.file_checksum", "'" + path + "' has checksum " + snapshot_file_checksum(doc) + ", not " + checksum +
+                                                    ": the file changed after the config was read");
   if (!doc.is_object() || !doc.contains("snapshot") || !doc["snapshot"].is_object())
     throw ConfigError(kField, "'" + path + "' is not a snapshot file (no \"snapshot\" object; write one with reinit snapshot -o)");
   const Json& j = doc["snapshot"];

@@ -20,6 +20,6 @@ Snapshot snapshot_from_json(const Json& j, double dt);
 
 // a snapshot file written by `reinit snapshot -o`; ConfigError naming snapshot.file when it is
 // not one, or was made with another model or dt (naming the first field that differs)
-Snapshot load_snapshot_file(const std::string& path, const Model& m, double dt);
+Snapshot load_snapshot_file(const std::string& path, const Model& m, double dt, const std::string& checksum = "");
 
 }  // namespace reinit

@@ -1,5 +1,7 @@
 #include "core/io/config_io.h"
 
+#include <cstdint>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +20,17 @@ std::string json_type_name(const Json& j) {
     case Json::value_t::number_float: return "number";
     default: return "value";
   }
+}
+
+std::string fnv1a_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 std::string format_number(double v) {

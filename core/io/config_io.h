@@ -18,6 +18,8 @@ namespace reinit {
 
 std::string json_type_name(const Json& j);
 std::string format_number(double v);
+// FNV-1a (64 bit) of text as 16 hex digits: the config hash, cell checksums, snapshot pins
+std::string fnv1a_hex(const std::string& text);
 
 // a JSON integer in [lo, hi] (unsigned values above the range of long long included); false
 // for anything else: a float, a string, an out-of-range value

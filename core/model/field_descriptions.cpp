@@ -87,6 +87,7 @@ constexpr FieldLine kLines[] = {
     {"initial.xd1", "forward hip speed at the start"},
     {"initial.contact_tolerance", "a foot this close to the ground starts in contact"},
     {"snapshot.file", "start from this snapshot (written by reinit snapshot -o; checked against the model and dt) instead of walking to the steady gait"},
+    {"snapshot.file_checksum", "FNV-1a of snapshot.file's JSON, filled in when the config is read (the config hash then names the file's content); given, it pins the file: a run whose file has another content is refused"},
     {"snapshot.tolerance", "steady gait: Poincare residual (max-norm at the left-BSP section) to accept"},
     {"snapshot.min_strides", "left BSPs walked before the residual is tested"},
     {"snapshot.max_strides", "left BSPs after which the search gives up (no steady gait)"},

@@ -36,6 +36,19 @@ State perturbation_jump(const Perturbation& p) {
   return e;
 }
 
+std::string snapshot_file_checksum(const Json& doc) { return fnv1a_hex(doc.dump()); }
+
+void pin_snapshot_file(Scenario& s, const std::string& where) {
+  if (s.snapshot.file.empty() || !s.snapshot.file_checksum.empty()) return;  // a pin: checked where the file is read
+  Json doc;
+  try {
+    doc = read_json_file(s.snapshot.file);
+  } catch (const ConfigError& e) {
+    throw ConfigError(where + "snapshot.file", "'" + s.snapshot.file + "' cannot be read: " + e.what());
+  }
+  s.snapshot.file_checksum = snapshot_file_checksum(doc);
+}
+
 void validate(const Scenario& s) {
   // step counts must fit the integration's counters
   if (s.stop.duration / s.dt > 4e12)

@@ -59,6 +59,10 @@ struct SnapshotParams {
   // the run starts from it instead of walking to the steady gait, once it is checked to be of
   // this model and dt; the other snapshot fields then do not apply
   std::string file;
+  // FNV-1a of the file's JSON (16 hex digits): filled in from the file when the config is read
+  // (so the config echo, and with it the config hash, names the file's content, not only its
+  // path), or given to pin a file: a file whose content differs is refused
+  std::string file_checksum;
   // the section residual has an O(dt) floor from step-granular events (docs/model.md):
   // about 0.02 median, 0.07 max at dt = 5e-4, so the default accepts any stride near it
   double tolerance = 0.05;  // Poincare residual (max-norm, left-BSP section) to accept [1]
@@ -133,6 +137,7 @@ template <class V> void visit_fields(PhiSchedule& s, V& v) {
 
 template <class V> void visit_fields(SnapshotParams& s, V& v) {
   v.text("file", s.file);
+  v.text("file_checksum", s.file_checksum);
   v.num("tolerance", s.tolerance, "1", kPositive);
   v.integer("min_strides", s.min_strides, 1, 100000);
   v.integer("max_strides", s.max_strides, 1, 100000);
@@ -170,6 +175,14 @@ template <class V> void visit_fields(Scenario& s, V& v) {
 
 // cross-field checks after parsing (ConfigError naming the field)
 void validate(const Scenario& s);
+// snapshot.file_checksum filled in from the file's content (ConfigError naming snapshot.file
+// when it cannot be read); nothing when no snapshot.file is set or a checksum is given (a pin,
+// checked where the snapshot is loaded: load_snapshot_file). So a config read again (a resume,
+// a shard) names the file's content in its echo and hash, while a document's echo (a merge, a
+// policy fit) is read without the file. `where` prefixes the field in messages ("base.")
+void pin_snapshot_file(Scenario& s, const std::string& where = "");
+// the checksum pin_snapshot_file gives a snapshot file's document
+std::string snapshot_file_checksum(const Json& doc);
 
 // the jump a perturbation adds to the state: delta + size * u (above)
 State perturbation_jump(const Perturbation& p);

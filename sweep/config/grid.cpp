@@ -356,16 +356,6 @@ Json echo_of(const SweepConfig& s, const SweepSpec& d) {
 
 }  // namespace
 
-std::string fnv1a_hex(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 Grid SweepConfig::grid() const {
   Grid g;
@@ -454,6 +444,7 @@ SweepSpec read_spec(const Json& j) {
   in.finish();
   d.sampled = j.contains("sample");
   validate_at(d.base, "base");
+  pin_snapshot_file(d.base, "base.");
   check_base_stop(j, d);
   if (d.axes.empty()) throw ConfigError("axes", "expected a non-empty array of axes");
   if (d.sampled && d.sample.n == 0) throw ConfigError("sample.n", "expected an integer >= 1 (the number of cells), got nothing");

@@ -72,6 +72,5 @@ SweepConfig sweep_from_json(const Json& j, const std::vector<std::vector<size_t>
 // the dimensions' sizes, from the document alone (no value made beyond what the file lists)
 std::vector<size_t> sweep_shape(const Json& j);
 
-std::string fnv1a_hex(const std::string& text);
 
 }  // namespace reinit
