@@ -1,6 +1,10 @@
 // Cost of the hot path: one right-hand side, one RK4 step, one walker step with events, and
 // one simulated second, for the default model on its steady gait at dt = 5e-4. Beside it the
-// baseline: the same right-hand side with a dense Eigen LLT solve of P(x) xdd = Q. Then the
+// baseline: the body's part done densely, P(x) and Q formed and P xdd = Q solved by an Eigen
+// LLT (no neurons, no rest of the derivative: a lower bound of a dense right-hand side, which
+// would do that and everything else rhs() does). The RK4 step is timed twice: the generic
+// core/physics/rk4.h over rhs() (which no production path calls) and the lanes' kernel at
+// width 1 (the walker's own, rk4_step_ns_w1 below). Then the
 // lanes: an RK4 step of widths 1, 2, 4 and 8 per walker, and the batch engine's cost per
 // walker-step over whole runs (events included) beside the scalar engine's, on the best
 // instruction set of the machine and on AVX2.
@@ -116,13 +120,11 @@ int main(int argc, char** argv) {
     sink = dx[7];
     k = (k + 1) % xs.size();
   }, budget);
-  const double llt_ns = ns_per_call([&] {
+  const double llt_ns = ns_per_call([&] {  // the body alone, densely: P, Q and the LLT solve
     const Mat6 P = mass_matrix(m, xs[k]);
     const Vec6 q = generalized_forces(m, ds[k], xs[k]);
-    State d2;
-    rhs(m, ds[k], xs[k], d2);  // neurons and the rest of the derivative
-    d2.segment<6>(6) = P.llt().solve(q);
-    sink = d2[7];
+    const Vec6 xdd = P.llt().solve(q);
+    sink = xdd[1];
     k = (k + 1) % xs.size();
   }, budget);
   Rk4<State> rk;
@@ -159,8 +161,8 @@ int main(int argc, char** argv) {
                   std::to_string(simd_lanes()) + ",\n" + batch_figures(m, sc, snap, xs, ds, budget) + "  }";
   }
   force_simd_target("");
-  std::printf("{\n  \"dt\": %g,\n  \"simd\": \"%s\",\n  \"rhs_ns\": %.1f,\n  \"rhs_dense_llt_ns\": %.1f,\n"
-              "  \"rk4_step_ns\": %.1f,\n  \"walker_step_ns\": %.1f,\n"
+  std::printf("{\n  \"dt\": %g,\n  \"simd\": \"%s\",\n  \"rhs_ns\": %.1f,\n  \"dense_body_solve_ns\": %.1f,\n"
+              "  \"generic_rk4_step_ns\": %.1f,\n  \"walker_step_ns\": %.1f,\n"
               "  \"scalar_engine_walker_step_ns\": %.1f,\n"
               "  \"ms_per_simulated_second\": %.3f,\n%s\n}\n",
               sc.dt, simd_target(), rhs_ns, llt_ns, rk4_ns, walker_ns, scalar_engine_ns, run_s / 20.0 * 1e3,
