@@ -530,10 +530,12 @@ size_t entry_count(int id, const Json& h, const std::string& file) {
   return len;
 }
 
-// entries [start, start + n) of a one-dimensional variable, or (whole) all of any variable
-Json read_column(int id, const std::string& name, int var, size_t start, size_t n, bool whole, const std::string& file) {
+// entries [start, start + n) of a one-dimensional variable, or (whole) all of any variable;
+// the stored numbers are left in x
+Json read_column(int id, const std::string& name, int var, size_t start, size_t n, bool whole, const std::string& file,
+                 std::vector<double>& x) {
   const Codec codec = codec_of(name, file);
-  std::vector<double> x(n);
+  x.assign(n, 0.0);
   if (n)
     nc_read_check(whole ? nc_get_var_double(id, var, x.data()) : nc_get_vara_double(id, var, &start, &n, x.data()), file,
                   "variable " + name);
@@ -560,6 +562,8 @@ std::vector<unsigned long long> read_u64(int id, int var, size_t start, size_t n
 // or read whole (start 0, n all): results, cell_checksums and (listed) cell_index as a map has them
 struct Entries {
   Json results = Json::object(), checksums = Json::array(), index = Json::array();
+  std::vector<std::vector<double>> stored;  // per column, the numbers as stored
+  std::vector<unsigned long long> stored_sums;
 };
 
 struct OpenMap {
@@ -587,13 +591,14 @@ OpenMap inspect(int id, const std::string& file) { return resolve(id, file, read
 Entries read_entries(const OpenMap& m, size_t start, size_t n) {
   const bool whole = start == 0 && n == m.entries;
   Entries e;
+  e.stored.resize(m.vars.size());
   for (size_t c = 0; c < m.vars.size(); ++c) {
     const std::string name = m.header["results"][c].get<std::string>();
-    e.results[name] = read_column(m.id, name, m.vars[c], start, n, whole, m.file);
+    e.results[name] = read_column(m.id, name, m.vars[c], start, n, whole, m.file, e.stored[c]);
   }
   if (!e.results.contains("outcome")) throw ConfigError(m.file, "reinit_header.results: no outcome column");
-  const auto sums = read_u64(m.id, m.sums, start, n, whole, m.file, kChecksums);
-  for (size_t k = 0; k < n; ++k) e.checksums.push_back(decode_checksum(sums[k], !e.results["outcome"][k].is_null()));
+  e.stored_sums = read_u64(m.id, m.sums, start, n, whole, m.file, kChecksums);
+  for (size_t k = 0; k < n; ++k) e.checksums.push_back(decode_checksum(e.stored_sums[k], !e.results["outcome"][k].is_null()));
   if (m.index >= 0)
     for (unsigned long long i : read_u64(m.id, m.index, start, n, whole, m.file, kIndex)) e.index.push_back(i);
   return e;
@@ -765,9 +770,8 @@ void take_block(ShardReader& s, size_t a, size_t len, int count, std::vector<std
     const Json& res = block["results"];
     if (res["outcome"][k].is_null())
       throw ConfigError(nm, "cell " + std::to_string(first + k * c) + " has no result: the shard did not finish (or lost the cell)");
-    size_t col = 0;
-    for (auto it = res.begin(); it != res.end(); ++it, ++col) cols[col][at] = encode(codec_of(it.key(), nm), it.value()[k]);
-    sums[at] = encode_checksum(block["cell_checksums"][k], true);
+    for (size_t col = 0; col < cols.size(); ++col) cols[col][at] = e.stored[col][k];  // checked above, copied as stored
+    sums[at] = e.stored_sums[k];
     OutcomeClass o = OutcomeClass::walking;
     outcome_from_name(res["outcome"][k].get<std::string>(), o);  // a class name: checked above
     ++outcomes[static_cast<size_t>(o)];
